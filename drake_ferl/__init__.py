@@ -1,0 +1,1 @@
+"""FERL for the KHR-3HV in Drake."""

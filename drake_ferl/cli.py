@@ -1,0 +1,53 @@
+"""Shared plumbing of the ``python -m drake_ferl.<verb>`` commands."""
+
+from __future__ import annotations
+
+import argparse
+import io
+import json
+import sys
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from drake_ferl.config import ConfigError, atomic_write_text
+from drake_ferl.robot import ModelError
+
+USAGE_ERROR = 2
+
+
+class UsageError(ValueError):
+    """A bad command-line argument or input file; reported with exit status 2."""
+
+
+def run_main(body: Callable[[argparse.Namespace], int], parser: argparse.ArgumentParser,
+             argv: list[str] | None) -> int:
+    """Parse ``argv`` and run ``body``; bad input prints one clear line and returns 2."""
+    args = parser.parse_args(argv)  # argparse itself exits with status 2 on bad syntax
+    try:
+        return body(args)
+    except (UsageError, ConfigError, ModelError) as error:
+        print(f"{parser.prog}: error: {error}", file=sys.stderr)
+        return USAGE_ERROR
+
+
+def write_json(path: str | Path, data: dict) -> None:
+    atomic_write_text(path, json.dumps(data, indent=2, default=_jsonable) + "\n")
+
+
+def _jsonable(value):
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    raise TypeError(f"not JSON serialisable: {type(value).__name__}")
+
+
+def write_csv(path: str | Path, columns: dict[str, np.ndarray]) -> None:
+    """Write equal-length columns as CSV with a header, atomically."""
+    names = list(columns)
+    table = np.column_stack([np.asarray(columns[n], dtype=float) for n in names])
+    buffer = io.StringIO()
+    np.savetxt(buffer, table, delimiter=",", header=",".join(names), comments="", fmt="%.9g")
+    atomic_write_text(path, buffer.getvalue())

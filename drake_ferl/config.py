@@ -1,0 +1,270 @@
+"""Every tunable of drake_ferl, as plain dataclasses with one default each.
+
+Configs load from YAML (``load_config``) and are validated on creation, so that a bad value
+is reported by name before any simulation starts. They are never mutated after creation:
+``with_overrides`` returns a changed copy.
+
+Coordinates: Drake is z-up with x forward and y left. The paper's Table III writes heights as
+p_y because Unity is y-up; here "height" is always world z and "forward" world x.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+import tempfile
+import types
+import typing
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+PACKAGE_ROOT = Path(__file__).resolve().parent.parent
+DEFAULT_SDF = PACKAGE_ROOT / "sdf" / "khr3hv.sdf"
+GROUND_SDF = PACKAGE_ROOT / "sdf" / "ground.sdf"
+
+
+class ConfigError(ValueError):
+    """A configuration value or file is invalid; the message names it."""
+
+
+def _require(condition: bool, message: str) -> None:
+    if not condition:
+        raise ConfigError(message)
+
+
+@dataclasses.dataclass
+class GaitConfig:
+    """The sinusoidal reference gait of the paper's section II-C.
+
+    One gait cycle (``period``) holds four phases: double support with the trunk swaying over
+    the left foot, left single support while the right foot swings forward, and the mirror
+    image of both. ``step_length`` is how far one foot travels relative to the trunk in one
+    single-support phase, so the nominal walking speed is ``2 * step_length / period``.
+    """
+
+    period: float = 0.8  # s, whole two-step cycle
+    step_length: float = 0.05  # m, fore-aft travel of each foot per step
+    step_height: float = 0.03  # m, peak lift of the swing foot's ankle
+    stance_width: float = 0.0177  # m, lateral distance of each ankle-roll axis from the mid-plane
+    stance_height: float = 0.215  # m, height of the hip-roll axes above the soles (crouch)
+    stance_x: float = 0.0  # m, fore-aft offset of both ankles from the hip axes (+ = forward)
+    sway_amplitude: float = 0.015  # m, lateral trunk sway over the support foot
+    double_support_ratio: float = 0.5  # fraction of each half cycle with both feet down
+    sway_phase: float = 0.0  # rad, phase lag of the sway; 0 puts its peak at the end of double support
+    ramp_time: float = 0.8  # s, smooth start: step length and sway grow from 0 over this time
+
+    def __post_init__(self) -> None:
+        _require(self.period > 0, f"gait.period must be > 0 s, got {self.period}")
+        _require(self.step_length >= 0, f"gait.step_length must be >= 0 m, got {self.step_length}")
+        _require(self.step_height >= 0, f"gait.step_height must be >= 0 m, got {self.step_height}")
+        _require(self.stance_height > 0,
+                 f"gait.stance_height must be > 0 m, got {self.stance_height}")
+        _require(self.stance_width >= 0, f"gait.stance_width must be >= 0 m, got {self.stance_width}")
+        _require(self.sway_amplitude >= 0,
+                 f"gait.sway_amplitude must be >= 0 m, got {self.sway_amplitude}")
+        _require(0 <= self.double_support_ratio < 1,
+                 f"gait.double_support_ratio must be in [0, 1), got {self.double_support_ratio}")
+        _require(self.ramp_time >= 0, f"gait.ramp_time must be >= 0 s, got {self.ramp_time}")
+
+    @property
+    def nominal_speed(self) -> float:
+        """Forward speed of the trunk if the stance foot never slips (m/s)."""
+        return 2.0 * self.step_length / self.period
+
+
+@dataclasses.dataclass
+class StairsConfig:
+    """A straight flight of stairs along +x, generated as SDF (see ``terrain.py``)."""
+
+    rise: float = 0.015  # m, height of each step
+    run: float = 0.14  # m, depth of each step (longer than the 95 mm sole)
+    count: int = 5  # number of steps up; a landing follows the last one
+    start_x: float = 0.25  # m, world x of the first riser
+    width: float = 0.6  # m
+
+    def __post_init__(self) -> None:
+        _require(self.rise > 0, f"stairs.rise must be > 0 m, got {self.rise}")
+        _require(self.run > 0, f"stairs.run must be > 0 m, got {self.run}")
+        _require(self.count >= 1, f"stairs.count must be >= 1, got {self.count}")
+        _require(self.width > 0, f"stairs.width must be > 0 m, got {self.width}")
+
+    @property
+    def top_height(self) -> float:
+        return self.rise * self.count
+
+
+@dataclasses.dataclass
+class SimConfig:
+    """The plant, its contact model and the control rate."""
+
+    time_step: float = 0.005  # s, plant step: the paper's fixed physics step
+    control_period: float = 0.02  # s, the reference and the policy update at this rate
+    contact_approximation: str = "lagged"  # SAP variant: lagged, similar or sap
+    terrain: str = "flat"  # flat or stairs
+    stairs: StairsConfig = dataclasses.field(default_factory=StairsConfig)
+    sdf: str = str(DEFAULT_SDF)  # robot model
+
+    def __post_init__(self) -> None:
+        _require(self.time_step > 0, f"sim.time_step must be > 0 s, got {self.time_step}")
+        _require(self.control_period >= self.time_step,
+                 f"sim.control_period ({self.control_period}) must be >= sim.time_step "
+                 f"({self.time_step})")
+        ratio = self.control_period / self.time_step
+        _require(abs(ratio - round(ratio)) < 1e-6,
+                 f"sim.control_period ({self.control_period}) must be a whole multiple of "
+                 f"sim.time_step ({self.time_step})")
+        _require(self.contact_approximation in ("lagged", "similar", "sap"),
+                 f"sim.contact_approximation must be lagged, similar or sap, got "
+                 f"{self.contact_approximation!r}")
+        _require(self.terrain in ("flat", "stairs"),
+                 f"sim.terrain must be flat or stairs, got {self.terrain!r}")
+
+
+@dataclasses.dataclass
+class ControlConfig:
+    """How the policy's action becomes a joint command: q_cmd = clip(q_ref + w * S * a)."""
+
+    weight: float = 0.2  # w, the paper's RL weight; 0 plays the reference alone
+    reference: bool = True  # False: plain RL, q_cmd = clip(q_zero + S * a)
+    span_fraction: float = 0.5  # S = span_fraction * (upper - lower) per joint
+
+    def __post_init__(self) -> None:
+        _require(0.0 <= self.weight <= 1.0, f"weight must be in [0, 1], got {self.weight}")
+        _require(0.0 < self.span_fraction <= 1.0,
+                 f"control.span_fraction must be in (0, 1], got {self.span_fraction}")
+
+
+@dataclasses.dataclass
+class FallConfig:
+    """When the robot counts as fallen (ends an episode as ``terminated``)."""
+
+    min_height: float = 0.12  # m, trunk origin (hip-roll axes) height above the ground under it
+    max_tilt: float = 0.7854  # rad (45 deg), angle between the trunk's z axis and world z
+
+    def __post_init__(self) -> None:
+        _require(self.min_height > 0, f"fall.min_height must be > 0 m, got {self.min_height}")
+        _require(0 < self.max_tilt < 3.1416, f"fall.max_tilt must be in (0, pi), got {self.max_tilt}")
+
+
+@dataclasses.dataclass
+class Scenario:
+    """Everything that defines one simulated set-up of the KHR-3HV."""
+
+    gait: GaitConfig = dataclasses.field(default_factory=GaitConfig)
+    sim: SimConfig = dataclasses.field(default_factory=SimConfig)
+    control: ControlConfig = dataclasses.field(default_factory=ControlConfig)
+    fall: FallConfig = dataclasses.field(default_factory=FallConfig)
+    initial_joint_noise: float = 0.0  # rad, std of Gaussian noise on the initial joint angles
+
+    def __post_init__(self) -> None:
+        _require(self.initial_joint_noise >= 0,
+                 f"initial_joint_noise must be >= 0 rad, got {self.initial_joint_noise}")
+
+
+
+
+def from_dict[T](cls: type[T], data: Any, where: str = "") -> T:
+    """Build dataclass ``cls`` from a mapping, checking every key and type by name."""
+    prefix = f"{where}." if where else ""
+    if not isinstance(data, dict):
+        raise ConfigError(f"{where or 'config'} must be a mapping, got {type(data).__name__}")
+    hints = typing.get_type_hints(cls)
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    unknown = sorted(set(data) - set(fields))
+    if unknown:
+        raise ConfigError(f"unknown config field {prefix}{unknown[0]} "
+                          f"(known: {', '.join(sorted(fields))})")
+    kwargs = {}
+    for name, value in data.items():
+        kwargs[name] = _coerce(hints[name], value, f"{prefix}{name}")
+    try:
+        return cls(**kwargs)
+    except ConfigError as error:
+        raise ConfigError(f"{error}" if not where else f"{where}: {error}") from None
+
+
+def _coerce(hint: Any, value: Any, where: str) -> Any:
+    if dataclasses.is_dataclass(hint):
+        return from_dict(hint, value, where)
+    origin = typing.get_origin(hint)
+    if origin in (typing.Union, types.UnionType):
+        options = [h for h in typing.get_args(hint) if h is not type(None)]
+        if value is None:
+            return None
+        return _coerce(options[0], value, where)
+    if origin in (list, tuple):
+        if not isinstance(value, (list, tuple)):
+            raise ConfigError(f"config field {where} must be a list, got {value!r}")
+        (item,) = typing.get_args(hint)[:1]
+        return origin(_coerce(item, v, f"{where}[{i}]") for i, v in enumerate(value))
+    if hint is bool:
+        if not isinstance(value, bool):
+            raise ConfigError(f"config field {where} must be true or false, got {value!r}")
+        return value
+    if hint is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ConfigError(f"config field {where} must be an integer, got {value!r}")
+        return value
+    if hint is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ConfigError(f"config field {where} must be a number, got {value!r}")
+        return float(value)
+    if hint is str:
+        if not isinstance(value, str):
+            raise ConfigError(f"config field {where} must be a string, got {value!r}")
+        return value
+    return value
+
+
+def to_dict(config: Any) -> dict[str, Any]:
+    """The plain-data form of a config dataclass, ready for YAML."""
+    return dataclasses.asdict(config)
+
+
+def load_config[T](cls: type[T], path: str | os.PathLike[str]) -> T:
+    """Load dataclass ``cls`` from a YAML file; a bad field is reported with the file's name."""
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(f"config file {path} does not exist")
+    try:
+        data = yaml.safe_load(path.read_text()) or {}
+    except yaml.YAMLError as error:
+        raise ConfigError(f"config file {path} is not valid YAML: {error}") from None
+    try:
+        return from_dict(cls, data)
+    except ConfigError as error:
+        raise ConfigError(f"{path}: {error}") from None
+
+
+def with_overrides[T](config: T, **changes: Any) -> T:
+    """A validated copy of ``config`` with some fields replaced (None values are ignored)."""
+    changes = {k: v for k, v in changes.items() if v is not None}
+    return dataclasses.replace(config, **changes)
+
+
+def atomic_write_text(path: str | os.PathLike[str], text: str) -> None:
+    """Write ``text`` to ``path`` through a temporary file and a rename: never half-written."""
+    atomic_write_bytes(path, text.encode())
+
+
+def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> None:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as handle:
+            handle.write(data)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600 files; give the usual mode
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def save_yaml(path: str | os.PathLike[str], config: Any) -> None:
+    """Write a config dataclass as YAML, atomically."""
+    atomic_write_text(path, yaml.safe_dump(to_dict(config), sort_keys=False))

@@ -1,0 +1,151 @@
+"""Run a built FERL diagram in Drake's Simulator, step by control step, and summarise it.
+
+``play``, ``evaluate`` and the Monte Carlo analysis all roll out through here, and the
+Gymnasium env uses the same fall test, so "fell" means one thing everywhere.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Sequence
+
+import numpy as np
+from pydrake.systems.analysis import Simulator
+
+from drake_ferl.diagram import FerlDiagram, set_initial_state
+from drake_ferl.systems.pusher import Push
+from drake_ferl.terrain import ground_height
+
+BASE_POSE_COLUMNS = ("base_x", "base_y", "base_z", "base_qw", "base_qx", "base_qy", "base_qz")
+BASE_VELOCITY_COLUMNS = ("base_vx", "base_vy", "base_vz")
+
+
+@dataclasses.dataclass(frozen=True)
+class TrunkState:
+    """The trunk's pose and velocity in the world frame."""
+
+    position: np.ndarray  # (3,) trunk origin, m
+    quaternion: np.ndarray  # (4,) [w, x, y, z]
+    rotation: np.ndarray  # (3, 3) R_WT
+    velocity: np.ndarray  # (3,) trunk origin velocity, m/s
+    angular_velocity: np.ndarray  # (3,) rad/s
+
+    @property
+    def tilt(self) -> float:
+        """Angle between the trunk's z axis and world z (rad)."""
+        return float(np.arccos(np.clip(self.rotation[2, 2], -1.0, 1.0)))
+
+
+def trunk_state(ferl: FerlDiagram, root_context) -> TrunkState:
+    plant_context = ferl.plant.GetMyContextFromRoot(root_context)
+    trunk = ferl.trunk()
+    X = ferl.plant.EvalBodyPoseInWorld(plant_context, trunk)
+    V = ferl.plant.EvalBodySpatialVelocityInWorld(plant_context, trunk)
+    q = X.rotation().ToQuaternion()
+    return TrunkState(X.translation().copy(), np.array([q.w(), q.x(), q.y(), q.z()]),
+                      X.rotation().matrix().copy(), V.translational().copy(),
+                      V.rotational().copy())
+
+
+def is_fallen(ferl: FerlDiagram, state: TrunkState) -> bool:
+    """Fallen: the trunk origin is below ``fall.min_height`` above the walking surface under
+    it, or the trunk is tilted more than ``fall.max_tilt`` from upright."""
+    fall = ferl.scenario.fall
+    height = state.position[2] - float(ground_height(state.position[0], ferl.scenario.sim))
+    return bool(height < fall.min_height or state.tilt > fall.max_tilt)
+
+
+@dataclasses.dataclass
+class RolloutResult:
+    """What one rollout did. Distances are measured up to the fall, or to the end."""
+
+    seconds_simulated: float
+    fell: bool
+    fall_time: float | None
+    distance_x: float
+    lateral_drift: float
+    mean_vx: float
+    final_height: float
+    trace: dict[str, np.ndarray] | None = None
+
+    def summary(self) -> dict:
+        return {k: v for k, v in dataclasses.asdict(self).items() if k != "trace"}
+
+
+class Rollout:
+    """A simulator over one FERL diagram, reusable across episodes."""
+
+    def __init__(self, ferl: FerlDiagram) -> None:
+        self.ferl = ferl
+        self.simulator = Simulator(ferl.diagram)
+        self.context = self.simulator.get_mutable_context()
+
+    def reset(self, rng: np.random.Generator | None = None,
+              pushes: Sequence[Push] = ()) -> None:
+        self.context.SetTime(0.0)
+        self.ferl.diagram.SetDefaultContext(self.context)
+        set_initial_state(self.ferl, self.context, rng)
+        pusher = self.ferl.pusher
+        if pusher is not None:
+            pusher.set_schedule(pusher.GetMyMutableContextFromRoot(self.context), pushes)
+        elif pushes:
+            raise ValueError("this diagram was built without a Pusher (include_pusher=False)")
+        self.simulator.Initialize()
+
+    def run(self, seconds: float, *, record: bool = False, stop_on_fall: bool = False
+            ) -> RolloutResult:
+        """Simulate from the current (reset) state for ``seconds``."""
+        ferl = self.ferl
+        period = ferl.scenario.sim.control_period
+        steps = int(round(seconds / period))
+        rows: list[np.ndarray] = []
+        start = trunk_state(ferl, self.context)
+        at_fall = None
+        fall_time = None
+        state = start
+        if record:
+            rows.append(self._row(state))
+        for k in range(1, steps + 1):
+            self.simulator.AdvanceTo(k * period)
+            state = trunk_state(ferl, self.context)
+            if record:
+                rows.append(self._row(state))
+            if fall_time is None and is_fallen(ferl, state):
+                fall_time, at_fall = k * period, state
+                if stop_on_fall:
+                    break
+        end = at_fall or state
+        t_end = fall_time if fall_time is not None else self.context.get_time()
+        distance = float(end.position[0] - start.position[0])
+        trace = None
+        if record:
+            table = np.array(rows)
+            trace = dict(zip(self.trace_columns(), table.T, strict=True))
+        return RolloutResult(
+            seconds_simulated=float(self.context.get_time()),
+            fell=fall_time is not None,
+            fall_time=fall_time,
+            distance_x=distance,
+            lateral_drift=float(abs(end.position[1] - start.position[1])),
+            mean_vx=distance / t_end if t_end > 0 else 0.0,
+            final_height=float(state.position[2]),
+            trace=trace)
+
+    def trace_columns(self) -> list[str]:
+        names = self.ferl.robot.joint_names
+        return (["time"] + [f"ref_{n}" for n in names] + [f"cmd_{n}" for n in names]
+                + [f"q_{n}" for n in names] + list(BASE_POSE_COLUMNS)
+                + list(BASE_VELOCITY_COLUMNS))
+
+    def _row(self, state: TrunkState) -> np.ndarray:
+        ferl, context = self.ferl, self.context
+        n = ferl.robot.num_joints
+        if ferl.reference is not None:
+            q_ref = ferl.reference.q_ref_port.Eval(ferl.reference.GetMyContextFromRoot(context))
+        else:
+            q_ref = np.full(n, np.nan)
+        desired = ferl.adder.desired_state_port.Eval(ferl.adder.GetMyContextFromRoot(context))
+        q = ferl.observer.observe(
+            ferl.plant.get_state_output_port().Eval(ferl.plant.GetMyContextFromRoot(context)))
+        return np.concatenate([[context.get_time()], q_ref, desired[:n], q[:n], state.position,
+                               state.quaternion, state.velocity])
