@@ -28,7 +28,7 @@ from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, ZeroOrderHold
 
-from drake_ferl.config import ConfigError, Scenario, atomic_write_text
+from drake_ferl.config import ConfigError, Scenario, atomic_write_text, with_overrides
 from drake_ferl.gait import SinusoidalGait
 from drake_ferl.kinematics import leg_fk
 from drake_ferl.robot import SIDES, TRUNK_BODY, RobotModel, add_robot, load_robot
@@ -227,14 +227,23 @@ def write_diagram_files(out_dir: Path, scenario: Scenario | None = None) -> list
     return written
 
 
+def _write(args: argparse.Namespace) -> int:
+    scenario = Scenario()
+    if args.sdf:
+        scenario = dataclasses.replace(scenario, sim=with_overrides(scenario.sim, sdf=str(args.sdf)))
+    for path in write_diagram_files(args.out, scenario):
+        print(f"wrote {path}")
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
+    from drake_ferl.cli import run_main
+
     parser = argparse.ArgumentParser(prog="python -m drake_ferl.diagram",
                                      description="Write the FERL systems diagram as DOT and SVG.")
     parser.add_argument("--out", type=Path, default=Path("diagrams"), help="output folder")
-    args = parser.parse_args(argv)
-    for path in write_diagram_files(args.out):
-        print(f"wrote {path}")
-    return 0
+    parser.add_argument("--sdf", type=Path, help="robot model (default: sdf/khr3hv.sdf)")
+    return run_main(_write, parser, argv)
 
 
 if __name__ == "__main__":

@@ -44,6 +44,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--terrain", choices=("flat", "stairs"), help="default: flat, or the run's")
     p.add_argument("--seed", type=int, help=f"random seed (default {PlayConfig.seed})")
     p.add_argument("--gait", type=Path, metavar="FILE.yaml", help="reference gait parameters")
+    p.add_argument("--sdf", type=Path, metavar="FILE.sdf", help="robot model (default: sdf/khr3hv.sdf)")
     p.add_argument("--stop-on-fall", action="store_true", default=None,
                    help="end the simulation when the robot falls")
     p.add_argument("--html", type=Path, metavar="FILE", help="write a self-contained Meshcat replay")
@@ -55,7 +56,7 @@ def _parser() -> argparse.ArgumentParser:
 def scenario_for(args: argparse.Namespace, base: Scenario) -> Scenario:
     """The scenario named by the command line, on top of ``base``."""
     gait = load_config(GaitConfig, args.gait) if args.gait else base.gait
-    sim = with_overrides(base.sim, terrain=args.terrain)
+    sim = with_overrides(base.sim, terrain=args.terrain, sdf=str(args.sdf) if args.sdf else None)
     control = with_overrides(base.control, weight=args.weight)
     return dataclasses.replace(base, gait=gait, sim=sim, control=control)
 
@@ -86,6 +87,8 @@ def _play(args: argparse.Namespace) -> int:
         from pydrake.geometry import Meshcat
 
         meshcat = Meshcat()
+        # A 0.4 m robot is a speck from Meshcat's default camera: look at the first metre.
+        meshcat.SetCameraPose(camera_in_world=[0.35, -0.95, 0.35], target_in_world=[0.35, 0.0, 0.12])
     ferl = build_diagram(scenario, action_source="policy" if policy else "zero", policy=policy,
                          include_phase=include_phase, include_pusher=False, meshcat=meshcat)
     rollout = Rollout(ferl)

@@ -1,0 +1,46 @@
+"""Test helpers: a tiny run folder with a real (untrained) SB3 PPO model and VecNormalize."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import yaml
+
+from drake_ferl.config import Scenario, to_dict
+
+
+class BoxEnv(gym.Env):
+    """A stand-in env with the FERL spaces, only to give SB3 something to build a model on."""
+
+    def __init__(self, num_obs: int = 20) -> None:
+        self.observation_space = gym.spaces.Box(-np.inf, np.inf, (num_obs,), np.float32)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (10,), np.float32)
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        return np.zeros(self.observation_space.shape, np.float32), {}
+
+    def step(self, action):
+        return np.zeros(self.observation_space.shape, np.float32), 0.0, False, False, {}
+
+
+def make_run_folder(path: Path, scenario: Scenario | None = None, num_obs: int = 20,
+                    seed: int = 0) -> Path:
+    """A run folder as ``train`` writes it, with random weights and made-up statistics."""
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+
+    path.mkdir(parents=True, exist_ok=True)
+    venv = VecNormalize(DummyVecEnv([lambda: BoxEnv(num_obs)]), norm_reward=False)
+    rng = np.random.default_rng(seed)
+    venv.obs_rms.mean = rng.normal(size=num_obs)
+    venv.obs_rms.var = rng.uniform(0.5, 2.0, size=num_obs)
+    model = PPO("MlpPolicy", venv, seed=seed, n_steps=64, batch_size=64,
+                policy_kwargs={"net_arch": [16]}, device="cpu")
+    model.save(path / "model.zip")
+    venv.save(str(path / "vecnormalize.pkl"))
+    config = {"scenario": to_dict(scenario or Scenario()), "env": {"include_phase": num_obs == 22}}
+    (path / "config.yaml").write_text(yaml.safe_dump(config))
+    return path

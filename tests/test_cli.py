@@ -1,0 +1,113 @@
+"""The command lines: outputs on good input, exit status 2 and a named value on bad input."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from helpers import make_run_folder
+
+from drake_ferl import diagram, play, plot_gait
+from drake_ferl.robot import load_robot
+
+
+def test_play_writes_trace_json_and_html(tmp_path):
+    trace, summary, html = tmp_path / "t.csv", tmp_path / "s.json", tmp_path / "r.html"
+    assert play.main(["--seconds", "1", "--trace", str(trace), "--json", str(summary),
+                      "--html", str(html)]) == 0
+    data = json.loads(summary.read_text())
+    for key in ("seconds_simulated", "fell", "fall_time", "distance_x", "mean_vx"):
+        assert key in data
+    assert data["seconds_simulated"] == pytest.approx(1.0)
+    header = trace.read_text().splitlines()[0].split(",")
+    names = load_robot().joint_names
+    expected = (["time"] + [f"ref_{n}" for n in names] + [f"q_{n}" for n in names]
+                + "base_x base_y base_z base_qw base_qx base_qy base_qz".split()
+                + "base_vx base_vy base_vz".split())
+    assert set(expected) <= set(header)
+    rows = np.loadtxt(trace, delimiter=",", skiprows=1)
+    assert rows.shape[0] == 51  # t = 0 and 50 control steps of 20 ms
+    assert np.allclose(np.diff(rows[:, header.index("time")]), 0.02)
+    text = html.read_text()
+    assert text.startswith("<!DOCTYPE html>") or "<html" in text[:200]
+    # Self-contained: the scripts are inline, nothing is loaded from a URL.
+    assert "<script src=" not in text and "<link href=\"http" not in text
+    assert len(text) > 500_000
+
+
+def test_play_with_a_policy_run_folder(tmp_path):
+    run = make_run_folder(tmp_path / "run")
+    summary = tmp_path / "s.json"
+    assert play.main(["--policy", str(run), "--seconds", "0.5", "--json", str(summary)]) == 0
+    assert json.loads(summary.read_text())["policy"] == str(run)
+
+
+def test_play_stairs_terrain(tmp_path):
+    summary = tmp_path / "s.json"
+    assert play.main(["--terrain", "stairs", "--seconds", "0.5", "--json", str(summary)]) == 0
+    assert json.loads(summary.read_text())["terrain"] == "stairs"
+
+
+@pytest.mark.parametrize(("argv", "message"), [
+    (["--weight", "1.5"], "--weight must be in [0, 1], got 1.5"),
+    (["--weight", "-0.1"], "got -0.1"),
+    (["--weight", "0.2"], "needs --policy"),
+    (["--seconds", "0"], "--seconds must be > 0"),
+    (["--sdf", "/nonexistent/robot.sdf"], "robot SDF /nonexistent/robot.sdf does not exist"),
+    (["--policy", "/nonexistent/run"], "run folder /nonexistent/run does not exist"),
+])
+def test_play_bad_arguments_exit_2(argv, message, capsys):
+    assert play.main(argv) == 2
+    assert message in capsys.readouterr().err
+
+
+def test_play_malformed_sdf_exits_2(tmp_path, capsys):
+    bad = tmp_path / "bad.sdf"
+    bad.write_text("<sdf version='1.9'><model name='x'><link name='a'>")
+    assert play.main(["--sdf", str(bad), "--seconds", "0.1"]) == 2
+    assert f"robot SDF {bad} could not be parsed" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(("yaml_text", "message"), [
+    ("step_length: 0.4\n", "step_length=0.4"),
+    ("period: 0\n", "gait.period must be > 0 s, got 0.0"),
+    ("step_lenght: 0.05\n", "unknown config field step_lenght"),
+    ("period: fast\n", "config field period must be a number, got 'fast'"),
+    ("period: [0.8\n", "not valid YAML"),
+])
+def test_play_bad_gait_file_exits_2(tmp_path, yaml_text, message, capsys):
+    gait = tmp_path / "gait.yaml"
+    gait.write_text(yaml_text)
+    assert play.main(["--gait", str(gait), "--seconds", "0.1"]) == 2
+    assert message in capsys.readouterr().err
+
+
+def test_play_leaves_no_half_written_file_on_error(tmp_path):
+    out = tmp_path / "s.json"
+    assert play.main(["--seconds", "-1", "--json", str(out)]) == 2
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_argparse_errors_exit_2():
+    with pytest.raises(SystemExit) as exit_info:
+        play.main(["--terrain", "moon"])
+    assert exit_info.value.code == 2
+
+
+def test_diagram_writes_dot_and_svg(tmp_path):
+    import shutil
+
+    assert diagram.main(["--out", str(tmp_path)]) == 0
+    dot = (tmp_path / "ferl_closed_loop.dot").read_text()
+    for name in ("reference_gait", "weighted_adder", "observer", "policy", "plant"):
+        assert name in dot
+    assert "action" in (tmp_path / "ferl_training.dot").read_text()
+    if shutil.which("dot"):
+        assert (tmp_path / "ferl_training.svg").read_text().lstrip().startswith("<?xml")
+
+
+def test_plot_gait_writes_png(tmp_path):
+    out = tmp_path / "fig.png"
+    assert plot_gait.main(["--out", str(out)]) == 0
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

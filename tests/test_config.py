@@ -1,0 +1,93 @@
+"""Config loading: every bad field is reported by name; round trips are lossless."""
+
+from __future__ import annotations
+
+import pytest
+
+from drake_ferl.config import (
+    ConfigError,
+    GaitConfig,
+    Scenario,
+    SimConfig,
+    StairsConfig,
+    from_dict,
+    load_config,
+    save_yaml,
+    to_dict,
+)
+from drake_ferl.terrain import ground_height, stairs_sdf
+
+
+def test_scenario_round_trips_through_yaml(tmp_path):
+    scenario = Scenario(gait=GaitConfig(step_length=0.07), sim=SimConfig(terrain="stairs"))
+    save_yaml(tmp_path / "s.yaml", scenario)
+    assert load_config(Scenario, tmp_path / "s.yaml") == scenario
+
+
+@pytest.mark.parametrize(("data", "message"), [
+    ({"gait": {"period": -0.5}}, "gait: gait.period must be > 0 s, got -0.5"),
+    ({"gait": {"periode": 1}}, "unknown config field gait.periode"),
+    ({"sim": {"time_step": "5ms"}}, "config field sim.time_step must be a number"),
+    ({"sim": {"control_period": 0.012}}, "whole multiple of sim.time_step"),
+    ({"sim": {"terrain": "ice"}}, "sim.terrain must be flat or stairs"),
+    ({"sim": {"stairs": {"count": 0}}}, "stairs.count must be >= 1"),
+    ({"control": {"reference": "yes"}}, "control.reference must be true or false"),
+    ({"control": {"weight": 2}}, "weight must be in [0, 1], got 2.0"),
+    ({"gait": 3}, "gait must be a mapping"),
+])
+def test_bad_fields_are_named(data, message):
+    with pytest.raises(ConfigError) as error:
+        from_dict(Scenario, data)
+    assert message in str(error.value)
+
+
+def test_missing_config_file(tmp_path):
+    with pytest.raises(ConfigError, match="does not exist"):
+        load_config(GaitConfig, tmp_path / "none.yaml")
+
+
+def test_to_dict_is_plain_data():
+    data = to_dict(Scenario())
+    assert data["gait"]["period"] == GaitConfig().period
+    assert isinstance(data["sim"]["stairs"], dict)
+
+
+def test_stairs_geometry():
+    stairs = StairsConfig(rise=0.02, run=0.15, count=3, start_x=0.3)
+    sim = SimConfig(terrain="stairs", stairs=stairs)
+    assert ground_height(0.29, sim) == 0.0
+    assert ground_height(0.31, sim) == pytest.approx(0.02)
+    assert ground_height(0.46, sim) == pytest.approx(0.04)
+    assert ground_height(5.0, sim) == pytest.approx(0.06)  # the landing
+    assert ground_height(1.0, SimConfig()) == 0.0
+    text = stairs_sdf(stairs)
+    assert text.count("<collision") == 3
+
+
+def test_stairs_are_solid_in_drake():
+    """A ball dropped on the second step comes to rest on top of it."""
+    from pydrake.geometry import Sphere
+    from pydrake.math import RigidTransform
+    from pydrake.multibody.plant import AddMultibodyPlant, CoulombFriction, MultibodyPlantConfig
+    from pydrake.multibody.tree import SpatialInertia
+    from pydrake.systems.analysis import Simulator
+    from pydrake.systems.framework import DiagramBuilder
+
+    from drake_ferl.terrain import add_terrain
+
+    stairs = StairsConfig(rise=0.02, run=0.15, count=3, start_x=0.3)
+    builder = DiagramBuilder()
+    plant, _ = AddMultibodyPlant(MultibodyPlantConfig(time_step=0.005), builder)
+    add_terrain(plant, SimConfig(terrain="stairs", stairs=stairs))
+    ball = plant.AddRigidBody("ball", plant.AddModelInstance("ball"),
+                              SpatialInertia.SolidSphereWithMass(0.1, 0.01))
+    plant.RegisterCollisionGeometry(ball, RigidTransform(), Sphere(0.01), "ball",
+                                    CoulombFriction(0.8, 0.8))
+    plant.Finalize()
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    context = plant.GetMyMutableContextFromRoot(simulator.get_mutable_context())
+    plant.SetFreeBodyPose(context, ball, RigidTransform([0.52, 0.0, 0.1]))
+    simulator.AdvanceTo(1.0)
+    z = plant.EvalBodyPoseInWorld(context, ball).translation()[2]
+    assert z == pytest.approx(0.04 + 0.01, abs=2e-3)

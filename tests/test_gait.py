@@ -1,0 +1,128 @@
+"""The reference gait: continuity, left/right symmetry, phase structure and bad parameters."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from drake_ferl.config import ConfigError, GaitConfig
+from drake_ferl.gait import SinusoidalGait
+
+ROLL_JOINTS = [0, 4]  # hip roll and foot roll within one leg
+
+
+@pytest.fixture(scope="module")
+def gait(robot):
+    return SinusoidalGait(GaitConfig(), robot)
+
+
+def _finite_velocity(paths, dt):
+    return {side: np.diff(getattr(paths, side), axis=0) / dt for side in ("left", "right")}
+
+
+def test_foot_paths_are_continuous_in_position_and_velocity(gait):
+    dt = 1e-4
+    t = np.arange(0.0, 3 * gait.config.period, dt)
+    paths = gait.foot_paths(t)
+    velocity = _finite_velocity(paths, dt)
+    for side in ("left", "right"):
+        step = np.abs(np.diff(getattr(paths, side), axis=0)).max()
+        assert step < 1e-4, f"{side} foot jumps by {step} m in {dt} s"
+        # A velocity jump would show as a change of order 0.1 m/s between two samples.
+        dv = np.abs(np.diff(velocity[side], axis=0)).max()
+        assert dv < 5e-3, f"{side} foot velocity jumps by {dv} m/s"
+    assert np.abs(np.diff(paths.sway)).max() < 1e-4
+
+
+def test_velocity_is_continuous_at_every_phase_boundary(gait):
+    c = gait.config
+    half = c.period / 2
+    double = c.double_support_ratio * half
+    boundaries = [k * half + offset for k in range(2, 6) for offset in (0.0, double)]
+    eps = 1e-6
+    for tb in boundaries:
+        before = gait.foot_paths([tb - 2 * eps, tb - eps])
+        after = gait.foot_paths([tb + eps, tb + 2 * eps])
+        for side in ("left", "right"):
+            v_before = (getattr(before, side)[1] - getattr(before, side)[0]) / eps
+            v_after = (getattr(after, side)[1] - getattr(after, side)[0]) / eps
+            assert np.allclose(v_before, v_after, atol=1e-3), (tb, side, v_before, v_after)
+
+
+def test_left_and_right_are_mirror_images_half_a_period_apart(gait):
+    c = gait.config
+    t = gait.sample_cycle(97)
+    now, later = gait.foot_paths(t), gait.foot_paths(t + c.period / 2)
+    mirror = np.array([1.0, -1.0, 1.0])
+    assert np.allclose(later.left, now.right * mirror, atol=1e-12)
+    assert np.allclose(later.right, now.left * mirror, atol=1e-12)
+    assert np.allclose(later.sway, -now.sway, atol=1e-12)
+    q_now, q_later = gait.joint_reference(t), gait.joint_reference(t + c.period / 2)
+    sign = np.ones(5)
+    sign[ROLL_JOINTS] = -1.0  # roll axes are +x on both legs, so mirrored rolls flip sign
+    assert np.allclose(q_later[:, :5], q_now[:, 5:] * sign, atol=1e-9)
+    assert np.allclose(q_later[:, 5:], q_now[:, :5] * sign, atol=1e-9)
+
+
+def test_four_phase_structure(gait):
+    """Double support, then one foot swings while the stance foot moves back at the nominal
+    speed (so it stands still in the world), then the mirror image."""
+    c = gait.config
+    dt = 1e-4
+    start = gait.sample_cycle(1)[0]
+    t = start + np.arange(0.0, c.period, dt)
+    paths = gait.foot_paths(t)
+    half = c.period / 2
+    double = c.double_support_ratio * half
+    tau = t - start
+    phase1 = tau < double
+    phase2 = (tau > double) & (tau < half)
+    phase3 = (tau > half) & (tau < half + double)
+    phase4 = tau > half + double
+    assert not paths.left_swing[phase1 | phase2 | phase3].any()
+    assert not paths.right_swing[phase1 | phase3 | phase4].any()
+    assert paths.right_swing[phase2].mean() > 0.99 and paths.left_swing[phase4].mean() > 0.99
+    # The trunk sways over the left foot in phase 1 and over the right foot in phase 3.
+    assert paths.sway[np.argmax(phase1 * paths.sway)] == pytest.approx(c.sway_amplitude, rel=1e-3)
+    assert paths.sway[phase3].min() < -0.99 * c.sway_amplitude
+    # The stance foot moves backward at the nominal speed: stationary in the world.
+    vx_left = np.diff(paths.left[:, 0]) / dt
+    stance = ~paths.left_swing[:-1] & ~paths.left_swing[1:]
+    assert np.allclose(vx_left[stance], -c.nominal_speed, atol=1e-6)
+    # The swing foot lifts by the step height at mid-swing.
+    lift = paths.right[:, 2] - paths.left[:, 2]
+    assert lift[phase2].max() == pytest.approx(c.step_height, rel=1e-4)
+
+
+def test_joint_rates_match_the_references(gait):
+    # Away from the phase boundaries, where the acceleration (not the velocity) may jump.
+    t = gait.sample_cycle(50) + 0.003
+    q, qd = gait.reference_and_rates(t)
+    h = 1e-6
+    numeric = (gait.joint_reference(t + h) - gait.joint_reference(t - h)) / (2 * h)
+    assert np.allclose(qd, numeric, atol=1e-4)
+    assert np.allclose(q, gait.joint_reference(t))
+
+
+def test_references_stay_inside_the_joint_limits(gait, robot):
+    q = gait.joint_reference(np.linspace(0, 3 * gait.config.period, 600))
+    assert (q >= robot.lower).all() and (q <= robot.upper).all()
+
+
+def test_start_is_standing_with_feet_side_by_side(gait):
+    paths = gait.foot_paths(0.0)
+    assert paths.left[0, 0] == pytest.approx(gait.config.stance_x)
+    assert paths.right[0, 0] == pytest.approx(gait.config.stance_x)
+    assert paths.sway[0] == 0.0
+
+
+@pytest.mark.parametrize(("change", "message"), [
+    ({"step_length": 0.3}, "step_length=0.3"),
+    ({"stance_height": 0.3}, "out of reach"),
+    ({"period": 0.0}, "gait.period must be > 0"),
+    ({"period": -1.0}, "gait.period must be > 0"),
+    ({"double_support_ratio": 1.0}, "double_support_ratio"),
+])
+def test_bad_gait_parameters_are_named(robot, change, message):
+    with pytest.raises(ConfigError, match=message):
+        SinusoidalGait(GaitConfig(**change), robot)
