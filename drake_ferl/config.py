@@ -165,6 +165,102 @@ class Scenario:
 
 
 
+@dataclasses.dataclass
+class PerturbationConfig:
+    """The paper's pushes (section III-C): once per gait cycle, at a random moment, a force on
+    the trunk along a random world axis (random sign). Impulse = force * duration."""
+
+    enabled: bool = False
+    force_min: float = 10.0  # N
+    force_max: float = 300.0  # N
+    duration: float = 0.005  # s: one 5 ms physics step, so 10-300 N is 0.05-1.5 N s
+    pushes_per_cycle: int = 1
+
+    def __post_init__(self) -> None:
+        _require(0 <= self.force_min <= self.force_max,
+                 f"perturbation force range must satisfy 0 <= force_min <= force_max, got "
+                 f"[{self.force_min}, {self.force_max}] N")
+        _require(self.force_max > 0, f"perturbation.force_max must be > 0 N, got {self.force_max}")
+        _require(self.duration > 0, f"perturbation.duration must be > 0 s, got {self.duration}")
+        _require(self.pushes_per_cycle >= 1,
+                 f"perturbation.pushes_per_cycle must be >= 1, got {self.pushes_per_cycle}")
+
+
+TASKS = ("walk", "stairs")
+
+
+@dataclasses.dataclass
+class EnvConfig:
+    """The Gymnasium task around a Scenario: reward, episode length, observation options."""
+
+    task: str = "walk"  # walk (Table III task I) or stairs (task II)
+    reward: str = "paper"  # reward variant, see drake_ferl.rewards.REWARDS
+    episode_seconds: float = 25.0  # truncation: the paper's 5000 steps of 5 ms
+    target_speed: float = 0.3  # m/s, the v_x target of Table III
+    include_phase: bool = False  # append [sin, cos] of the gait phase to the observation
+    perturbation: PerturbationConfig = dataclasses.field(default_factory=PerturbationConfig)
+
+    def __post_init__(self) -> None:
+        _require(self.task in TASKS, f"unknown task {self.task!r} (known: {', '.join(TASKS)})")
+        _require(self.episode_seconds > 0,
+                 f"env.episode_seconds must be > 0 s, got {self.episode_seconds}")
+
+
+@dataclasses.dataclass
+class PPOConfig:
+    """SB3 PPO settings; the defaults are the paper's Table I where it gives one."""
+
+    buffer_size: int = 20480  # Table I: samples per update, = n_steps * n_envs
+    batch_size: int = 2048  # Table I
+    learning_rate: float = 3e-4  # Table I
+    ent_coef: float = 0.005  # Table I "beta"
+    clip_range: float = 0.2  # Table I "epsilon"
+    gae_lambda: float = 0.95  # Table I "lambda"
+    n_epochs: int = 4  # Table I "num_epoch"
+    gamma: float = 0.99  # not in Table I; ML-Agents' and SB3's default
+    hidden_units: int = 512  # Table I: 3 hidden layers of 512, for the policy and the value
+    hidden_layers: int = 3
+    log_std_init: float = -1.0  # initial action std exp(-1) = 0.37; SB3's 0 (std 1) made
+    # a w = 0.2 prototype fall in roll after 1.4 s on average, -1 after 2.9 s (design.md 5)
+    normalize_observations: bool = True  # Table I "normalize: true" (VecNormalize)
+    normalize_rewards: bool = False  # ML-Agents normalises inputs only
+    torch_threads: int = 2
+
+    def __post_init__(self) -> None:
+        for name in ("buffer_size", "batch_size", "n_epochs", "hidden_units", "hidden_layers",
+                     "torch_threads"):
+            _require(getattr(self, name) >= 1, f"ppo.{name} must be >= 1, got {getattr(self, name)}")
+        _require(self.learning_rate > 0, f"ppo.learning_rate must be > 0, got {self.learning_rate}")
+        _require(0 < self.gamma <= 1, f"ppo.gamma must be in (0, 1], got {self.gamma}")
+
+
+@dataclasses.dataclass
+class TrainConfig:
+    """One training run: the scenario, the task, PPO, and the budget."""
+
+    scenario: Scenario = dataclasses.field(default_factory=Scenario)
+    env: EnvConfig = dataclasses.field(default_factory=EnvConfig)
+    ppo: PPOConfig = dataclasses.field(default_factory=PPOConfig)
+    timesteps: int = 400_000  # env steps (control periods) in all, over every env
+    n_envs: int = 2  # SubprocVecEnv workers (1: in process)
+    seed: int = 0
+    checkpoint_every: int = 40_960  # env steps between checkpoints (two default updates)
+
+    def __post_init__(self) -> None:
+        _require(self.timesteps >= 1, f"timesteps must be >= 1, got {self.timesteps}")
+        _require(self.n_envs >= 1, f"n_envs must be >= 1, got {self.n_envs}")
+        _require(self.checkpoint_every >= 1,
+                 f"checkpoint_every must be >= 1, got {self.checkpoint_every}")
+        _require(self.ppo.buffer_size % self.n_envs == 0,
+                 f"ppo.buffer_size ({self.ppo.buffer_size}) must be a multiple of n_envs "
+                 f"({self.n_envs})")
+
+    @property
+    def n_steps(self) -> int:
+        """Steps per env per PPO update."""
+        return self.ppo.buffer_size // self.n_envs
+
+
 def from_dict[T](cls: type[T], data: Any, where: str = "") -> T:
     """Build dataclass ``cls`` from a mapping, checking every key and type by name."""
     prefix = f"{where}." if where else ""

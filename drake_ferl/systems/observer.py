@@ -12,11 +12,21 @@ from drake_ferl.robot import TRUNK_BODY
 OBSERVATION_GROUPS = (("joint_angles", 10), ("trunk_quaternion", 4),
                       ("trunk_angular_velocity", 3), ("trunk_velocity", 3))
 PHASE_FEATURES = 2  # [sin, cos] of the gait phase
+# Generous physical bounds per group (|value| <=), for the Gymnasium observation space. Joint
+# angles stay within +-pi; a trunk faster than these has left the simulation's valid range.
+OBSERVATION_BOUNDS = {"joint_angles": np.pi, "trunk_quaternion": 1.0,
+                      "trunk_angular_velocity": 50.0, "trunk_velocity": 10.0, "phase": 1.0}
 
 
 def observation_size(include_phase: bool = False) -> int:
     """Length of the observation vector."""
     return sum(n for _, n in OBSERVATION_GROUPS) + (PHASE_FEATURES if include_phase else 0)
+
+
+def observation_bound(include_phase: bool = False) -> np.ndarray:
+    """Per-entry bound b of the observation: every entry lies in [-b, b]."""
+    groups = [*OBSERVATION_GROUPS, *((("phase", PHASE_FEATURES),) if include_phase else ())]
+    return np.concatenate([np.full(n, OBSERVATION_BOUNDS[name]) for name, n in groups])
 
 
 class ObservationSystem(LeafSystem):

@@ -1,0 +1,186 @@
+"""The KHR-3HV FERL task as a Gymnasium env over Drake's Simulator.
+
+Registered (on ``import drake_ferl``) as ``drake_ferl/KHR3HV-Walk-v0`` and
+``drake_ferl/KHR3HV-Stairs-v0``::
+
+    env = gymnasium.make("drake_ferl/KHR3HV-Walk-v0", weight=0.2)
+
+Each step fixes the action on the diagram's exported ``action`` port, advances the simulator
+by one control period, and reads the observation port. The diagram comes from the one builder
+(``diagram.build_diagram``), so the env, ``play``, ``evaluate`` and the Monte Carlo analysis
+simulate the same system.
+
+Episodes end as ``terminated`` on a fall (``FallConfig``: trunk origin below 0.12 m above the
+ground under it, or tilted past 45 degrees) and as ``truncated`` at ``episode_seconds`` (25 s,
+the paper's 5000 steps of 5 ms) or when the simulator fails (``info["simulator_error"]``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from pydrake.math import RollPitchYaw
+
+from drake_ferl.config import (
+    ConfigError,
+    EnvConfig,
+    GaitConfig,
+    PerturbationConfig,
+    Scenario,
+    from_dict,
+    with_overrides,
+)
+from drake_ferl.diagram import build_diagram
+from drake_ferl.rewards import RewardState, reward_function
+from drake_ferl.rollout import Rollout, is_fallen, trunk_state
+from drake_ferl.systems.observer import observation_bound
+from drake_ferl.systems.pusher import Push
+
+
+def sample_pushes(rng: np.random.Generator, perturbation: PerturbationConfig, period: float,
+                  seconds: float) -> list[Push]:
+    """The paper's push schedule: in each gait cycle, ``pushes_per_cycle`` pushes at uniform
+    random moments, each with a uniform random force along a random world axis and sign."""
+    pushes = []
+    for cycle in range(int(np.ceil(seconds / period))):
+        for _ in range(perturbation.pushes_per_cycle):
+            t = (cycle + rng.uniform()) * period
+            if t >= seconds:
+                continue
+            force = np.zeros(3)
+            force[rng.integers(3)] = rng.choice([-1.0, 1.0]) * rng.uniform(
+                perturbation.force_min, perturbation.force_max)
+            pushes.append(Push(float(t), perturbation.duration, tuple(float(f) for f in force)))
+    return sorted(pushes, key=lambda p: p.time)
+
+
+def _as_config(cls, value, name):
+    if value is None or isinstance(value, cls):
+        return value
+    if isinstance(value, dict):
+        return from_dict(cls, value, name)
+    raise ConfigError(f"{name} must be a {cls.__name__} or a mapping, got {type(value).__name__}")
+
+
+class KHR3HVEnv(gym.Env):
+    """FERL walking or stair climbing for the KHR-3HV.
+
+    Observation: Table II's 20 numbers (``ObservationSystem``), plus [sin, cos] of the gait
+    phase with ``include_phase=True``. Action: 10 floats in [-1, 1], the policy's a in
+    q_cmd = clip(q_ref + w * S * a). Reward: the named terms of ``rewards.REWARDS[reward]``.
+
+    Keyword options (each defaults to its config dataclass):
+    ``task`` "walk" or "stairs"; ``weight`` w; ``reference`` (False: plain RL);
+    ``perturbation`` True/False, a ``PerturbationConfig`` or a mapping of its fields;
+    ``control_period`` and ``time_step`` (s); ``include_phase``; ``reward`` variant;
+    ``episode_seconds``; ``gait`` (``GaitConfig`` or mapping); ``scenario`` (a whole
+    ``Scenario``, overridden by the options above); ``env_config`` (a whole ``EnvConfig``);
+    ``render_mode`` None or "human" (a live Meshcat view).
+    """
+
+    metadata = {"render_modes": ["human"], "render_fps": 50}
+
+    def __init__(self, *, task: str | None = None, weight: float | None = None,
+                 reference: bool | None = None, perturbation: Any = None,
+                 control_period: float | None = None, time_step: float | None = None,
+                 include_phase: bool | None = None, reward: str | None = None,
+                 episode_seconds: float | None = None, gait: Any = None,
+                 scenario: Scenario | None = None, env_config: EnvConfig | None = None,
+                 render_mode: str | None = None) -> None:
+        super().__init__()
+        if render_mode not in (None, *self.metadata["render_modes"]):
+            raise ConfigError(f"render_mode must be None or 'human', got {render_mode!r}")
+        self.render_mode = render_mode
+        if isinstance(perturbation, bool):
+            perturbation = PerturbationConfig(enabled=perturbation)
+        perturbation = _as_config(PerturbationConfig, perturbation, "perturbation")
+        config = with_overrides(env_config or EnvConfig(), task=task, include_phase=include_phase,
+                                reward=reward, episode_seconds=episode_seconds,
+                                perturbation=perturbation)
+        base = scenario or Scenario()
+        sim = with_overrides(base.sim, control_period=control_period, time_step=time_step,
+                             terrain="stairs" if config.task == "stairs" else None)
+        control = with_overrides(base.control, weight=weight, reference=reference)
+        gait = _as_config(GaitConfig, gait, "gait") or base.gait
+        self.scenario = dataclasses.replace(base, sim=sim, control=control, gait=gait)
+        self.config = config
+        self._reward = reward_function(config.reward, config.task)
+        meshcat = None
+        if render_mode == "human":
+            from pydrake.geometry import Meshcat
+
+            meshcat = Meshcat()
+        self.ferl = build_diagram(self.scenario, action_source="port",
+                                  include_phase=config.include_phase,
+                                  include_pusher=config.perturbation.enabled, meshcat=meshcat)
+        self._rollout = Rollout(self.ferl)
+        self._context = self._rollout.context
+        self._simulator = self._rollout.simulator
+        size = self.ferl.observer.size
+        self._obs_bound = observation_bound(config.include_phase).astype(np.float32)
+        self.observation_space = gym.spaces.Box(-self._obs_bound, self._obs_bound, (size,),
+                                                np.float32)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (self.ferl.robot.num_joints,), np.float32)
+        self.control_period = sim.control_period
+        self._steps = 0
+        self._pushes: list[Push] = []
+        self._last_obs = np.zeros(size, np.float32)
+
+    # --- Gymnasium API ----------------------------------------------------------------------
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        c = self.config
+        self._pushes = (sample_pushes(self.np_random, c.perturbation, self.scenario.gait.period,
+                                      c.episode_seconds) if c.perturbation.enabled else [])
+        self._rollout.reset(self.np_random, self._pushes)
+        self.ferl.action_port.FixValue(self._context, np.zeros(self.action_space.shape))
+        self._steps = 0
+        self._last_obs = self._observe()
+        info = {"time": 0.0, "pushes": [dataclasses.asdict(p) for p in self._pushes]}
+        return self._last_obs, info
+
+    def step(self, action):
+        action = np.asarray(action, dtype=np.float64)
+        self.ferl.action_port.FixValue(self._context, action)
+        t_start = self._context.get_time()
+        t_next = (self._steps + 1) * self.control_period
+        info: dict[str, Any] = {}
+        try:
+            self._simulator.AdvanceTo(t_next)
+        except RuntimeError as error:  # e.g. the contact solver failing to converge
+            info.update(simulator_error=str(error), time=self._context.get_time(),
+                        reward_terms={}, fell=False)
+            return self._last_obs, 0.0, False, True, info
+        self._steps += 1
+        state = trunk_state(self.ferl, self._context)
+        rpy = RollPitchYaw(state.rotation).vector()
+        terms = self._reward(RewardState(
+            roll=float(rpy[0]), pitch=float(rpy[1]), yaw=float(rpy[2]), velocity=state.velocity,
+            position=state.position, target_speed=self.config.target_speed))
+        fell = is_fallen(self.ferl, state)
+        truncated = (not fell) and t_next >= self.config.episode_seconds - 1e-9
+        self._last_obs = self._observe()
+        info.update(time=t_next, reward_terms=terms, fell=fell, x=float(state.position[0]),
+                    y=float(state.position[1]), vx=float(state.velocity[0]),
+                    push_impulse=self._impulse_between(t_start, t_next))
+        return self._last_obs, float(sum(terms.values())), fell, truncated, info
+
+    def render(self):
+        return None  # "human": the MeshcatVisualizer publishes as the simulation runs
+
+    # --- helpers ----------------------------------------------------------------------------
+    def _observe(self) -> np.ndarray:
+        obs = np.asarray(self.ferl.observation_port.Eval(self._context), dtype=np.float32)
+        return np.minimum(np.maximum(obs, -self._obs_bound), self._obs_bound)
+
+    def _impulse_between(self, t0: float, t1: float) -> float:
+        return sum(p.impulse for p in self._pushes if t0 <= p.time < t1)
+
+    @property
+    def pushes(self) -> list[Push]:
+        """This episode's push schedule."""
+        return list(self._pushes)
+

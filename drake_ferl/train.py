@@ -1,0 +1,320 @@
+"""``python -m drake_ferl.train``: PPO (stable-baselines3) on the KHR-3HV FERL task.
+
+The defaults are the paper's Table I (``PPOConfig``) on the walking task with w = 0.2.
+Training runs in ``--n-envs`` SubprocVecEnv workers, each building its own Drake diagram.
+Ctrl-C or SIGTERM saves a checkpoint before exiting; ``--resume RUN_DIR`` continues with the
+step counters intact. See ``drake_ferl.runs`` for what the run folder holds.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import math
+import shutil
+import signal
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from stable_baselines3.common.callbacks import BaseCallback
+
+from drake_ferl.cli import UsageError, run_main, write_csv
+from drake_ferl.config import GaitConfig, TrainConfig, load_config, with_overrides
+from drake_ferl.policy_io import CONFIG_FILE, MODEL_FILE, NORMALIZATION_FILE
+from drake_ferl.runs import (
+    PAPER_TIME_STEP,
+    PROGRESS_FILE,
+    TENSORBOARD_DIR,
+    append_command,
+    read_state,
+    save_model_and_statistics,
+    write_run_metadata,
+    write_state,
+)
+
+PROGRESS_COLUMNS = ("env_steps", "simulated_seconds", "paper_steps", "wall_seconds", "episodes",
+                    "mean_episode_reward", "mean_episode_seconds", "mean_forward_speed",
+                    "full_length_fraction")
+
+
+def make_env(config: TrainConfig, in_subprocess: bool):
+    """An env factory for SB3's vector envs. It builds the Drake diagram when called, so in a
+    SubprocVecEnv the diagram is made inside the worker (Drake objects do not pickle)."""
+
+    def _init():
+        if in_subprocess:
+            # Ctrl-C reaches the whole process group; only the main process handles it.
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
+        from stable_baselines3.common.monitor import Monitor
+
+        from drake_ferl.env import KHR3HVEnv
+
+        env = KHR3HVEnv(scenario=config.scenario, env_config=config.env)
+        return Monitor(env, info_keywords=("x",))
+
+    return _init
+
+
+def build_vec_env(config: TrainConfig, stats_path: Path | None = None):
+    """The (normalised) vector env of a run; ``stats_path`` resumes its statistics."""
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
+
+    if config.n_envs == 1:
+        venv = DummyVecEnv([make_env(config, in_subprocess=False)])
+    else:
+        venv = SubprocVecEnv([make_env(config, in_subprocess=True) for _ in range(config.n_envs)],
+                             start_method="spawn")
+    if stats_path is not None:
+        return VecNormalize.load(str(stats_path), venv)
+    ppo = config.ppo
+    return VecNormalize(venv, norm_obs=ppo.normalize_observations,
+                        norm_reward=ppo.normalize_rewards, gamma=ppo.gamma)
+
+
+def build_model(config: TrainConfig, venv, run_dir: Path):
+    from stable_baselines3 import PPO
+
+    ppo = config.ppo
+    layers = [ppo.hidden_units] * ppo.hidden_layers
+    return PPO("MlpPolicy", venv, n_steps=config.n_steps, batch_size=ppo.batch_size,
+               learning_rate=ppo.learning_rate, ent_coef=ppo.ent_coef,
+               clip_range=ppo.clip_range, gae_lambda=ppo.gae_lambda, n_epochs=ppo.n_epochs,
+               gamma=ppo.gamma, seed=config.seed, device="cpu", verbose=0,
+               tensorboard_log=str(run_dir / TENSORBOARD_DIR),
+               policy_kwargs={"net_arch": {"pi": layers, "vf": layers},
+                              "log_std_init": ppo.log_std_init})
+
+
+class TrainingMonitor(BaseCallback):
+    """Progress bar, learning-curve CSV per PPO update, and periodic checkpoints."""
+
+    def __init__(self, run_dir: Path, config: TrainConfig, venv, rows: list[dict],
+                 wall_offset: float) -> None:
+        super().__init__()
+        self.run_dir, self.config, self.venv = run_dir, config, venv
+        self.rows = rows
+        self.wall_offset = wall_offset
+        self.period = config.scenario.sim.control_period
+        self.episodes: list[tuple[float, float, float]] = []
+        self.recent: list[float] = []
+        self.next_checkpoint = 0
+        self.bar = None
+        self.start_steps = 0
+        self.start_wall = 0.0
+
+    def _on_training_start(self) -> None:
+        from tqdm import tqdm
+
+        self.start_steps = self.num_timesteps
+        self.start_wall = time.perf_counter()
+        every = self.config.checkpoint_every
+        self.next_checkpoint = (self.num_timesteps // every + 1) * every
+        self.bar = tqdm(total=self.config.timesteps, initial=self.num_timesteps,
+                        unit="step", dynamic_ncols=True,
+                        mininterval=0.5 if sys.stderr.isatty() else 30.0)
+
+    def wall(self) -> float:
+        return self.wall_offset + time.perf_counter() - self.start_wall
+
+    def _on_step(self) -> bool:
+        for info in self.locals["infos"]:
+            episode = info.get("episode")
+            if episode is not None:
+                seconds = episode["l"] * self.period
+                self.episodes.append((episode["r"], seconds, info["x"] / seconds))
+                self.recent = (self.recent + [episode["r"]])[-20:]
+        n = self.training_env.num_envs
+        self.bar.update(n)
+        if self.num_timesteps % (50 * n) < n:
+            rate = (self.num_timesteps - self.start_steps) / max(
+                time.perf_counter() - self.start_wall, 1e-9)
+            reward = np.mean(self.recent) if self.recent else float("nan")
+            self.bar.set_postfix_str(
+                f"sim {self.num_timesteps * self.period:,.0f} s, ep reward {reward:.0f}, "
+                f"{rate:,.0f} steps/s", refresh=False)
+        if self.num_timesteps >= self.next_checkpoint:
+            self.checkpoint(numbered=True)
+            self.next_checkpoint += self.config.checkpoint_every
+        return True
+
+    def _on_rollout_end(self) -> None:
+        steps = self.num_timesteps
+        sim_s = steps * self.period
+        full = self.config.env.episode_seconds - 1e-6
+        if self.episodes:
+            rewards, seconds, speeds = (np.array(c) for c in zip(*self.episodes,
+                                                                   strict=True))
+            row_stats = (len(rewards), rewards.mean(), seconds.mean(), speeds.mean(),
+                         float(np.mean(seconds >= full)))
+        else:
+            row_stats = (0, math.nan, math.nan, math.nan, math.nan)
+        self.rows.append(dict(zip(PROGRESS_COLUMNS, (
+            steps, sim_s, sim_s / PAPER_TIME_STEP, self.wall(), *row_stats),
+            strict=True)))
+        self.episodes = []
+        write_progress(self.run_dir, self.rows)
+        self.checkpoint(numbered=False)
+
+    def checkpoint(self, numbered: bool) -> Path:
+        path = save_model_and_statistics(
+            self.model, self.venv, self.run_dir,
+            self.num_timesteps if numbered else None)
+        write_state(self.run_dir, {"env_steps": self.num_timesteps,
+                                   "wall_seconds": self.wall(),
+                                   "finished": False})
+        return path
+
+    def _on_training_end(self) -> None:
+        self.bar.close()
+
+
+def write_progress(run_dir: Path, rows: list[dict]) -> None:
+    write_csv(run_dir / PROGRESS_FILE, {c: [r[c] for r in rows] for c in PROGRESS_COLUMNS})
+
+
+def read_progress(run_dir: Path) -> list[dict]:
+    path = run_dir / PROGRESS_FILE
+    if not path.exists() or path.stat().st_size == 0:
+        return []
+    table = np.atleast_2d(np.genfromtxt(path, delimiter=",", names=True))
+    return [{c: float(row[c]) for c in PROGRESS_COLUMNS} for row in table]
+
+
+def _parser() -> argparse.ArgumentParser:
+    d = TrainConfig()
+    p = argparse.ArgumentParser(prog="python -m drake_ferl.train", description=__doc__.split("\n")[0])
+    p.add_argument("--task", choices=("walk", "stairs"), help=f"default {d.env.task}")
+    p.add_argument("--weight", type=float,
+                   help=f"RL weight w in [0, 1] (default {d.scenario.control.weight})")
+    p.add_argument("--no-reference", action="store_true", help="plain RL: no reference gait")
+    p.add_argument("--perturb", action="store_true", help="the paper's random pushes, on")
+    p.add_argument("--timesteps", type=int, help=f"env steps in all (default {d.timesteps:,})")
+    p.add_argument("--n-envs", type=int, help=f"parallel env workers (default {d.n_envs})")
+    p.add_argument("--seed", type=int, help=f"default {d.seed}")
+    p.add_argument("--gait", type=Path, metavar="FILE.yaml", help="reference gait parameters")
+    p.add_argument("--config", type=Path, metavar="FILE.yaml",
+                   help="a TrainConfig YAML (any subset of its fields); flags override it")
+    p.add_argument("--run-dir", type=Path, help="default runs/<task>-<variant>-seed<seed>")
+    p.add_argument("--resume", type=Path, metavar="RUN_DIR", help="continue an interrupted run")
+    p.add_argument("--force", action="store_true", help="overwrite an existing run folder")
+    return p
+
+
+def resolve_config(args: argparse.Namespace) -> TrainConfig:
+    """TrainConfig from the defaults, then --config, then the flags."""
+    config = load_config(TrainConfig, args.config) if args.config else TrainConfig()
+    if args.weight is not None and not 0.0 <= args.weight <= 1.0:
+        raise UsageError(f"--weight must be in [0, 1], got {args.weight}")
+    if args.timesteps is not None and args.timesteps <= 0:
+        raise UsageError(f"--timesteps must be > 0, got {args.timesteps}")
+    scenario = config.scenario
+    control = with_overrides(scenario.control, weight=args.weight,
+                             reference=False if args.no_reference else None)
+    gait = load_config(GaitConfig, args.gait) if args.gait else scenario.gait
+    perturbation = (with_overrides(config.env.perturbation, enabled=True) if args.perturb
+                    else config.env.perturbation)
+    env = with_overrides(config.env, task=args.task, perturbation=perturbation)
+    return with_overrides(
+        config, scenario=dataclasses.replace(scenario, control=control, gait=gait), env=env,
+        timesteps=args.timesteps, n_envs=args.n_envs, seed=args.seed)
+
+
+def default_run_dir(config: TrainConfig) -> Path:
+    control = config.scenario.control
+    variant = f"ferl-w{control.weight:g}" if control.reference else "plain"
+    push = "-perturb" if config.env.perturbation.enabled else ""
+    return Path("runs") / f"{config.env.task}-{variant}{push}-seed{config.seed}"
+
+
+def _train(args: argparse.Namespace) -> int:
+    if args.resume is not None:
+        run_dir = args.resume
+        if not (run_dir / CONFIG_FILE).is_file():
+            raise UsageError(f"cannot resume {run_dir}: it has no {CONFIG_FILE}")
+        for name in (MODEL_FILE, NORMALIZATION_FILE):
+            if not (run_dir / name).is_file():
+                raise UsageError(f"cannot resume {run_dir}: it has no {name}")
+        config = load_config(TrainConfig, run_dir / CONFIG_FILE)
+        if args.timesteps is not None:
+            if args.timesteps <= 0:
+                raise UsageError(f"--timesteps must be > 0, got {args.timesteps}")
+            config = with_overrides(config, timesteps=args.timesteps)
+        append_command(run_dir, args.argv)
+    else:
+        config = resolve_config(args)
+        run_dir = args.run_dir or default_run_dir(config)
+        if run_dir.exists() and any(run_dir.iterdir()):
+            if not args.force:
+                raise UsageError(f"run folder {run_dir} already exists; pass --force to "
+                                 f"overwrite it or --resume {run_dir} to continue it")
+            shutil.rmtree(run_dir)
+        write_run_metadata(run_dir, config, args.argv)
+    return train(config, run_dir, resume=args.resume is not None)
+
+
+def train(config: TrainConfig, run_dir: Path, resume: bool = False) -> int:
+    """Train (or continue training) into ``run_dir``. Returns 0, or 130 when interrupted."""
+    import torch
+    from stable_baselines3 import PPO
+
+    torch.set_num_threads(config.ppo.torch_threads)
+    state = read_state(run_dir) if resume else {}
+    rows = read_progress(run_dir) if resume else []
+    if resume:
+        venv = build_vec_env(config, run_dir / NORMALIZATION_FILE)
+        model = PPO.load(run_dir / MODEL_FILE, env=venv, device="cpu",
+                         tensorboard_log=str(run_dir / TENSORBOARD_DIR))
+    else:
+        venv = build_vec_env(config)
+        model = build_model(config, venv, run_dir)
+    done = model.num_timesteps
+    remaining = config.timesteps - done
+    if remaining <= 0:
+        print(f"{run_dir} has already trained {done:,} of {config.timesteps:,} steps")
+        venv.close()
+        return 0
+    monitor = TrainingMonitor(run_dir, config, venv, rows, float(state.get("wall_seconds", 0.0)))
+    previous = signal.signal(signal.SIGTERM, _raise_keyboard_interrupt)
+    interrupted = False
+    try:
+        model.learn(remaining, callback=monitor, reset_num_timesteps=not resume,
+                    tb_log_name="ppo")
+    except KeyboardInterrupt:
+        interrupted = True
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+        if monitor.bar is not None:
+            monitor.bar.close()
+    path = monitor.checkpoint(numbered=True)
+    write_state(run_dir, {"env_steps": model.num_timesteps, "wall_seconds": monitor.wall(),
+                          "finished": not interrupted})
+    venv.close()
+    if interrupted:
+        print(f"interrupted at {model.num_timesteps:,} steps; checkpoint {path}. "
+              f"Continue with: python -m drake_ferl.train --resume {run_dir}", file=sys.stderr)
+        return 130
+    sim_s = model.num_timesteps * config.scenario.sim.control_period
+    print(f"trained {model.num_timesteps:,} env steps ({sim_s:,.0f} s simulated, "
+          f"{sim_s / PAPER_TIME_STEP / 1e6:.2f} M paper steps) in {monitor.wall() / 60:.1f} min; "
+          f"run folder {run_dir}")
+    return 0
+
+
+def _raise_keyboard_interrupt(signum, frame):
+    raise KeyboardInterrupt
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = _parser()
+
+    def body(args):
+        args.argv = sys.argv[1:] if argv is None else list(argv)
+        return _train(args)
+
+    return run_main(body, parser, argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
