@@ -156,7 +156,7 @@ class Scenario:
     sim: SimConfig = dataclasses.field(default_factory=SimConfig)
     control: ControlConfig = dataclasses.field(default_factory=ControlConfig)
     fall: FallConfig = dataclasses.field(default_factory=FallConfig)
-    initial_joint_noise: float = 0.0  # rad, std of Gaussian noise on the initial joint angles
+    initial_joint_noise: float = 0.02  # rad, std of Gaussian noise on the initial joint angles
 
     def __post_init__(self) -> None:
         _require(self.initial_joint_noise >= 0,

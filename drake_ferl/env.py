@@ -22,7 +22,6 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
-from pydrake.math import RollPitchYaw
 
 from drake_ferl.config import (
     ConfigError,
@@ -34,10 +33,19 @@ from drake_ferl.config import (
     with_overrides,
 )
 from drake_ferl.diagram import build_diagram
-from drake_ferl.rewards import RewardState, reward_function
-from drake_ferl.rollout import Rollout, is_fallen, trunk_state
+from drake_ferl.rewards import reward_function
+from drake_ferl.rollout import Rollout, is_fallen, reward_state, trunk_state
 from drake_ferl.systems.observer import observation_bound
 from drake_ferl.systems.pusher import Push
+
+
+def episode_pushes(rng: np.random.Generator, config: EnvConfig, period: float) -> list[Push]:
+    """The push schedule of one episode (none when pushes are off). Drawn first from the
+    episode's generator, before the initial-state noise, by the env and by ``evaluate``
+    alike, so the same seed gives the same episode in both."""
+    if not config.perturbation.enabled:
+        return []
+    return sample_pushes(rng, config.perturbation, period, config.episode_seconds)
 
 
 def sample_pushes(rng: np.random.Generator, perturbation: PerturbationConfig, period: float,
@@ -133,18 +141,19 @@ class KHR3HVEnv(gym.Env):
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
         c = self.config
-        self._pushes = (sample_pushes(self.np_random, c.perturbation, self.scenario.gait.period,
-                                      c.episode_seconds) if c.perturbation.enabled else [])
+        self._pushes = episode_pushes(self.np_random, c, self.scenario.gait.period)
         self._rollout.reset(self.np_random, self._pushes)
-        self.ferl.action_port.FixValue(self._context, np.zeros(self.action_space.shape))
+        # Fixed once per episode; each step writes into it (cheaper than FixValue per step).
+        self._action_value = self.ferl.action_port.FixValue(
+            self._context, np.zeros(self.action_space.shape))
         self._steps = 0
         self._last_obs = self._observe()
         info = {"time": 0.0, "pushes": [dataclasses.asdict(p) for p in self._pushes]}
         return self._last_obs, info
 
     def step(self, action):
-        action = np.asarray(action, dtype=np.float64)
-        self.ferl.action_port.FixValue(self._context, action)
+        self._action_value.GetMutableData().get_mutable_value().SetFromVector(
+            np.asarray(action, dtype=np.float64))
         t_start = self._context.get_time()
         t_next = (self._steps + 1) * self.control_period
         info: dict[str, Any] = {}
@@ -156,10 +165,7 @@ class KHR3HVEnv(gym.Env):
             return self._last_obs, 0.0, False, True, info
         self._steps += 1
         state = trunk_state(self.ferl, self._context)
-        rpy = RollPitchYaw(state.rotation).vector()
-        terms = self._reward(RewardState(
-            roll=float(rpy[0]), pitch=float(rpy[1]), yaw=float(rpy[2]), velocity=state.velocity,
-            position=state.position, target_speed=self.config.target_speed))
+        terms = self._reward(reward_state(state, self.config.target_speed))
         fell = is_fallen(self.ferl, state)
         truncated = (not fell) and t_next >= self.config.episode_seconds - 1e-9
         self._last_obs = self._observe()

@@ -10,9 +10,11 @@ import dataclasses
 from collections.abc import Sequence
 
 import numpy as np
+from pydrake.math import RollPitchYaw, RotationMatrix
 from pydrake.systems.analysis import Simulator
 
 from drake_ferl.diagram import FerlDiagram, set_initial_state
+from drake_ferl.rewards import RewardFn, RewardState
 from drake_ferl.systems.pusher import Push
 from drake_ferl.terrain import ground_height
 
@@ -47,6 +49,13 @@ def trunk_state(ferl: FerlDiagram, root_context) -> TrunkState:
                       V.rotational().copy())
 
 
+def reward_state(state: TrunkState, target_speed: float) -> RewardState:
+    """What the rewards of Table III look at, from the trunk's state."""
+    roll, pitch, yaw = RollPitchYaw(RotationMatrix(state.rotation)).vector()
+    return RewardState(roll=float(roll), pitch=float(pitch), yaw=float(yaw),
+                       velocity=state.velocity, position=state.position, target_speed=target_speed)
+
+
 def is_fallen(ferl: FerlDiagram, state: TrunkState) -> bool:
     """Fallen: the trunk origin is below ``fall.min_height`` above the walking surface under
     it, or the trunk is tilted more than ``fall.max_tilt`` from upright."""
@@ -66,6 +75,8 @@ class RolloutResult:
     lateral_drift: float
     mean_vx: float
     final_height: float
+    episode_return: float = 0.0  # sum of the step rewards (when a reward was given)
+    reward_terms: dict[str, float] = dataclasses.field(default_factory=dict)  # sums per term
     trace: dict[str, np.ndarray] | None = None
 
     def summary(self) -> dict:
@@ -92,9 +103,10 @@ class Rollout:
             raise ValueError("this diagram was built without a Pusher (include_pusher=False)")
         self.simulator.Initialize()
 
-    def run(self, seconds: float, *, record: bool = False, stop_on_fall: bool = False
-            ) -> RolloutResult:
-        """Simulate from the current (reset) state for ``seconds``."""
+    def run(self, seconds: float, *, record: bool = False, stop_on_fall: bool = False,
+            reward: RewardFn | None = None, target_speed: float = 0.0) -> RolloutResult:
+        """Simulate from the current (reset) state for ``seconds``; with ``reward``, sum the
+        step rewards as the env would (up to and including the step that falls)."""
         ferl = self.ferl
         period = ferl.scenario.sim.control_period
         steps = int(round(seconds / period))
@@ -105,11 +117,15 @@ class Rollout:
         state = start
         if record:
             rows.append(self._row(state))
+        terms: dict[str, float] = {}
         for k in range(1, steps + 1):
             self.simulator.AdvanceTo(k * period)
             state = trunk_state(ferl, self.context)
             if record:
                 rows.append(self._row(state))
+            if reward is not None and fall_time is None:
+                for name, value in reward(reward_state(state, target_speed)).items():
+                    terms[name] = terms.get(name, 0.0) + value
             if fall_time is None and is_fallen(ferl, state):
                 fall_time, at_fall = k * period, state
                 if stop_on_fall:
@@ -129,6 +145,8 @@ class Rollout:
             lateral_drift=float(abs(end.position[1] - start.position[1])),
             mean_vx=distance / t_end if t_end > 0 else 0.0,
             final_height=float(state.position[2]),
+            episode_return=float(sum(terms.values())),
+            reward_terms=terms,
             trace=trace)
 
     def trace_columns(self) -> list[str]:

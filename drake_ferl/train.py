@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import math
+import os
 import shutil
 import signal
 import sys
@@ -64,8 +65,11 @@ def build_vec_env(config: TrainConfig, stats_path: Path | None = None):
     if config.n_envs == 1:
         venv = DummyVecEnv([make_env(config, in_subprocess=False)])
     else:
+        # Workers inherit this: OpenMP threads in them compete for the few cores and halved
+        # the throughput of 2 workers on this 2-core machine (600 against 1100 steps/s).
+        os.environ["OMP_NUM_THREADS"] = "1"
         venv = SubprocVecEnv([make_env(config, in_subprocess=True) for _ in range(config.n_envs)],
-                             start_method="spawn")
+                             start_method="forkserver")
     if stats_path is not None:
         return VecNormalize.load(str(stats_path), venv)
     ppo = config.ppo
@@ -115,6 +119,18 @@ class TrainingMonitor(BaseCallback):
                         unit="step", dynamic_ncols=True,
                         mininterval=0.5 if sys.stderr.isatty() else 30.0)
 
+    def _on_rollout_start(self) -> None:
+        # One torch thread while the workers step (policy inference is tiny), all of them for
+        # the PPO update: two threads halve Table I's update time here.
+        import torch
+
+        torch.set_num_threads(1)
+
+    def _on_rollout_end_threads(self) -> None:
+        import torch
+
+        torch.set_num_threads(self.config.ppo.torch_threads)
+
     def wall(self) -> float:
         return self.wall_offset + time.perf_counter() - self.start_wall
 
@@ -156,6 +172,7 @@ class TrainingMonitor(BaseCallback):
         self.episodes = []
         write_progress(self.run_dir, self.rows)
         self.checkpoint(numbered=False)
+        self._on_rollout_end_threads()
 
     def checkpoint(self, numbered: bool) -> Path:
         path = save_model_and_statistics(
@@ -178,7 +195,7 @@ def read_progress(run_dir: Path) -> list[dict]:
     path = run_dir / PROGRESS_FILE
     if not path.exists() or path.stat().st_size == 0:
         return []
-    table = np.atleast_2d(np.genfromtxt(path, delimiter=",", names=True))
+    table = np.atleast_1d(np.genfromtxt(path, delimiter=",", names=True))
     return [{c: float(row[c]) for c in PROGRESS_COLUMNS} for row in table]
 
 

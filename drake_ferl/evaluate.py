@@ -1,0 +1,152 @@
+"""``python -m drake_ferl.evaluate``: run a trained policy (or the reference alone) in the
+closed-loop Drake diagram, episode by episode, and summarise what it did.
+
+The policy runs as the diagram's PolicySystem with the run's saved observation
+normalisation, not through the training env. Episode i uses seed ``--seed + i`` for its
+pushes and initial-state noise, drawn in the same order as the env draws them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from drake_ferl.cli import UsageError, run_main, write_json
+from drake_ferl.config import (EnvConfig, GaitConfig, Scenario, TrainConfig, atomic_write_text,
+                               from_dict, load_config, with_overrides)
+from drake_ferl.diagram import build_diagram
+from drake_ferl.env import episode_pushes
+from drake_ferl.rewards import reward_function
+from drake_ferl.rollout import Rollout
+
+EPISODE_KEYS = ("survival_time", "fell", "distance_x", "lateral_drift", "mean_vx", "return")
+
+
+@dataclasses.dataclass
+class EvaluateConfig:
+    episodes: int = 10
+    seed: int = 1000  # episode i uses seed + i; training seeds its envs from 0 up
+
+
+def evaluate_episodes(scenario: Scenario, env: EnvConfig, *, policy=None,
+                      include_phase: bool = False, episodes: int, seed: int,
+                      html: Path | None = None) -> dict:
+    """Run ``episodes`` closed-loop episodes; returns the JSON-ready summary."""
+    meshcat = None
+    if html is not None:
+        from pydrake.geometry import Meshcat
+
+        meshcat = Meshcat()
+        meshcat.SetCameraPose(camera_in_world=[1.0, -2.2, 0.7], target_in_world=[1.0, 0.0, 0.12])
+    ferl = build_diagram(scenario, action_source="policy" if policy else "zero", policy=policy,
+                         include_phase=include_phase,
+                         include_pusher=env.perturbation.enabled, meshcat=meshcat)
+    rollout = Rollout(ferl)
+    reward = reward_function(env.reward, env.task)
+    records = []
+    for i in range(episodes):
+        rng = np.random.default_rng(seed + i)
+        pushes = episode_pushes(rng, env, scenario.gait.period)
+        rollout.reset(rng, pushes)
+        if meshcat is not None and i == 0:
+            ferl.visualizer.StartRecording()
+        result = rollout.run(env.episode_seconds, stop_on_fall=True, reward=reward,
+                             target_speed=env.target_speed)
+        if meshcat is not None and i == 0:
+            ferl.visualizer.StopRecording()
+            ferl.visualizer.PublishRecording()
+            atomic_write_text(html, meshcat.StaticHtml())
+        records.append({
+            "seed": seed + i,
+            "survival_time": result.fall_time if result.fell else result.seconds_simulated,
+            "fell": result.fell, "distance_x": result.distance_x,
+            "lateral_drift": result.lateral_drift, "mean_vx": result.mean_vx,
+            "return": result.episode_return, "reward_terms": result.reward_terms,
+            "pushes": len(pushes), "impulse_total": float(sum(p.impulse for p in pushes))})
+    mean = {k: float(np.mean([r[k] for r in records])) for k in EPISODE_KEYS}
+    terms = sorted({t for r in records for t in r["reward_terms"]})
+    mean["reward_terms"] = {t: float(np.mean([r["reward_terms"].get(t, 0.0) for r in records]))
+                            for t in terms}
+    mean["survived_fraction"] = float(np.mean([not r["fell"] for r in records]))
+    return {"episodes": records, "mean": mean,
+            "settings": {"episodes": episodes, "seed": seed, "episode_seconds": env.episode_seconds,
+                         "perturbation": dataclasses.asdict(env.perturbation),
+                         "weight": scenario.control.weight, "reference": scenario.control.reference,
+                         "task": env.task, "reward": env.reward}}
+
+
+def _parser() -> argparse.ArgumentParser:
+    d = EvaluateConfig()
+    p = argparse.ArgumentParser(prog="python -m drake_ferl.evaluate", description=__doc__.split("\n")[0])
+    p.add_argument("run_dir", type=Path, nargs="?", metavar="RUN_DIR", help="a training run folder")
+    p.add_argument("--reference-only", action="store_true",
+                   help="evaluate the reference gait alone (w = 0) instead of a policy")
+    p.add_argument("--gait", type=Path, metavar="FILE.yaml", help="with --reference-only: the gait")
+    p.add_argument("--model", type=Path, help="a checkpoint (default: RUN_DIR/model.zip)")
+    p.add_argument("--episodes", type=int, help=f"default {d.episodes}")
+    p.add_argument("--seed", type=int, help=f"seed of the first episode (default {d.seed})")
+    p.add_argument("--perturb", action="store_true", help="the paper's random pushes, on")
+    p.add_argument("--task", choices=("walk", "stairs"), help="with --reference-only (default walk)")
+    p.add_argument("--html", type=Path, help="Meshcat replay of the first episode")
+    p.add_argument("--json", type=Path, help="write the per-episode records and their means")
+    return p
+
+
+def _evaluate(args: argparse.Namespace) -> int:
+    settings = with_overrides(EvaluateConfig(), episodes=args.episodes, seed=args.seed)
+    if settings.episodes < 1:
+        raise UsageError(f"--episodes must be >= 1, got {settings.episodes}")
+    if (args.run_dir is None) == (not args.reference_only):
+        raise UsageError("give either RUN_DIR or --reference-only")
+    policy, include_phase = None, False
+    if args.reference_only:
+        scenario = Scenario()
+        gait = load_config(GaitConfig, args.gait) if args.gait else scenario.gait
+        scenario = dataclasses.replace(
+            scenario, gait=gait, control=with_overrides(scenario.control, weight=0.0))
+        env = with_overrides(EnvConfig(), task=args.task)
+    else:
+        from drake_ferl.policy_io import load_policy, read_run_config
+
+        loaded = load_policy(args.run_dir, args.model)
+        policy, include_phase, scenario = loaded.act, loaded.include_phase, loaded.scenario
+        env = from_dict(TrainConfig, read_run_config(args.run_dir)).env
+    if env.task == "stairs":
+        scenario = dataclasses.replace(scenario, sim=with_overrides(scenario.sim, terrain="stairs"))
+    env = dataclasses.replace(env, perturbation=with_overrides(
+        env.perturbation, enabled=bool(args.perturb)))
+    summary = evaluate_episodes(scenario, env, policy=policy, include_phase=include_phase,
+                                episodes=settings.episodes, seed=settings.seed, html=args.html)
+    summary["settings"]["run_dir"] = str(args.run_dir) if args.run_dir else "reference-only"
+    _print(summary)
+    if args.json:
+        write_json(args.json, summary)
+        print(f"wrote {args.json}")
+    if args.html:
+        print(f"wrote {args.html}")
+    return 0
+
+
+def _print(summary: dict) -> None:
+    print(f"{'seed':>6} {'survived s':>10} {'fell':>5} {'x [m]':>7} {'drift [m]':>9} "
+          f"{'vx [m/s]':>8} {'return':>8}")
+    for r in summary["episodes"]:
+        print(f"{r['seed']:>6} {r['survival_time']:>10.2f} {str(r['fell']):>5} "
+              f"{r['distance_x']:>7.3f} {r['lateral_drift']:>9.3f} {r['mean_vx']:>8.3f} "
+              f"{r['return']:>8.1f}")
+    m = summary["mean"]
+    print(f"{'mean':>6} {m['survival_time']:>10.2f} {1 - m['survived_fraction']:>5.0%} "
+          f"{m['distance_x']:>7.3f} {m['lateral_drift']:>9.3f} {m['mean_vx']:>8.3f} "
+          f"{m['return']:>8.1f}   survived the whole episode: {m['survived_fraction']:.0%}")
+
+
+def main(argv: list[str] | None = None) -> int:
+    return run_main(_evaluate, _parser(), argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

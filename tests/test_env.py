@@ -1,0 +1,190 @@
+"""The Gymnasium env: both env checkers, determinism, Table III rewards, episode ends."""
+
+from __future__ import annotations
+
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from pydrake.math import RigidTransform, RollPitchYaw
+
+import drake_ferl  # noqa: F401  (registers the env ids)
+from drake_ferl.env import KHR3HVEnv
+from drake_ferl.rewards import paper_stairs, paper_walk
+from drake_ferl.rollout import reward_state, trunk_state
+
+
+@pytest.fixture(scope="module")
+def env():
+    # Through gymnasium.make, so that the env has a spec (the checker re-makes it per render mode).
+    return gym.make("drake_ferl/KHR3HV-Walk-v0", weight=0.2).unwrapped
+
+
+def test_gymnasium_make_with_options():
+    env = gym.make("drake_ferl/KHR3HV-Walk-v0", weight=0.2)
+    assert env.unwrapped.scenario.control.weight == 0.2
+    stairs = gym.make("drake_ferl/KHR3HV-Stairs-v0", weight=0.4, reference=True)
+    assert stairs.unwrapped.scenario.sim.terrain == "stairs"
+    assert stairs.unwrapped.config.task == "stairs"
+
+
+def test_gymnasium_env_checker_passes_without_warnings(env):
+    from gymnasium.utils.env_checker import check_env
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        check_env(env)
+    assert [str(w.message) for w in caught] == []
+
+
+def test_sb3_env_checker_passes_without_warnings(env):
+    from stable_baselines3.common.env_checker import check_env
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        check_env(env, warn=True)
+    assert [str(w.message) for w in caught] == []
+
+
+def test_same_seed_same_rollout():
+    def rollout(seed):
+        env = KHR3HVEnv(weight=0.3, perturbation=True)
+        obs, _ = env.reset(seed=seed)
+        actions = np.random.default_rng(7).uniform(-0.3, 0.3, (40, 10))
+        out = [obs]
+        for a in actions:
+            obs, reward, terminated, truncated, _ = env.step(a)
+            out.append(np.append(obs, reward))
+            if terminated or truncated:
+                break
+        return out, env.pushes
+
+    a, pushes_a = rollout(3)
+    b, pushes_b = rollout(3)
+    c, pushes_c = rollout(4)
+    assert pushes_a == pushes_b and pushes_a != pushes_c
+    assert len(a) == len(b) and all(np.array_equal(x, y) for x, y in zip(a, b, strict=True))
+    assert not np.array_equal(a[0], c[0])  # the initial joint noise differs
+
+
+def _pose_trunk(env, rpy_deg, velocity, position):
+    plant, context = env.ferl.plant, env.ferl.plant.GetMyMutableContextFromRoot(env._context)
+    X = RigidTransform(RollPitchYaw(np.radians(rpy_deg)), position)
+    plant.SetFreeBodyPose(context, env.ferl.trunk(), X)
+    v = plant.GetVelocities(context)
+    start = env.ferl.trunk().floating_velocities_start_in_v()
+    v[start:start + 6] = [0, 0, 0, *velocity]
+    plant.SetVelocities(context, v)
+    return trunk_state(env.ferl, env._context)
+
+
+def test_walking_reward_matches_table_three_by_hand(env):
+    env.reset(seed=0)
+    state = _pose_trunk(env, (10.0, -5.0, 20.0), (0.5, 0.1, 0.0), (1.0, 0.2, 0.21))
+    terms = paper_walk(reward_state(state, target_speed=0.3))
+    # r_l = 1; r_s = -0.01 (10 + 5 + 20) deg; r_a = 3 exp(-|0.5 - 0.3|) = 2.456192...
+    assert terms["alive"] == 1.0
+    assert terms["stability"] == pytest.approx(-0.35, abs=1e-9)
+    assert terms["velocity"] == pytest.approx(2.4561922592339458, abs=1e-9)
+    assert sum(terms.values()) == pytest.approx(3.1061922592339458, abs=1e-9)
+
+
+def test_stairs_reward_matches_table_three_by_hand(env):
+    env.reset(seed=0)
+    state = _pose_trunk(env, (0.0, 30.0, -2.0), (0.1, 0.0, 0.05), (0.8, 0.0, 0.26))
+    terms = paper_stairs(reward_state(state, target_speed=0.3))
+    # r_l = -2; r_s = -0.32; r_a = exp(-0.2) + height 0.26 + forward 0.8
+    assert terms == pytest.approx({"alive": -2.0, "stability": -0.32,
+                                   "velocity": 0.8187307530779818, "height": 0.26,
+                                   "forward": 0.8}, abs=1e-9)
+
+
+def test_step_reports_named_terms_that_sum_to_the_reward(env):
+    env.reset(seed=1)
+    _, reward, _, _, info = env.step(np.zeros(10))
+    assert set(info["reward_terms"]) == {"alive", "stability", "velocity"}
+    assert reward == pytest.approx(sum(info["reward_terms"].values()))
+    assert info["time"] == pytest.approx(0.02)
+
+
+def test_a_fall_terminates():
+    env = KHR3HVEnv(weight=1.0)
+    env.reset(seed=0)
+    action = np.tile([1.0, -1.0, 1.0, 1.0, 1.0], 2)
+    for _ in range(200):
+        _, _, terminated, truncated, info = env.step(action)
+        if terminated or truncated:
+            break
+    assert terminated and not truncated and info["fell"]
+    assert info["time"] < 4.0
+
+
+def test_time_limit_truncates_not_terminates():
+    env = KHR3HVEnv(weight=0.2, episode_seconds=0.1)
+    env.reset(seed=0)
+    ends = [env.step(np.zeros(10))[2:4] for _ in range(5)]
+    assert ends[:4] == [(False, False)] * 4
+    assert ends[4] == (False, True)
+
+
+def test_default_episode_is_the_papers_25_seconds(env):
+    assert env.config.episode_seconds == 25.0
+    assert round(env.config.episode_seconds / 0.005) == 5000
+
+
+def test_simulator_failure_truncates_with_a_flag(env):
+    class Failing:
+        def AdvanceTo(self, t):  # noqa: N802 (Drake's name)
+            raise RuntimeError("SAP did not converge")
+
+    env.reset(seed=0)
+    real = env._simulator
+    env._simulator = Failing()
+    try:
+        obs, reward, terminated, truncated, info = env.step(np.zeros(10))
+    finally:
+        env._simulator = real
+    assert truncated and not terminated and reward == 0.0
+    assert "SAP did not converge" in info["simulator_error"]
+    assert obs.shape == (20,)
+
+
+def test_pushes_once_per_cycle_within_the_papers_range():
+    env = KHR3HVEnv(weight=0.2, perturbation=True)
+    env.reset(seed=5)
+    pushes = env.pushes
+    period = env.scenario.gait.period
+    assert len(pushes) in (31, 32)  # one per 0.8 s cycle, those before 25 s
+    cycles = [int(p.time // period) for p in pushes]
+    assert len(set(cycles)) == len(cycles)  # one per cycle
+    for p in pushes:
+        force = np.array(p.force)
+        assert np.count_nonzero(force) == 1  # along one world axis
+        assert 10.0 <= np.abs(force).max() <= 300.0
+        assert p.duration == 0.005 and p.impulse == pytest.approx(np.abs(force).max() * 0.005)
+
+
+def test_plain_rl_and_phase_options():
+    from drake_ferl.config import ConfigError
+
+    env = KHR3HVEnv(reference=False)
+    assert env.ferl.reference is None  # plain RL has no reference gait
+    obs, _ = env.reset(seed=0)
+    assert obs.shape == (20,)
+    assert KHR3HVEnv(include_phase=True).reset(seed=0)[0].shape == (22,)
+    with pytest.raises(ConfigError, match="phase observation needs the reference"):
+        KHR3HVEnv(reference=False, include_phase=True)
+
+
+def test_bad_options_are_named():
+    from drake_ferl.config import ConfigError
+
+    with pytest.raises(ConfigError, match="weight must be in"):
+        KHR3HVEnv(weight=1.5)
+    with pytest.raises(ConfigError, match="unknown task 'swim'"):
+        KHR3HVEnv(task="swim")
+    with pytest.raises(ConfigError, match="unknown reward variant"):
+        KHR3HVEnv(reward="fast")
+    with pytest.raises(ConfigError, match="render_mode"):
+        KHR3HVEnv(render_mode="rgb_array")

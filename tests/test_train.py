@@ -1,0 +1,149 @@
+"""Training through the CLI: a complete run folder, resume after an interrupt, evaluate."""
+
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from helpers import make_run_folder
+
+from drake_ferl import evaluate, train
+from drake_ferl.config import TrainConfig, load_config
+
+SMALL = {"ppo": {"buffer_size": 64, "batch_size": 32, "hidden_units": 32, "n_epochs": 2},
+         "checkpoint_every": 64}
+
+
+@pytest.fixture
+def small_config(tmp_path) -> Path:
+    path = tmp_path / "small.yaml"
+    path.write_text(yaml.safe_dump(SMALL))
+    return path
+
+
+def test_smoke_run_writes_a_complete_run_folder(tmp_path, small_config):
+    run = tmp_path / "run"
+    assert train.main(["--timesteps", "64", "--n-envs", "1", "--config", str(small_config),
+                       "--run-dir", str(run), "--seed", "3"]) == 0
+    for name in ("config.yaml", "command.txt", "git.txt", "model.zip", "vecnormalize.pkl",
+                 "progress.csv", "state.json"):
+        assert (run / name).is_file(), name
+    assert (run / "checkpoints" / "model_000000064.zip").is_file()
+    assert (run / "checkpoints" / "vecnormalize_000000064.pkl").is_file()
+    assert any((run / "tb").rglob("events.out.tfevents.*"))
+    config = load_config(TrainConfig, run / "config.yaml")
+    assert config.seed == 3 and config.ppo.buffer_size == 64
+    assert config.ppo.learning_rate == 3e-4 and config.ppo.ent_coef == 0.005  # Table I
+    header = (run / "progress.csv").read_text().splitlines()[0].split(",")
+    assert header[:4] == ["env_steps", "simulated_seconds", "paper_steps", "wall_seconds"]
+    rows = np.genfromtxt(run / "progress.csv", delimiter=",", names=True)
+    assert float(rows["env_steps"]) == 64
+    assert float(rows["paper_steps"]) == pytest.approx(64 * 0.02 / 0.005)
+    assert "--seed 3" in (run / "command.txt").read_text()
+    assert json.loads((run / "state.json").read_text())["finished"] is True
+
+
+def test_table_one_defaults():
+    config = TrainConfig()
+    assert config.ppo.buffer_size == 20480 and config.n_steps * config.n_envs == 20480
+    assert (config.ppo.batch_size, config.ppo.n_epochs, config.ppo.clip_range,
+            config.ppo.gae_lambda) == (2048, 4, 0.2, 0.95)
+    assert (config.ppo.hidden_layers, config.ppo.hidden_units) == (3, 512)
+
+
+def test_two_workers_and_evaluate(tmp_path, small_config):
+    run = tmp_path / "run"
+    assert train.main(["--timesteps", "128", "--n-envs", "2", "--config", str(small_config),
+                       "--run-dir", str(run)]) == 0
+    out = tmp_path / "eval.json"
+    assert evaluate.main([str(run), "--episodes", "2", "--json", str(out)]) == 0
+    data = json.loads(out.read_text())
+    assert len(data["episodes"]) == 2
+    for key in ("seed", "survival_time", "fell", "distance_x", "lateral_drift", "mean_vx",
+                "return", "reward_terms"):
+        assert key in data["episodes"][0]
+        assert key == "seed" or key in data["mean"]
+    assert data["episodes"][0]["seed"] != data["episodes"][1]["seed"]
+
+
+def test_interrupt_saves_a_checkpoint_and_resume_continues(tmp_path, small_config):
+    run = tmp_path / "run"
+    command = [sys.executable, "-m", "drake_ferl.train", "--timesteps", "100000", "--n-envs",
+               "1", "--config", str(small_config), "--run-dir", str(run)]
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 120
+    while not (run / "checkpoints" / "model_000000192.zip").exists():
+        assert time.time() < deadline and process.poll() is None
+        time.sleep(0.2)
+    process.send_signal(signal.SIGTERM)
+    _, err = process.communicate(timeout=60)
+    assert process.returncode == 130, err
+    assert "--resume" in err
+    state = json.loads((run / "state.json").read_text())
+    interrupted_at = state["env_steps"]
+    assert interrupted_at >= 192 and state["finished"] is False
+    rows_before = np.genfromtxt(run / "progress.csv", delimiter=",", names=True)["env_steps"]
+
+    target = int(interrupted_at) + 128
+    assert train.main(["--resume", str(run), "--timesteps", str(target)]) == 0
+    state = json.loads((run / "state.json").read_text())
+    assert state["finished"] is True and state["env_steps"] >= target
+    steps = np.genfromtxt(run / "progress.csv", delimiter=",", names=True)["env_steps"]
+    assert np.all(np.diff(steps) > 0)  # the counter continued, nothing was written twice
+    assert list(steps[:len(rows_before)]) == list(rows_before)  # earlier rows are kept
+    assert (run / "command.txt").read_text().count("drake_ferl.train") == 2
+
+
+@pytest.mark.parametrize(("argv", "message"), [
+    (["--weight", "1.5"], "--weight must be in [0, 1], got 1.5"),
+    (["--timesteps", "0"], "--timesteps must be > 0, got 0"),
+    (["--resume", "/nonexistent/run"], "cannot resume /nonexistent/run"),
+    (["--config", "/nonexistent.yaml"], "config file /nonexistent.yaml does not exist"),
+])
+def test_train_bad_arguments_exit_2(argv, message, capsys):
+    assert train.main(argv) == 2
+    assert message in capsys.readouterr().err
+
+
+def test_unknown_task_exits_2():
+    with pytest.raises(SystemExit) as exit_info:
+        train.main(["--task", "swim"])
+    assert exit_info.value.code == 2
+
+
+def test_existing_run_folder_needs_force(tmp_path, small_config, capsys):
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / "keep.txt").write_text("precious")
+    argv = ["--timesteps", "64", "--n-envs", "1", "--config", str(small_config), "--run-dir",
+            str(run)]
+    assert train.main(argv) == 2
+    assert "already exists; pass --force" in capsys.readouterr().err
+    assert (run / "keep.txt").read_text() == "precious"
+    assert train.main([*argv, "--force"]) == 0
+    assert not (run / "keep.txt").exists()
+
+
+def test_evaluate_bad_input_exits_2(tmp_path, capsys):
+    run = make_run_folder(tmp_path / "run")
+    (run / "model.zip").write_bytes(b"corrupt")
+    assert evaluate.main([str(run), "--episodes", "1"]) == 2
+    assert "unreadable" in capsys.readouterr().err
+    mismatch = make_run_folder(tmp_path / "mismatch", num_obs=23)
+    assert evaluate.main([str(mismatch), "--episodes", "1"]) == 2
+    assert "observation size mismatch" in capsys.readouterr().err
+    assert evaluate.main([str(tmp_path / "none")]) == 2
+    assert evaluate.main(["--reference-only", "--episodes", "0"]) == 2
+
+
+def test_evaluate_reference_only(tmp_path):
+    out = tmp_path / "ref.json"
+    assert evaluate.main(["--reference-only", "--episodes", "1", "--json", str(out)]) == 0
+    assert json.loads(out.read_text())["settings"]["weight"] == 0.0
