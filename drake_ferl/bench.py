@@ -6,6 +6,9 @@ It reports the real-time factor (simulated seconds per wall-clock second) of
   with the Pusher system;
 - the bare plant: the same robot and the same reference trajectory, fed from a C++
   TrajectorySource, with no Python system at all, advanced in one AdvanceTo call.
+- the Gymnasium env: env steps per second (20 ms each) and real-time factor for one env in
+  one process and for ``--n-envs`` SubprocVecEnv workers (zero actions: the reference walks);
+- one PPO update at Table I's sizes (20480 samples, batch 2048, 4 epochs, 3 x 512 networks).
 Timing belongs here, never in the tests.
 """
 
@@ -15,6 +18,7 @@ import argparse
 import dataclasses
 import platform
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -28,6 +32,77 @@ from drake_ferl.config import Scenario, with_overrides
 class BenchConfig:
     seconds: float = 20.0  # simulated seconds per measurement
     repeats: int = 3  # the best of this many runs is reported
+    n_envs: int = 2  # SubprocVecEnv workers for the vector-env figure
+    ppo_update: bool = True  # also time one PPO update at Table I's sizes
+
+
+def _env_steps_per_second(scenario: Scenario, seconds: float) -> float:
+    from drake_ferl.env import KHR3HVEnv
+
+    env = KHR3HVEnv(scenario=scenario)
+    env.reset(seed=0)
+    action = np.zeros(env.action_space.shape, np.float32)
+    steps = int(round(seconds / env.control_period))
+    start = time.perf_counter()
+    for _ in range(steps):
+        if any(env.step(action)[2:4]):
+            env.reset()
+    return steps / (time.perf_counter() - start)
+
+
+def _vec_env_steps_per_second(n_envs: int, seconds: float) -> float:
+    from drake_ferl.config import TrainConfig
+    from drake_ferl.train import build_vec_env
+
+    venv = build_vec_env(TrainConfig(n_envs=n_envs))
+    venv.reset()
+    steps = int(round(seconds / TrainConfig().scenario.sim.control_period))
+    action = np.zeros((n_envs, 10), np.float32)
+    start = time.perf_counter()
+    for _ in range(steps):
+        venv.step(action)
+    rate = steps * n_envs / (time.perf_counter() - start)
+    venv.close()
+    return rate
+
+
+def _ppo_update_seconds(threads: int) -> float:
+    """Seconds for one PPO ``train()`` call on a full Table I buffer of random data."""
+    import gymnasium as gym
+    import torch
+    from stable_baselines3.common.logger import configure
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    from drake_ferl.config import TrainConfig
+    from drake_ferl.systems.observer import observation_size
+    from drake_ferl.train import build_model
+
+    class SpacesOnly(gym.Env):
+        observation_space = gym.spaces.Box(-1.0, 1.0, (observation_size(),), np.float32)
+        action_space = gym.spaces.Box(-1.0, 1.0, (10,), np.float32)
+
+        def reset(self, *, seed=None, options=None):
+            return np.zeros(self.observation_space.shape, np.float32), {}
+
+        def step(self, action):
+            return np.zeros(self.observation_space.shape, np.float32), 0.0, False, False, {}
+
+    torch.set_num_threads(threads)
+    config = TrainConfig(n_envs=1)
+    with tempfile.TemporaryDirectory() as folder:
+        model = build_model(config, DummyVecEnv([SpacesOnly]), Path(folder))
+        model.set_logger(configure(None, []))
+        buffer = model.rollout_buffer
+        rng = np.random.default_rng(0)
+        for name in ("observations", "actions", "rewards", "returns", "values", "log_probs",
+                     "advantages"):
+            array = getattr(buffer, name)
+            array[...] = rng.normal(size=array.shape).astype(array.dtype)
+        buffer.log_probs[...] = -5.0
+        buffer.full, buffer.pos = True, buffer.buffer_size
+        start = time.perf_counter()
+        model.train()
+        return time.perf_counter() - start
 
 
 def _closed_loop_rtf(scenario: Scenario, seconds: float, include_pusher: bool) -> float:
@@ -91,6 +166,19 @@ def measure(config: BenchConfig, scenario: Scenario) -> dict:
                               for _ in range(config.repeats)),
     }
     results["closed_loop_fraction_of_bare"] = results["closed_loop_rtf"] / results["bare_plant_rtf"]
+    period = scenario.sim.control_period
+    results["env_steps_per_second"] = max(_env_steps_per_second(scenario, config.seconds)
+                                          for _ in range(config.repeats))
+    results["env_rtf"] = results["env_steps_per_second"] * period
+    results["env_fraction_of_bare"] = results["env_rtf"] / results["bare_plant_rtf"]
+    results["vec_env_n"] = config.n_envs
+    results["vec_env_steps_per_second"] = max(_vec_env_steps_per_second(config.n_envs,
+                                                                        config.seconds)
+                                              for _ in range(config.repeats))
+    results["vec_env_rtf"] = results["vec_env_steps_per_second"] * period
+    if config.ppo_update:
+        results["ppo_update_seconds_1_thread"] = _ppo_update_seconds(1)
+        results["ppo_update_seconds_2_threads"] = _ppo_update_seconds(2)
     results["settings"] = {"time_step": scenario.sim.time_step,
                            "control_period": scenario.sim.control_period,
                            "contact_approximation": scenario.sim.contact_approximation,
@@ -103,15 +191,18 @@ def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="python -m drake_ferl.bench", description=__doc__.split("\n")[0])
     p.add_argument("--seconds", type=float, help=f"simulated seconds (default {BenchConfig.seconds})")
     p.add_argument("--repeats", type=int, help=f"runs per figure (default {BenchConfig.repeats})")
+    p.add_argument("--n-envs", type=int, help=f"vector-env workers (default {BenchConfig.n_envs})")
+    p.add_argument("--no-ppo", action="store_true", help="skip the PPO update timing")
     p.add_argument("--json", type=Path, help="also write the figures as JSON")
     return p
 
 
 def _bench(args: argparse.Namespace) -> int:
-    config = with_overrides(BenchConfig(), seconds=args.seconds, repeats=args.repeats)
-    if config.seconds <= 0 or config.repeats < 1:
-        raise UsageError(f"--seconds must be > 0 and --repeats >= 1, got {config.seconds}, "
-                         f"{config.repeats}")
+    config = with_overrides(BenchConfig(), seconds=args.seconds, repeats=args.repeats,
+                            n_envs=args.n_envs, ppo_update=False if args.no_ppo else None)
+    if config.seconds <= 0 or config.repeats < 1 or config.n_envs < 1:
+        raise UsageError(f"--seconds must be > 0, --repeats >= 1 and --n-envs >= 1, got "
+                         f"{config.seconds}, {config.repeats}, {config.n_envs}")
     scenario = Scenario()
     results = measure(config, scenario)
     s = results["settings"]
@@ -123,6 +214,13 @@ def _bench(args: argparse.Namespace) -> int:
           f"{results['closed_loop_with_pusher_rtf']:6.1f} x real time")
     print(f"  bare plant, same trajectory from C++:      {results['bare_plant_rtf']:6.1f} x real time")
     print(f"  closed loop / bare plant:                  {results['closed_loop_fraction_of_bare']:6.0%}")
+    print(f"  Gymnasium env, 1 env:     {results['env_steps_per_second']:6.0f} steps/s = "
+          f"{results['env_rtf']:5.1f} x real time ({results['env_fraction_of_bare']:.0%} of the bare plant)")
+    print(f"  SubprocVecEnv, {results['vec_env_n']} envs: {results['vec_env_steps_per_second']:6.0f} "
+          f"steps/s = {results['vec_env_rtf']:5.1f} x real time in all")
+    if config.ppo_update:
+        print(f"  PPO update at Table I sizes: {results['ppo_update_seconds_1_thread']:.2f} s "
+              f"(1 torch thread), {results['ppo_update_seconds_2_threads']:.2f} s (2 threads)")
     if args.json:
         write_json(args.json, results)
     return 0

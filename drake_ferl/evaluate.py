@@ -16,8 +16,16 @@ from pathlib import Path
 import numpy as np
 
 from drake_ferl.cli import UsageError, run_main, write_json
-from drake_ferl.config import (EnvConfig, GaitConfig, Scenario, TrainConfig, atomic_write_text,
-                               from_dict, load_config, with_overrides)
+from drake_ferl.config import (
+    EnvConfig,
+    GaitConfig,
+    Scenario,
+    TrainConfig,
+    atomic_write_text,
+    from_dict,
+    load_config,
+    with_overrides,
+)
 from drake_ferl.diagram import build_diagram
 from drake_ferl.env import episode_pushes
 from drake_ferl.rewards import reward_function

@@ -50,11 +50,23 @@ def paper_stairs(s: RewardState) -> dict[str, float]:
             "height": float(s.position[2]), "forward": float(s.position[0])}
 
 
+def straight_walk(s: RewardState) -> dict[str, float]:
+    """Table III, task I, plus two terms that ask for a straight walk. The legs have no hip
+    yaw, so the heading drifts unless the reward asks for it; Table III's yaw share of r_s
+    (0.01 per degree) was too weak: a w = 0.2 policy drifted 2 m sideways in 25 s. Both new
+    terms use observed quantities (the trunk quaternion and velocity)."""
+    terms = paper_walk(s)
+    terms["heading"] = -3.0 * abs(s.yaw)  # rad
+    terms["lateral_velocity"] = -1.0 * abs(float(s.velocity[1]))  # m/s
+    return terms
+
+
 RewardFn = Callable[[RewardState], dict[str, float]]
 
 # variant name -> task -> reward function. "paper" is the default of every task.
 REWARDS: dict[str, dict[str, RewardFn]] = {
     "paper": {"walk": paper_walk, "stairs": paper_stairs},
+    "straight": {"walk": straight_walk},
 }
 
 

@@ -1,0 +1,128 @@
+"""``python -m drake_ferl.curves``: learning curves of run folders (the paper's Figure 6), and
+the paper's efficiency measure: paper-equivalent steps to 95 % of the maximum reward.
+
+The x axis is paper-equivalent steps (simulated seconds / 5 ms), so runs with different
+control periods compare on simulated experience, as the paper's "steps" are 5 ms physics
+steps. The reward curve is the mean training-episode reward per PPO update (exploration
+noise on), smoothed over ``window`` updates before the 95 % point is read off.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import io
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from drake_ferl.cli import UsageError, run_main, write_json
+from drake_ferl.config import atomic_write_bytes
+from drake_ferl.runs import PROGRESS_FILE
+
+
+@dataclasses.dataclass(frozen=True)
+class Curve:
+    label: str
+    paper_steps: np.ndarray
+    wall_seconds: np.ndarray
+    reward: np.ndarray  # mean episode reward per update (NaN where no episode ended)
+    episode_seconds: np.ndarray
+
+
+def load_curve(run_dir: Path, label: str | None = None) -> Curve:
+    path = Path(run_dir) / PROGRESS_FILE
+    if not path.is_file():
+        raise UsageError(f"run folder {run_dir} has no {PROGRESS_FILE}")
+    table = np.atleast_1d(np.genfromtxt(path, delimiter=",", names=True))
+    return Curve(label or Path(run_dir).name, table["paper_steps"], table["wall_seconds"],
+                 table["mean_episode_reward"], table["mean_episode_seconds"])
+
+
+def smooth(values: np.ndarray, window: int) -> np.ndarray:
+    """Trailing mean over ``window`` points, ignoring NaNs (episodes too long to end)."""
+    out = np.full(values.shape, np.nan)
+    for i in range(len(values)):
+        chunk = values[max(0, i - window + 1):i + 1]
+        if np.isfinite(chunk).any():
+            out[i] = np.nanmean(chunk)
+    return out
+
+
+def steps_to_fraction_of_max(curve: Curve, fraction: float = 0.95, window: int = 3
+                             ) -> tuple[float | None, float]:
+    """(paper steps at which the smoothed reward first reaches ``fraction`` of its maximum,
+    that maximum). None when the curve never rises above zero."""
+    smoothed = smooth(curve.reward, window)
+    if not np.isfinite(smoothed).any() or np.nanmax(smoothed) <= 0:
+        return None, float("nan")
+    best = float(np.nanmax(smoothed))
+    first = int(np.argmax(np.nan_to_num(smoothed, nan=-np.inf) >= fraction * best))
+    return float(curve.paper_steps[first]), best
+
+
+def plot(curves: list[Curve], window: int = 3):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (ax_steps, ax_wall) = plt.subplots(1, 2, figsize=(12, 4.5))
+    for curve in curves:
+        smoothed = smooth(curve.reward, window)
+        (line,) = ax_steps.plot(curve.paper_steps / 1e6, smoothed, label=curve.label)
+        ax_wall.plot(curve.wall_seconds / 60, smoothed, color=line.get_color(), label=curve.label)
+        at, best = steps_to_fraction_of_max(curve, 0.95, window)
+        if at is not None:
+            ax_steps.axvline(at / 1e6, color=line.get_color(), linestyle=":", alpha=0.7)
+    ax_steps.set_xlabel("paper-equivalent steps (simulated s / 5 ms) [M]")
+    ax_wall.set_xlabel("wall-clock time on this machine [min]")
+    for ax in (ax_steps, ax_wall):
+        ax.set_ylabel("mean training-episode reward")
+        ax.grid(alpha=0.3)
+        ax.legend()
+    fig.suptitle(f"Learning curves (smoothed over {window} updates; dotted: 95 % of the maximum)")
+    fig.tight_layout()
+    return fig
+
+
+def _main(args: argparse.Namespace) -> int:
+    labels = args.labels or [None] * len(args.run_dirs)
+    if len(labels) != len(args.run_dirs):
+        raise UsageError(f"{len(labels)} labels for {len(args.run_dirs)} run folders")
+    curves = [load_curve(run, label) for run, label in zip(args.run_dirs, labels, strict=True)]
+    summary = {}
+    for curve in curves:
+        at, best = steps_to_fraction_of_max(curve, 0.95, args.window)
+        final = float(smooth(curve.reward, args.window)[-1])
+        summary[curve.label] = {"paper_steps_to_95pct_of_max": at, "max_reward": best,
+                                "final_reward": final,
+                                "paper_steps_total": float(curve.paper_steps[-1]),
+                                "wall_minutes_total": float(curve.wall_seconds[-1] / 60)}
+        reach = f"{at / 1e6:.2f} M" if at is not None else "never"
+        print(f"{curve.label}: 95 % of max ({best:.0f}) at {reach} paper steps; final "
+              f"{final:.0f}; {curve.paper_steps[-1] / 1e6:.2f} M steps, "
+              f"{curve.wall_seconds[-1] / 60:.1f} min")
+    if args.out:
+        buffer = io.BytesIO()
+        plot(curves, args.window).savefig(buffer, format="png", dpi=110)
+        atomic_write_bytes(args.out, buffer.getvalue())
+        print(f"wrote {args.out}")
+    if args.json:
+        write_json(args.json, summary)
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="python -m drake_ferl.curves", description=__doc__.split("\n")[0])
+    p.add_argument("run_dirs", type=Path, nargs="+", metavar="RUN_DIR")
+    p.add_argument("--labels", nargs="+", help="one legend label per run folder")
+    p.add_argument("--window", type=int, default=3, help="smoothing window in updates")
+    p.add_argument("--out", type=Path, help="write the plot (PNG)")
+    p.add_argument("--json", type=Path, help="write the efficiency figures")
+    return run_main(_main, p, argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

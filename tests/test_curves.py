@@ -1,0 +1,53 @@
+"""The learning-curve figures: the 95 %-of-maximum point on hand-made curves."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from drake_ferl import curves
+from drake_ferl.curves import Curve, steps_to_fraction_of_max
+
+
+def _curve(rewards):
+    n = len(rewards)
+    steps = np.arange(1, n + 1) * 81920.0
+    return Curve("c", steps, steps / 1000, np.array(rewards, dtype=float), np.ones(n))
+
+
+def test_95_percent_point_without_smoothing():
+    curve = _curve([10, 50, 90, 96, 100, 99])
+    at, best = steps_to_fraction_of_max(curve, 0.95, window=1)
+    assert best == 100 and at == 4 * 81920.0  # 96 >= 95 is the first
+
+
+def test_smoothing_delays_the_point_and_skips_nans():
+    curve = _curve([10, np.nan, 100, 100, 100])
+    at, best = steps_to_fraction_of_max(curve, 0.95, window=2)
+    # smoothed: 10, 10, 100, 100, 100 -> first >= 95 at the third update
+    assert best == 100 and at == 3 * 81920.0
+
+
+def test_a_curve_that_never_rises_has_no_point():
+    assert steps_to_fraction_of_max(_curve([-5, -3, -4]))[0] is None
+
+
+def test_cli_on_a_progress_file(tmp_path):
+    run = tmp_path / "run"
+    run.mkdir()
+    header = ("env_steps,simulated_seconds,paper_steps,wall_seconds,episodes,mean_episode_reward,"
+              "mean_episode_seconds,mean_forward_speed,full_length_fraction")
+    rows = [f"{k * 20480},{k * 409.6},{k * 81920},{k * 30},5,{r},3,0.2,0" for k, r in
+            enumerate([100, 400, 900, 1000], start=1)]
+    (run / "progress.csv").write_text("\n".join([header, *rows]) + "\n")
+    out = tmp_path / "fig.png"
+    assert curves.main([str(run), "--window", "1", "--out", str(out)]) == 0
+    assert out.read_bytes()[:4] == b"\x89PNG"
+    assert curves.main([str(tmp_path / "none")]) == 2
+
+
+@pytest.mark.parametrize("fraction", [0.5, 0.95])
+def test_fraction_is_monotone(fraction):
+    curve = _curve(np.linspace(0, 100, 20))
+    at, _ = steps_to_fraction_of_max(curve, fraction, window=1)
+    assert curve.reward[list(curve.paper_steps).index(at)] >= fraction * 100
