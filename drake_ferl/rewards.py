@@ -56,7 +56,7 @@ def straight_walk(s: RewardState) -> dict[str, float]:
     (0.01 per degree) was too weak: a w = 0.2 policy drifted 2 m sideways in 25 s. Both new
     terms use observed quantities (the trunk quaternion and velocity)."""
     terms = paper_walk(s)
-    terms["heading"] = -3.0 * abs(s.yaw)  # rad
+    terms["heading"] = -10.0 * abs(s.yaw)  # rad: 0.1 rad (5.7 deg) costs 1 per step
     terms["lateral_velocity"] = -1.0 * abs(float(s.velocity[1]))  # m/s
     return terms
 

@@ -1,12 +1,22 @@
 #!/usr/bin/env bash
-# Set up .venv (reused when up to date), write the systems diagram, and play the reference
-# gait for 10 s with a Meshcat HTML replay, a per-step trace and a JSON summary.
+# The main job: set up .venv (reused when up to date), write the systems diagram, train the
+# default FERL walker (w = 0.2, drake_ferl/configs/ferl_walk.yaml), evaluate it over 10 seeds
+# in the closed-loop Drake diagram, and write its HTML replay.
+# Re-running it continues an interrupted training run and skips a finished one.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bash "$root/scripts/setup.sh"
 cd "$root"
-out="${OUT:-runs/reference}"
-.venv/bin/python -m drake_ferl.diagram --out diagrams/
-.venv/bin/python -m drake_ferl.play --weight 0 --seconds 10 \
-  --html "$out/replay.html" --trace "$out/trace.csv" --json "$out/summary.json"
-echo "open $out/replay.html in a browser to watch the gait (it works offline)"
+run="${RUN_DIR:-runs/ferl-walk-w0.2}"
+py=.venv/bin/python
+$py -m drake_ferl.diagram --out diagrams/
+if [ -f "$run/state.json" ] && grep -q '"finished": true' "$run/state.json"; then
+  echo "main: $run is already trained; evaluating it"
+elif [ -f "$run/model.zip" ]; then
+  $py -m drake_ferl.train --resume "$run"
+else
+  $py -m drake_ferl.train --config drake_ferl/configs/ferl_walk.yaml --run-dir "$run"
+fi
+$py -m drake_ferl.evaluate "$run" --episodes 10 --json "$run/evaluation.json" \
+  --html "$run/replay.html"
+echo "open $run/replay.html in a browser to watch the walker (it works offline)"

@@ -188,3 +188,14 @@ def test_bad_options_are_named():
         KHR3HVEnv(reward="fast")
     with pytest.raises(ConfigError, match="render_mode"):
         KHR3HVEnv(render_mode="rgb_array")
+
+
+def test_straight_variant_adds_heading_and_lateral_terms_by_hand(env):
+    from drake_ferl.rewards import straight_walk
+
+    env.reset(seed=0)
+    state = _pose_trunk(env, (10.0, -5.0, 20.0), (0.5, 0.1, 0.0), (1.0, 0.2, 0.21))
+    terms = straight_walk(reward_state(state, target_speed=0.3))
+    assert terms["heading"] == pytest.approx(-10.0 * np.radians(20.0), abs=1e-9)
+    assert terms["lateral_velocity"] == pytest.approx(-0.1, abs=1e-9)
+    assert terms["stability"] == pytest.approx(-0.35, abs=1e-9)  # Table III's terms unchanged
