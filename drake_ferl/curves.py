@@ -62,6 +62,18 @@ def steps_to_fraction_of_max(curve: Curve, fraction: float = 0.95, window: int =
     return float(curve.paper_steps[first]), best
 
 
+def steps_to_fraction_of_final(curve: Curve, fraction: float = 0.95, window: int = 3
+                               ) -> tuple[float | None, float]:
+    """(paper steps at which the smoothed reward first reaches ``fraction`` of its final
+    smoothed value, that final value). None when the final value is not positive."""
+    smoothed = smooth(curve.reward, window)
+    final = float(smoothed[-1]) if np.isfinite(smoothed[-1]) else float("nan")
+    if not final > 0:
+        return None, final
+    first = int(np.argmax(np.nan_to_num(smoothed, nan=-np.inf) >= fraction * final))
+    return float(curve.paper_steps[first]), final
+
+
 def plot(curves: list[Curve], window: int = 3):
     import matplotlib
 
@@ -95,14 +107,16 @@ def _main(args: argparse.Namespace) -> int:
     summary = {}
     for curve in curves:
         at, best = steps_to_fraction_of_max(curve, 0.95, args.window)
-        final = float(smooth(curve.reward, args.window)[-1])
+        at_final, final = steps_to_fraction_of_final(curve, 0.95, args.window)
         summary[curve.label] = {"paper_steps_to_95pct_of_max": at, "max_reward": best,
+                                "paper_steps_to_95pct_of_final": at_final,
                                 "final_reward": final,
                                 "paper_steps_total": float(curve.paper_steps[-1]),
                                 "wall_minutes_total": float(curve.wall_seconds[-1] / 60)}
         reach = f"{at / 1e6:.2f} M" if at is not None else "never"
-        print(f"{curve.label}: 95 % of max ({best:.0f}) at {reach} paper steps; final "
-              f"{final:.0f}; {curve.paper_steps[-1] / 1e6:.2f} M steps, "
+        reach_final = f"{at_final / 1e6:.2f} M" if at_final is not None else "never"
+        print(f"{curve.label}: 95 % of max ({best:.0f}) at {reach} paper steps; 95 % of final "
+              f"({final:.0f}) at {reach_final}; {curve.paper_steps[-1] / 1e6:.2f} M steps, "
               f"{curve.wall_seconds[-1] / 60:.1f} min")
     if args.out:
         buffer = io.BytesIO()

@@ -95,6 +95,8 @@ def _parser() -> argparse.ArgumentParser:
                    help="evaluate the reference gait alone (w = 0) instead of a policy")
     p.add_argument("--gait", type=Path, metavar="FILE.yaml", help="with --reference-only: the gait")
     p.add_argument("--model", type=Path, help="a checkpoint (default: RUN_DIR/model.zip)")
+    p.add_argument("--checkpoints", action="store_true",
+                   help="evaluate every checkpoint of RUN_DIR (one line each) instead of the model")
     p.add_argument("--episodes", type=int, help=f"default {d.episodes}")
     p.add_argument("--seed", type=int, help=f"seed of the first episode (default {d.seed})")
     p.add_argument("--perturb", action="store_true", help="the paper's random pushes, on")
@@ -117,6 +119,8 @@ def _evaluate(args: argparse.Namespace) -> int:
         scenario = dataclasses.replace(
             scenario, gait=gait, control=with_overrides(scenario.control, weight=0.0))
         env = with_overrides(EnvConfig(), task=args.task)
+    elif args.checkpoints:
+        return _evaluate_checkpoints(args, settings)
     else:
         from drake_ferl.policy_io import load_policy, read_run_config
 
@@ -136,6 +140,40 @@ def _evaluate(args: argparse.Namespace) -> int:
         print(f"wrote {args.json}")
     if args.html:
         print(f"wrote {args.html}")
+    return 0
+
+
+def _evaluate_checkpoints(args: argparse.Namespace, settings: EvaluateConfig) -> int:
+    """One line per checkpoint: for choosing a model, and for seeing when a run got good."""
+    from drake_ferl.policy_io import load_policy, read_run_config
+    from drake_ferl.runs import CHECKPOINT_DIR
+
+    paths = sorted((args.run_dir / CHECKPOINT_DIR).glob("model_*.zip"))
+    if not paths:
+        raise UsageError(f"run folder {args.run_dir} has no checkpoints")
+    env = from_dict(TrainConfig, read_run_config(args.run_dir)).env
+    env = dataclasses.replace(env, perturbation=with_overrides(
+        env.perturbation, enabled=bool(args.perturb)))
+    table = []
+    print(f"{'env steps':>10} {'survived':>8} {'vx [m/s]':>8} {'drift [m]':>9} {'max drift':>9}")
+    for path in paths:
+        loaded = load_policy(args.run_dir, path)
+        summary = evaluate_episodes(loaded.scenario, env, policy=loaded.act,
+                                    include_phase=loaded.include_phase,
+                                    episodes=settings.episodes, seed=settings.seed)
+        m = summary["mean"]
+        row = {"checkpoint": path.name, "env_steps": int(path.stem.split("_")[-1]),
+               "survived_fraction": m["survived_fraction"], "mean_vx": m["mean_vx"],
+               "lateral_drift": m["lateral_drift"],
+               "max_lateral_drift": max(e["lateral_drift"] for e in summary["episodes"]),
+               "survival_time": m["survival_time"]}
+        table.append(row)
+        print(f"{row['env_steps']:>10,} {row['survived_fraction']:>8.0%} {row['mean_vx']:>8.3f} "
+              f"{row['lateral_drift']:>9.3f} {row['max_lateral_drift']:>9.3f}")
+    if args.json:
+        write_json(args.json, {"checkpoints": table, "episodes": settings.episodes,
+                               "seed": settings.seed, "perturb": bool(args.perturb)})
+        print(f"wrote {args.json}")
     return 0
 
 

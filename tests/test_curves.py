@@ -51,3 +51,11 @@ def test_fraction_is_monotone(fraction):
     curve = _curve(np.linspace(0, 100, 20))
     at, _ = steps_to_fraction_of_max(curve, fraction, window=1)
     assert curve.reward[list(curve.paper_steps).index(at)] >= fraction * 100
+
+
+def test_95_percent_of_final():
+    from drake_ferl.curves import steps_to_fraction_of_final
+
+    curve = _curve([10, 120, 80, 100])  # final 100; 120 >= 95 first, at the second update
+    at, final = steps_to_fraction_of_final(curve, 0.95, window=1)
+    assert final == 100 and at == 2 * 81920.0

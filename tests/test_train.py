@@ -71,6 +71,10 @@ def test_two_workers_and_evaluate(tmp_path, small_config):
         assert key in data["episodes"][0]
         assert key == "seed" or key in data["mean"]
     assert data["episodes"][0]["seed"] != data["episodes"][1]["seed"]
+    sweep = tmp_path / "sweep.json"
+    assert evaluate.main([str(run), "--checkpoints", "--episodes", "1", "--json", str(sweep)]) == 0
+    rows = json.loads(sweep.read_text())["checkpoints"]
+    assert [r["env_steps"] for r in rows] == [64, 128]
 
 
 def test_interrupt_saves_a_checkpoint_and_resume_continues(tmp_path, small_config):
