@@ -111,7 +111,7 @@ def _closed_loop_rtf(scenario: Scenario, seconds: float, include_pusher: bool) -
 
     rollout = Rollout(build_diagram(scenario, action_source="zero",
                                     include_pusher=include_pusher))
-    rollout.reset()
+    rollout.reset(np.random.default_rng(0))
     start = time.perf_counter()
     rollout.run(seconds)
     return seconds / (time.perf_counter() - start)
@@ -146,7 +146,7 @@ def _bare_plant_rtf(scenario: Scenario, seconds: float) -> float:
     simulator = Simulator(diagram)
     # Same initial state as the FERL diagram: copy the plant positions over.
     ferl_context = ferl.diagram.CreateDefaultContext()
-    set_initial_state(ferl, ferl_context)
+    set_initial_state(ferl, ferl_context, np.random.default_rng(0))
     q0 = ferl.plant.GetPositions(ferl.plant.GetMyContextFromRoot(ferl_context))
     plant.SetPositions(plant.GetMyMutableContextFromRoot(simulator.get_mutable_context()), q0)
     simulator.Initialize()
