@@ -127,10 +127,10 @@ def test_observer_phase_option_adds_sin_and_cos():
 
 def test_pusher_changes_momentum_by_the_impulse():
     """Newton: in the air, a 100 N push for one 5 ms step changes the CoM velocity by F h / m."""
-    ferl = build_diagram(Scenario(sim=SimConfig()), action_source="zero")
+    ferl = build_diagram(Scenario(sim=SimConfig(), initial_joint_noise=0.0), action_source="zero")
     simulator = Simulator(ferl.diagram)
     context = simulator.get_mutable_context()
-    set_initial_state(ferl, context)
+    set_initial_state(ferl, context, np.random.default_rng(0))
     plant_context = ferl.plant.GetMyMutableContextFromRoot(context)
     X = ferl.plant.GetFreeBodyPose(plant_context, ferl.trunk())
     X.set_translation(X.translation() + [0, 0, 1.0])  # lift it clear of the ground
@@ -165,7 +165,7 @@ def test_policy_system_closes_the_loop(robot):
     ferl = build_diagram(scenario, action_source="policy", policy=policy)
     simulator = Simulator(ferl.diagram)
     context = simulator.get_mutable_context()
-    set_initial_state(ferl, context)
+    set_initial_state(ferl, context, np.random.default_rng(0))
     simulator.AdvanceTo(0.05)  # updates at 0, 0.02 and 0.04
     assert len(seen) == 3 and seen[0].shape == (20,)
     adder_context = ferl.adder.GetMyContextFromRoot(context)
