@@ -111,3 +111,11 @@ def test_plot_gait_writes_png(tmp_path):
     out = tmp_path / "fig.png"
     assert plot_gait.main(["--out", str(out)]) == 0
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_console_entry_point_dispatches_verbs(tmp_path, capsys):
+    from drake_ferl.__main__ import main
+
+    assert main(["nonsense"]) == 2
+    assert "usage: drake-ferl" in capsys.readouterr().err
+    assert main(["plot_gait", "--out", str(tmp_path / "g.png")]) == 0
