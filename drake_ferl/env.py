@@ -160,8 +160,13 @@ class KHR3HVEnv(gym.Env):
         try:
             self._simulator.AdvanceTo(t_next)
         except RuntimeError as error:  # e.g. the contact solver failing to converge
+            # The same keys as a normal step: the training Monitor reads info["x"] at the end
+            # of every episode, so a missing key here would crash training after all.
+            state = trunk_state(self.ferl, self._context)
             info.update(simulator_error=str(error), time=self._context.get_time(),
-                        reward_terms={}, fell=False)
+                        reward_terms={}, fell=False, x=float(state.position[0]),
+                        y=float(state.position[1]), vx=float(state.velocity[0]),
+                        push_impulse=0.0)
             return self._last_obs, 0.0, False, True, info
         self._steps += 1
         state = trunk_state(self.ferl, self._context)

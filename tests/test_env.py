@@ -148,6 +148,22 @@ def test_simulator_failure_truncates_with_a_flag(env):
     assert truncated and not terminated and reward == 0.0
     assert "SAP did not converge" in info["simulator_error"]
     assert obs.shape == (20,)
+    assert {"x", "y", "vx", "time", "reward_terms"} <= set(info)  # what training reads
+
+
+def test_simulator_failure_does_not_crash_the_training_monitor():
+    from stable_baselines3.common.monitor import Monitor
+
+    class Failing:
+        def AdvanceTo(self, t):  # noqa: N802 (Drake's name)
+            raise RuntimeError("SAP did not converge")
+
+    env = KHR3HVEnv(weight=0.2)
+    monitored = Monitor(env, info_keywords=("x",))
+    monitored.reset(seed=0)
+    env._simulator = Failing()
+    *_, truncated, info = monitored.step(np.zeros(10))
+    assert truncated and "x" in info["episode"]
 
 
 def test_pushes_once_per_cycle_within_the_papers_range():
