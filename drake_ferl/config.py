@@ -224,6 +224,8 @@ class PPOConfig:
     # a w = 0.2 prototype fall in roll after 1.4 s on average, -1 after 2.9 s (design.md 5)
     normalize_observations: bool = True  # Table I "normalize: true" (VecNormalize)
     normalize_rewards: bool = False  # ML-Agents normalises inputs only
+    target_kl: float | None = None  # not in Table I: stop an update's epochs early when the
+    # approximate KL to the old policy passes 1.5 * target_kl (SB3); None = never
     torch_threads: int = 2
 
     def __post_init__(self) -> None:
@@ -232,6 +234,8 @@ class PPOConfig:
             _require(getattr(self, name) >= 1, f"ppo.{name} must be >= 1, got {getattr(self, name)}")
         _require(self.learning_rate > 0, f"ppo.learning_rate must be > 0, got {self.learning_rate}")
         _require(0 < self.gamma <= 1, f"ppo.gamma must be in (0, 1], got {self.gamma}")
+        _require(self.target_kl is None or self.target_kl > 0,
+                 f"ppo.target_kl must be > 0 or null, got {self.target_kl}")
 
 
 @dataclasses.dataclass
@@ -245,6 +249,8 @@ class TrainConfig:
     n_envs: int = 2  # SubprocVecEnv workers (1: in process)
     seed: int = 0
     checkpoint_every: int = 40_960  # env steps between checkpoints (two default updates)
+    init_from: str | None = None  # warm start: a run folder (or model .zip) whose weights and
+    # observation statistics start this run, e.g. a flat-ground walker fine-tuned with pushes
 
     def __post_init__(self) -> None:
         _require(self.timesteps >= 1, f"timesteps must be >= 1, got {self.timesteps}")

@@ -17,6 +17,7 @@ import numpy as np
 
 from drake_ferl.cli import UsageError, run_main, write_json
 from drake_ferl.config import (
+    ConfigError,
     EnvConfig,
     GaitConfig,
     Scenario,
@@ -100,6 +101,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--episodes", type=int, help=f"default {d.episodes}")
     p.add_argument("--seed", type=int, help=f"seed of the first episode (default {d.seed})")
     p.add_argument("--perturb", action="store_true", help="the paper's random pushes, on")
+    p.add_argument("--force-range", type=float, nargs=2, metavar=("MIN", "MAX"),
+                   help="push forces [N] (implies --perturb; default the paper's 10 300)")
     p.add_argument("--task", choices=("walk", "stairs"), help="with --reference-only (default walk)")
     p.add_argument("--html", type=Path, help="Meshcat replay of the first episode")
     p.add_argument("--json", type=Path, help="write the per-episode records and their means")
@@ -122,15 +125,14 @@ def _evaluate(args: argparse.Namespace) -> int:
     elif args.checkpoints:
         return _evaluate_checkpoints(args, settings)
     else:
-        from drake_ferl.policy_io import load_policy, read_run_config
+        from drake_ferl.policy_io import load_policy
 
         loaded = load_policy(args.run_dir, args.model)
         policy, include_phase, scenario = loaded.act, loaded.include_phase, loaded.scenario
-        env = from_dict(TrainConfig, read_run_config(args.run_dir)).env
+        env = run_env_config(args.run_dir, perturb=False)
     if env.task == "stairs":
         scenario = dataclasses.replace(scenario, sim=with_overrides(scenario.sim, terrain="stairs"))
-    env = dataclasses.replace(env, perturbation=with_overrides(
-        env.perturbation, enabled=bool(args.perturb)))
+    env = with_pushes(env, args.perturb, args.force_range)
     summary = evaluate_episodes(scenario, env, policy=policy, include_phase=include_phase,
                                 episodes=settings.episodes, seed=settings.seed, html=args.html)
     summary["settings"]["run_dir"] = str(args.run_dir) if args.run_dir else "reference-only"
@@ -143,36 +145,68 @@ def _evaluate(args: argparse.Namespace) -> int:
     return 0
 
 
-def _evaluate_checkpoints(args: argparse.Namespace, settings: EvaluateConfig) -> int:
-    """One line per checkpoint: for choosing a model, and for seeing when a run got good."""
-    from drake_ferl.policy_io import load_policy, read_run_config
+def sweep_checkpoints(run_dir: Path, env: EnvConfig, *, episodes: int, seed: int,
+                      verbose: bool = True) -> list[dict]:
+    """Evaluate every numbered checkpoint of ``run_dir``: one row each, oldest first."""
+    from drake_ferl.policy_io import load_policy
     from drake_ferl.runs import CHECKPOINT_DIR
 
-    paths = sorted((args.run_dir / CHECKPOINT_DIR).glob("model_*.zip"))
+    paths = sorted((Path(run_dir) / CHECKPOINT_DIR).glob("model_*.zip"))
     if not paths:
-        raise UsageError(f"run folder {args.run_dir} has no checkpoints")
-    env = from_dict(TrainConfig, read_run_config(args.run_dir)).env
-    env = dataclasses.replace(env, perturbation=with_overrides(
-        env.perturbation, enabled=bool(args.perturb)))
+        raise UsageError(f"run folder {run_dir} has no checkpoints")
     table = []
-    print(f"{'env steps':>10} {'survived':>8} {'vx [m/s]':>8} {'drift [m]':>9} {'max drift':>9}")
+    if verbose:
+        print(f"{'env steps':>10} {'survived':>8} {'vx [m/s]':>8} {'drift [m]':>9} "
+              f"{'max drift':>9} {'return':>8}")
     for path in paths:
-        loaded = load_policy(args.run_dir, path)
+        loaded = load_policy(run_dir, path)
         summary = evaluate_episodes(loaded.scenario, env, policy=loaded.act,
                                     include_phase=loaded.include_phase,
-                                    episodes=settings.episodes, seed=settings.seed)
+                                    episodes=episodes, seed=seed)
         m = summary["mean"]
         row = {"checkpoint": path.name, "env_steps": int(path.stem.split("_")[-1]),
                "survived_fraction": m["survived_fraction"], "mean_vx": m["mean_vx"],
                "lateral_drift": m["lateral_drift"],
                "max_lateral_drift": max(e["lateral_drift"] for e in summary["episodes"]),
-               "survival_time": m["survival_time"]}
+               "survival_time": m["survival_time"], "return": m["return"]}
         table.append(row)
-        print(f"{row['env_steps']:>10,} {row['survived_fraction']:>8.0%} {row['mean_vx']:>8.3f} "
-              f"{row['lateral_drift']:>9.3f} {row['max_lateral_drift']:>9.3f}")
+        if verbose:
+            print(f"{row['env_steps']:>10,} {row['survived_fraction']:>8.0%} "
+                  f"{row['mean_vx']:>8.3f} {row['lateral_drift']:>9.3f} "
+                  f"{row['max_lateral_drift']:>9.3f} {row['return']:>8.1f}", flush=True)
+    return table
+
+
+def run_env_config(run_dir: Path, perturb: bool | None,
+                   force_range: tuple[float, float] | None = None) -> EnvConfig:
+    """The env a run trained on, with the pushes switched as asked (None: as it trained)."""
+    from drake_ferl.policy_io import read_run_config
+
+    env = from_dict(TrainConfig, read_run_config(run_dir)).env
+    if perturb is None and force_range is None:
+        return env
+    return with_pushes(env, bool(perturb), force_range)
+
+
+def with_pushes(env: EnvConfig, perturb: bool,
+                force_range: tuple[float, float] | None = None) -> EnvConfig:
+    """``env`` with pushes on or off (``force_range`` [N] implies on)."""
+    changes: dict = {"enabled": bool(perturb or force_range)}
+    if force_range is not None:
+        changes.update(force_min=float(force_range[0]), force_max=float(force_range[1]))
+    try:
+        return dataclasses.replace(env, perturbation=with_overrides(env.perturbation, **changes))
+    except ConfigError as error:
+        raise UsageError(f"--force-range: {error}") from None
+
+
+def _evaluate_checkpoints(args: argparse.Namespace, settings: EvaluateConfig) -> int:
+    """One line per checkpoint: for choosing a model, and for seeing when a run got good."""
+    env = run_env_config(args.run_dir, args.perturb, args.force_range)
+    table = sweep_checkpoints(args.run_dir, env, episodes=settings.episodes, seed=settings.seed)
     if args.json:
         write_json(args.json, {"checkpoints": table, "episodes": settings.episodes,
-                               "seed": settings.seed, "perturb": bool(args.perturb)})
+                               "seed": settings.seed, "perturb": env.perturbation.enabled})
         print(f"wrote {args.json}")
     return 0
 

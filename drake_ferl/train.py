@@ -85,10 +85,63 @@ def build_model(config: TrainConfig, venv, run_dir: Path):
     return PPO("MlpPolicy", venv, n_steps=config.n_steps, batch_size=ppo.batch_size,
                learning_rate=ppo.learning_rate, ent_coef=ppo.ent_coef,
                clip_range=ppo.clip_range, gae_lambda=ppo.gae_lambda, n_epochs=ppo.n_epochs,
-               gamma=ppo.gamma, seed=config.seed, device="cpu", verbose=0,
+               gamma=ppo.gamma, target_kl=ppo.target_kl, seed=config.seed, device="cpu",
+               verbose=0,
                tensorboard_log=str(run_dir / TENSORBOARD_DIR),
                policy_kwargs={"net_arch": {"pi": layers, "vf": layers},
                               "log_std_init": ppo.log_std_init})
+
+
+def warm_start_files(config: TrainConfig) -> tuple[Path, Path]:
+    """The model and the observation statistics that ``config.init_from`` names (a run
+    folder's ``model.zip``, or one model ``.zip`` with its statistics beside it), checked to fit
+    this run's observations and networks before anything is written."""
+    from stable_baselines3 import PPO
+
+    from drake_ferl.policy_io import normalization_path_for
+    from drake_ferl.systems.observer import observation_size
+
+    path = Path(config.init_from)
+    model_path = path / MODEL_FILE if path.is_dir() else path
+    stats_path = normalization_path_for(model_path)
+    for required in (model_path, stats_path):
+        if not required.is_file():
+            raise UsageError(f"init_from {config.init_from}: {required} does not exist")
+    try:
+        source = PPO.load(model_path, device="cpu")
+    except Exception as error:  # zip, pickle and torch errors alike
+        raise UsageError(f"init_from {config.init_from}: {model_path} is unreadable: {error}") from None
+    num_obs = int(np.prod(source.observation_space.shape))
+    expected = observation_size(config.env.include_phase)
+    layers = [config.ppo.hidden_units] * config.ppo.hidden_layers
+    arch = source.policy_kwargs.get("net_arch")
+    if num_obs != expected or arch != {"pi": layers, "vf": layers}:
+        raise UsageError(
+            f"init_from {config.init_from} does not fit this run: its model takes {num_obs} "
+            f"observations with networks {arch}, this run has {expected} and "
+            f"{{'pi': {layers}, 'vf': {layers}}}")
+    return model_path, stats_path
+
+
+def warm_start(config: TrainConfig, run_dir: Path):
+    """A new model and vector env whose weights and observation statistics come from
+    ``config.init_from``; everything else (rewards, pushes, PPO settings) is this run's."""
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    model_path, stats_path = warm_start_files(config)
+    venv = build_vec_env(config)
+    try:
+        loaded = VecNormalize.load(str(stats_path), venv.venv)
+        model = build_model(config, loaded, run_dir)
+        model.set_parameters(str(model_path), exact_match=True, device="cpu")
+    except (RuntimeError, ValueError, KeyError, AssertionError) as error:
+        venv.close()
+        raise UsageError(f"init_from {config.init_from}: it does not fit this run's "
+                         f"observations or networks ({error})") from None
+    loaded.training = True
+    loaded.norm_obs, loaded.norm_reward = (config.ppo.normalize_observations,
+                                           config.ppo.normalize_rewards)
+    return loaded, model
 
 
 class TrainingMonitor(BaseCallback):
@@ -215,6 +268,8 @@ def _parser() -> argparse.ArgumentParser:
                    help="a TrainConfig YAML (any subset of its fields); flags override it")
     p.add_argument("--run-dir", type=Path, help="default runs/<task>-<variant>-seed<seed>")
     p.add_argument("--resume", type=Path, metavar="RUN_DIR", help="continue an interrupted run")
+    p.add_argument("--init-from", metavar="RUN_DIR",
+                   help="warm start a new run from a trained run folder (or model .zip)")
     p.add_argument("--force", action="store_true", help="overwrite an existing run folder")
     return p
 
@@ -235,7 +290,7 @@ def resolve_config(args: argparse.Namespace) -> TrainConfig:
     env = with_overrides(config.env, task=args.task, perturbation=perturbation)
     return with_overrides(
         config, scenario=dataclasses.replace(scenario, control=control, gait=gait), env=env,
-        timesteps=args.timesteps, n_envs=args.n_envs, seed=args.seed)
+        timesteps=args.timesteps, n_envs=args.n_envs, seed=args.seed, init_from=args.init_from)
 
 
 def default_run_dir(config: TrainConfig) -> Path:
@@ -261,6 +316,8 @@ def _train(args: argparse.Namespace) -> int:
         append_command(run_dir, args.argv)
     else:
         config = resolve_config(args)
+        if config.init_from:
+            warm_start_files(config)  # a bad source fails before the run folder is made
         run_dir = args.run_dir or default_run_dir(config)
         if run_dir.exists() and any(run_dir.iterdir()):
             if not args.force:
@@ -283,6 +340,8 @@ def train(config: TrainConfig, run_dir: Path, resume: bool = False) -> int:
         venv = build_vec_env(config, run_dir / NORMALIZATION_FILE)
         model = PPO.load(run_dir / MODEL_FILE, env=venv, device="cpu",
                          tensorboard_log=str(run_dir / TENSORBOARD_DIR))
+    elif config.init_from:
+        venv, model = warm_start(config, run_dir)
     else:
         venv = build_vec_env(config)
         model = build_model(config, venv, run_dir)

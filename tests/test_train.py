@@ -151,3 +151,85 @@ def test_evaluate_reference_only(tmp_path):
     out = tmp_path / "ref.json"
     assert evaluate.main(["--reference-only", "--episodes", "1", "--json", str(out)]) == 0
     assert json.loads(out.read_text())["settings"]["weight"] == 0.0
+
+
+def test_evaluate_force_range(tmp_path, capsys):
+    out = tmp_path / "ref.json"
+    assert evaluate.main(["--reference-only", "--episodes", "1", "--force-range", "20", "40",
+                          "--json", str(out)]) == 0
+    data = json.loads(out.read_text())
+    pushes = data["settings"]["perturbation"]
+    assert pushes["enabled"] and (pushes["force_min"], pushes["force_max"]) == (20.0, 40.0)
+    episode = data["episodes"][0]
+    # every push is 20-40 N for 5 ms: 0.1-0.2 N s each, one per 0.8 s cycle of the 25 s (the
+    # 32nd cycle ends after 25 s, so its push falls inside the episode with probability 1/4)
+    assert 0.1 * episode["pushes"] <= episode["impulse_total"] <= 0.2 * episode["pushes"]
+    assert episode["pushes"] in (31, 32)
+    assert evaluate.main(["--reference-only", "--force-range", "300", "10"]) == 2
+    assert "force_min <= force_max" in capsys.readouterr().err
+
+
+def test_warm_start_copies_the_weights_and_statistics(tmp_path, small_config):
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    source = tmp_path / "source"
+    assert train.main(["--timesteps", "64", "--n-envs", "1", "--config", str(small_config),
+                       "--run-dir", str(source)]) == 0
+    config = train.resolve_config(train._parser().parse_args(
+        ["--config", str(small_config), "--n-envs", "1", "--perturb",
+         "--init-from", str(source)]))
+    venv, model = train.warm_start(config, tmp_path / "target")
+    try:
+        expected = PPO.load(source / "model.zip", device="cpu").policy.state_dict()
+        for name, value in model.policy.state_dict().items():
+            assert np.array_equal(value.numpy(), expected[name].numpy()), name
+        saved = VecNormalize.load(str(source / "vecnormalize.pkl"), venv.venv)
+        assert np.array_equal(venv.obs_rms.mean, saved.obs_rms.mean)
+        assert venv.training
+        assert config.env.perturbation.enabled  # the new run's own task, not the source's
+    finally:
+        venv.close()
+
+
+def test_warm_start_bad_sources_exit_2(tmp_path, small_config, capsys):
+    argv = ["--timesteps", "64", "--n-envs", "1", "--config", str(small_config)]
+    assert train.main([*argv, "--run-dir", str(tmp_path / "a"),
+                       "--init-from", str(tmp_path / "missing")]) == 2
+    assert "init_from" in capsys.readouterr().err and not (tmp_path / "a").exists()
+    phase = make_run_folder(tmp_path / "phase", num_obs=22)
+    assert train.main([*argv, "--run-dir", str(tmp_path / "b"), "--init-from", str(phase)]) == 2
+    assert "does not fit" in capsys.readouterr().err and not (tmp_path / "b").exists()
+
+
+def test_promote_exports_the_best_checkpoint(tmp_path, small_config):
+    from drake_ferl import promote
+
+    run = tmp_path / "run"
+    assert train.main(["--timesteps", "128", "--n-envs", "1", "--config", str(small_config),
+                       "--run-dir", str(run)]) == 0
+    out = tmp_path / "best"
+    assert promote.main([str(run), "--out", str(out), "--episodes", "1"]) == 0
+    selection = json.loads((out / "selection.json").read_text())
+    rows = selection["checkpoints"]
+    assert [r["env_steps"] for r in rows] == [64, 128]
+    chosen = selection["chosen"]
+    assert chosen == max(rows, key=lambda r: (r["survived_fraction"], r["return"]))
+    source = run / "checkpoints" / chosen["checkpoint"]
+    assert (out / "model.zip").read_bytes() == source.read_bytes()
+    stats = source.with_name(source.name.replace("model_", "vecnormalize_").replace(".zip", ".pkl"))
+    assert (out / "vecnormalize.pkl").read_bytes() == stats.read_bytes()
+    for name in ("config.yaml", "progress.csv", "command.txt", "git.txt"):
+        assert (out / name).is_file(), name
+    assert not (out / "checkpoints").exists()
+    # the exported folder is a run folder that evaluate accepts, and nothing is overwritten
+    assert evaluate.main([str(out), "--episodes", "1"]) == 0
+    assert promote.main([str(run), "--out", str(out), "--episodes", "1"]) == 2
+
+
+def test_promote_best_checkpoint_rule():
+    from drake_ferl.promote import best_checkpoint
+
+    rows = [{"survived_fraction": 1.0, "return": 10.0}, {"survived_fraction": 0.8, "return": 99.0},
+            {"survived_fraction": 1.0, "return": 12.0}]
+    assert best_checkpoint(rows) is rows[2]
