@@ -239,6 +239,27 @@ class PPOConfig:
 
 
 @dataclasses.dataclass
+class PushCurriculum:
+    """Training only: start the pushes weak and make them stronger as the policy copes.
+
+    Episodes first push with at most ``start_force_max``; after every PPO update in which at
+    least ``promote_at`` of the finished training episodes lasted the whole episode, the
+    ceiling rises by ``step`` up to ``env.perturbation.force_max`` (the paper's 300 N)."""
+
+    enabled: bool = False
+    start_force_max: float = 50.0  # N; the reference alone survives single pushes this strong
+    step: float = 25.0  # N
+    promote_at: float = 0.5  # fraction of an update's finished episodes that last 25 s
+
+    def __post_init__(self) -> None:
+        _require(self.start_force_max > 0,
+                 f"push_curriculum.start_force_max must be > 0 N, got {self.start_force_max}")
+        _require(self.step > 0, f"push_curriculum.step must be > 0 N, got {self.step}")
+        _require(0 < self.promote_at <= 1,
+                 f"push_curriculum.promote_at must be in (0, 1], got {self.promote_at}")
+
+
+@dataclasses.dataclass
 class TrainConfig:
     """One training run: the scenario, the task, PPO, and the budget."""
 
@@ -249,6 +270,7 @@ class TrainConfig:
     n_envs: int = 2  # SubprocVecEnv workers (1: in process)
     seed: int = 0
     checkpoint_every: int = 40_960  # env steps between checkpoints (two default updates)
+    push_curriculum: PushCurriculum = dataclasses.field(default_factory=PushCurriculum)
     init_from: str | None = None  # warm start: a run folder (or model .zip) whose weights and
     # observation statistics start this run, e.g. a flat-ground walker fine-tuned with pushes
 
@@ -257,6 +279,12 @@ class TrainConfig:
         _require(self.n_envs >= 1, f"n_envs must be >= 1, got {self.n_envs}")
         _require(self.checkpoint_every >= 1,
                  f"checkpoint_every must be >= 1, got {self.checkpoint_every}")
+        _require(not self.push_curriculum.enabled or self.env.perturbation.enabled,
+                 "push_curriculum.enabled needs env.perturbation.enabled")
+        _require(not self.push_curriculum.enabled
+                 or self.env.perturbation.force_min <= self.push_curriculum.start_force_max,
+                 f"push_curriculum.start_force_max ({self.push_curriculum.start_force_max} N) "
+                 f"must be >= env.perturbation.force_min ({self.env.perturbation.force_min} N)")
         _require(self.ppo.buffer_size % self.n_envs == 0,
                  f"ppo.buffer_size ({self.ppo.buffer_size}) must be a multiple of n_envs "
                  f"({self.n_envs})")

@@ -137,6 +137,14 @@ class KHR3HVEnv(gym.Env):
         self._pushes: list[Push] = []
         self._last_obs = np.zeros(size, np.float32)
 
+    def set_push_force_max(self, force_max: float) -> None:
+        """Change the strongest push of the episodes from the next reset on (the training
+        curriculum). Needs an env made with pushes on."""
+        if not self.config.perturbation.enabled:
+            raise ConfigError("set_push_force_max needs an env made with perturbation on")
+        perturbation = with_overrides(self.config.perturbation, force_max=float(force_max))
+        self.config = dataclasses.replace(self.config, perturbation=perturbation)
+
     # --- Gymnasium API ----------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)

@@ -146,14 +146,17 @@ def _evaluate(args: argparse.Namespace) -> int:
 
 
 def sweep_checkpoints(run_dir: Path, env: EnvConfig, *, episodes: int, seed: int,
-                      verbose: bool = True) -> list[dict]:
-    """Evaluate every numbered checkpoint of ``run_dir``: one row each, oldest first."""
+                      min_steps: int = 0, verbose: bool = True) -> list[dict]:
+    """Evaluate every numbered checkpoint of ``run_dir`` from ``min_steps`` env steps on: one
+    row each, oldest first."""
     from drake_ferl.policy_io import load_policy
     from drake_ferl.runs import CHECKPOINT_DIR
 
-    paths = sorted((Path(run_dir) / CHECKPOINT_DIR).glob("model_*.zip"))
+    paths = [p for p in sorted((Path(run_dir) / CHECKPOINT_DIR).glob("model_*.zip"))
+             if int(p.stem.split("_")[-1]) >= min_steps]
     if not paths:
-        raise UsageError(f"run folder {run_dir} has no checkpoints")
+        raise UsageError(f"run folder {run_dir} has no checkpoints"
+                         + (f" from {min_steps:,} env steps on" if min_steps else ""))
     table = []
     if verbose:
         print(f"{'env steps':>10} {'survived':>8} {'vx [m/s]':>8} {'drift [m]':>9} "

@@ -60,6 +60,8 @@ def _parser() -> argparse.ArgumentParser:
                    help=f"validation episodes per checkpoint (default {d.episodes})")
     p.add_argument("--seed", type=int, default=d.seed,
                    help=f"first validation seed (default {d.seed})")
+    p.add_argument("--min-steps", type=int, default=0,
+                   help="skip checkpoints before this many env steps (default: none skipped)")
     p.add_argument("--perturb", action="store_true",
                    help="validate with the paper's pushes on (default: as the run trained)")
     p.add_argument("--force", action="store_true", help="overwrite a non-empty --out")
@@ -76,7 +78,8 @@ def _promote(args: argparse.Namespace) -> int:
     if args.out.exists() and any(args.out.iterdir()) and not args.force:
         raise UsageError(f"{args.out} already exists; pass --force to overwrite it")
     env = run_env_config(args.run_dir, perturb=True if args.perturb else None)
-    table = sweep_checkpoints(args.run_dir, env, episodes=args.episodes, seed=args.seed)
+    table = sweep_checkpoints(args.run_dir, env, episodes=args.episodes, seed=args.seed,
+                              min_steps=args.min_steps)
     best = best_checkpoint(table)
     if args.out.exists():
         shutil.rmtree(args.out)
@@ -84,6 +87,7 @@ def _promote(args: argparse.Namespace) -> int:
     write_json(args.out / SELECTION_FILE, {
         "run_dir": str(args.run_dir), "chosen": best, "rule": __doc__.strip().splitlines()[-1],
         "episodes": args.episodes, "seed": args.seed, "perturb": env.perturbation.enabled,
+        "min_steps": args.min_steps,
         "checkpoints": table})
     print(f"best: {best['checkpoint']} ({best['env_steps']:,} env steps, survived "
           f"{best['survived_fraction']:.0%}, return {best['return']:.1f}); wrote {args.out}")

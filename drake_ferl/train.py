@@ -37,7 +37,7 @@ from drake_ferl.runs import (
 
 PROGRESS_COLUMNS = ("env_steps", "simulated_seconds", "paper_steps", "wall_seconds", "episodes",
                     "mean_episode_reward", "mean_episode_seconds", "mean_forward_speed",
-                    "full_length_fraction")
+                    "full_length_fraction", "push_force_max")
 
 
 def make_env(config: TrainConfig, in_subprocess: bool):
@@ -148,11 +148,17 @@ class TrainingMonitor(BaseCallback):
     """Progress bar, learning-curve CSV per PPO update, and periodic checkpoints."""
 
     def __init__(self, run_dir: Path, config: TrainConfig, venv, rows: list[dict],
-                 wall_offset: float) -> None:
+                 state: dict) -> None:
         super().__init__()
         self.run_dir, self.config, self.venv = run_dir, config, venv
         self.rows = rows
-        self.wall_offset = wall_offset
+        self.wall_offset = float(state.get("wall_seconds", 0.0))
+        pushes, curriculum = config.env.perturbation, config.push_curriculum
+        self.push_force_max = math.nan  # the strongest push now sampled (nan: no pushes)
+        if curriculum.enabled:
+            self.push_force_max = float(state.get("push_force_max", curriculum.start_force_max))
+        elif pushes.enabled:
+            self.push_force_max = pushes.force_max
         self.period = config.scenario.sim.control_period
         self.episodes: list[tuple[float, float, float]] = []
         self.recent: list[float] = []
@@ -166,6 +172,8 @@ class TrainingMonitor(BaseCallback):
 
         self.start_steps = self.num_timesteps
         self.start_wall = time.perf_counter()
+        if self.config.push_curriculum.enabled:
+            self.venv.env_method("set_push_force_max", self.push_force_max)
         every = self.config.checkpoint_every
         self.next_checkpoint = (self.num_timesteps // every + 1) * every
         self.bar = tqdm(total=self.config.timesteps, initial=self.num_timesteps,
@@ -200,9 +208,11 @@ class TrainingMonitor(BaseCallback):
             rate = (self.num_timesteps - self.start_steps) / max(
                 time.perf_counter() - self.start_wall, 1e-9)
             reward = np.mean(self.recent) if self.recent else float("nan")
+            pushes = (f", pushes <= {self.push_force_max:.0f} N"
+                      if self.config.push_curriculum.enabled else "")
             self.bar.set_postfix_str(
                 f"sim {self.num_timesteps * self.period:,.0f} s, ep reward {reward:.0f}, "
-                f"{rate:,.0f} steps/s", refresh=False)
+                f"{rate:,.0f} steps/s{pushes}", refresh=False)
         if self.num_timesteps >= self.next_checkpoint:
             self.checkpoint(numbered=True)
             self.next_checkpoint += self.config.checkpoint_every
@@ -220,20 +230,35 @@ class TrainingMonitor(BaseCallback):
         else:
             row_stats = (0, math.nan, math.nan, math.nan, math.nan)
         self.rows.append(dict(zip(PROGRESS_COLUMNS, (
-            steps, sim_s, sim_s / PAPER_TIME_STEP, self.wall(), *row_stats),
-            strict=True)))
+            steps, sim_s, sim_s / PAPER_TIME_STEP, self.wall(), *row_stats,
+            self.push_force_max), strict=True)))
         self.episodes = []
+        self._advance_curriculum(row_stats[4])
         write_progress(self.run_dir, self.rows)
         self.checkpoint(numbered=False)
         self._on_rollout_end_threads()
+
+    def _advance_curriculum(self, full_length_fraction: float) -> None:
+        """Raise the push ceiling by one step after an update the policy coped with."""
+        curriculum = self.config.push_curriculum
+        ceiling = self.config.env.perturbation.force_max
+        if (curriculum.enabled and full_length_fraction >= curriculum.promote_at
+                and self.push_force_max < ceiling):
+            self.push_force_max = min(self.push_force_max + curriculum.step, ceiling)
+            self.venv.env_method("set_push_force_max", self.push_force_max)
+
+    def state(self, finished: bool) -> dict:
+        state = {"env_steps": self.num_timesteps, "wall_seconds": self.wall(),
+                 "finished": finished}
+        if self.config.push_curriculum.enabled:
+            state["push_force_max"] = self.push_force_max
+        return state
 
     def checkpoint(self, numbered: bool) -> Path:
         path = save_model_and_statistics(
             self.model, self.venv, self.run_dir,
             self.num_timesteps if numbered else None)
-        write_state(self.run_dir, {"env_steps": self.num_timesteps,
-                                   "wall_seconds": self.wall(),
-                                   "finished": False})
+        write_state(self.run_dir, self.state(finished=False))
         return path
 
     def _on_training_end(self) -> None:
@@ -249,7 +274,9 @@ def read_progress(run_dir: Path) -> list[dict]:
     if not path.exists() or path.stat().st_size == 0:
         return []
     table = np.atleast_1d(np.genfromtxt(path, delimiter=",", names=True))
-    return [{c: float(row[c]) for c in PROGRESS_COLUMNS} for row in table]
+    names = table.dtype.names  # a run from before a column existed gets nan in it
+    return [{c: float(row[c]) if c in names else math.nan for c in PROGRESS_COLUMNS}
+            for row in table]
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -351,7 +378,7 @@ def train(config: TrainConfig, run_dir: Path, resume: bool = False) -> int:
         print(f"{run_dir} has already trained {done:,} of {config.timesteps:,} steps")
         venv.close()
         return 0
-    monitor = TrainingMonitor(run_dir, config, venv, rows, float(state.get("wall_seconds", 0.0)))
+    monitor = TrainingMonitor(run_dir, config, venv, rows, state)
     previous = signal.signal(signal.SIGTERM, _raise_keyboard_interrupt)
     interrupted = False
     try:
@@ -364,8 +391,7 @@ def train(config: TrainConfig, run_dir: Path, resume: bool = False) -> int:
         if monitor.bar is not None:
             monitor.bar.close()
     path = monitor.checkpoint(numbered=True)
-    write_state(run_dir, {"env_steps": model.num_timesteps, "wall_seconds": monitor.wall(),
-                          "finished": not interrupted})
+    write_state(run_dir, monitor.state(finished=not interrupted))
     venv.close()
     if interrupted:
         print(f"interrupted at {model.num_timesteps:,} steps; checkpoint {path}. "

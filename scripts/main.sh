@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The main job: set up .venv (reused when up to date), write the systems diagram, train the
-# default FERL walker (w = 0.2, drake_ferl/configs/ferl_walk.yaml), evaluate it over 10 seeds
-# in the closed-loop Drake diagram, and write its HTML replay.
-# Re-running it continues an interrupted training run and skips a finished one.
+# default FERL walker (w = 0.2, drake_ferl/configs/ferl_walk.yaml), pick its best checkpoint on
+# validation seeds (promote: PPO's last update is not always its best), evaluate that over 10
+# other seeds in the closed-loop Drake diagram, and write its HTML replay.
+# Re-running it continues an interrupted training run and skips the finished steps.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bash "$root/scripts/setup.sh"
@@ -17,6 +18,9 @@ elif [ -f "$run/model.zip" ]; then
 else
   $py -m drake_ferl.train --config drake_ferl/configs/ferl_walk.yaml --run-dir "$run"
 fi
-$py -m drake_ferl.evaluate "$run" --episodes 10 --json "$run/evaluation.json" \
-  --html "$run/replay.html"
-echo "open $run/replay.html in a browser to watch the walker (it works offline)"
+if [ ! -f "$run/best/selection.json" ]; then
+  $py -m drake_ferl.promote "$run" --out "$run/best" --force
+fi
+$py -m drake_ferl.evaluate "$run/best" --episodes 10 --json "$run/best/evaluation.json" \
+  --html "$run/best/replay.html"
+echo "open $run/best/replay.html in a browser to watch the walker (it works offline)"

@@ -181,6 +181,18 @@ def test_pushes_once_per_cycle_within_the_papers_range():
         assert p.duration == 0.005 and p.impulse == pytest.approx(np.abs(force).max() * 0.005)
 
 
+def test_push_ceiling_changes_from_the_next_reset():
+    from drake_ferl.config import ConfigError
+
+    env = KHR3HVEnv(weight=0.2, perturbation=True)
+    env.set_push_force_max(40.0)
+    env.reset(seed=5)
+    forces = [np.abs(np.array(p.force)).max() for p in env.pushes]
+    assert 10.0 <= min(forces) and max(forces) <= 40.0 and len(forces) >= 31
+    with pytest.raises(ConfigError, match="perturbation on"):
+        KHR3HVEnv(weight=0.2).set_push_force_max(40.0)
+
+
 def test_plain_rl_and_phase_options():
     from drake_ferl.config import ConfigError
 

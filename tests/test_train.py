@@ -233,3 +233,27 @@ def test_promote_best_checkpoint_rule():
     rows = [{"survived_fraction": 1.0, "return": 10.0}, {"survived_fraction": 0.8, "return": 99.0},
             {"survived_fraction": 1.0, "return": 12.0}]
     assert best_checkpoint(rows) is rows[2]
+
+
+def test_push_curriculum_raises_the_ceiling_and_resumes(tmp_path):
+    # 0.2 s episodes (10 steps) always last their whole length, so every update promotes
+    config = tmp_path / "curriculum.yaml"
+    config.write_text(yaml.safe_dump({
+        **SMALL, "env": {"episode_seconds": 0.2, "perturbation": {"enabled": True}},
+        "push_curriculum": {"enabled": True, "start_force_max": 50.0, "step": 25.0}}))
+    run = tmp_path / "run"
+    assert train.main(["--timesteps", "128", "--n-envs", "1", "--config", str(config),
+                       "--run-dir", str(run)]) == 0
+    rows = np.genfromtxt(run / "progress.csv", delimiter=",", names=True)
+    assert list(rows["push_force_max"]) == [50.0, 75.0]  # the ceiling each update trained with
+    assert json.loads((run / "state.json").read_text())["push_force_max"] == 100.0
+    assert train.main(["--resume", str(run), "--timesteps", "192"]) == 0
+    rows = np.genfromtxt(run / "progress.csv", delimiter=",", names=True)
+    assert list(rows["push_force_max"]) == [50.0, 75.0, 100.0]
+
+
+def test_push_curriculum_needs_pushes(tmp_path, capsys):
+    config = tmp_path / "bad.yaml"
+    config.write_text(yaml.safe_dump({"push_curriculum": {"enabled": True}}))
+    assert train.main(["--config", str(config)]) == 2
+    assert "push_curriculum.enabled needs env.perturbation.enabled" in capsys.readouterr().err
