@@ -5,7 +5,7 @@ from __future__ import annotations
 import importlib
 import sys
 
-VERBS = ("train", "evaluate", "promote", "play", "diagram", "plot_gait", "curves", "bench")
+VERBS = ("train", "evaluate", "promote", "play", "diagram", "plot_gait", "curves", "bench", "feasibility")
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -50,10 +50,13 @@ class FootPaths:
 class SinusoidalGait:
     """Ankle targets and joint references q_ref(t), qdot_ref(t) of the reference gait."""
 
-    def __init__(self, config: GaitConfig, robot: RobotModel) -> None:
+    def __init__(self, config: GaitConfig, robot: RobotModel, validate: bool = True) -> None:
+        """``validate=False`` skips the reach and joint-limit refusal, for the feasibility
+        pass, which reports those as verdicts with margins instead."""
         self.config = config
         self.robot = robot
-        self._validate()
+        if validate:
+            self._validate()
 
     # --- foot paths -------------------------------------------------------------------------
     def envelope(self, t: np.ndarray) -> np.ndarray:
