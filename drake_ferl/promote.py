@@ -64,6 +64,8 @@ def _parser() -> argparse.ArgumentParser:
                    help="skip checkpoints before this many env steps (default: none skipped)")
     p.add_argument("--perturb", action="store_true",
                    help="validate with the paper's pushes on (default: as the run trained)")
+    p.add_argument("--force-range", type=float, nargs=2, metavar=("MIN", "MAX"),
+                   help="validate with pushes of this range [N] (implies --perturb)")
     p.add_argument("--force", action="store_true", help="overwrite a non-empty --out")
     return p
 
@@ -77,7 +79,8 @@ def _promote(args: argparse.Namespace) -> int:
         raise UsageError("--out must be a different folder from RUN_DIR")
     if args.out.exists() and any(args.out.iterdir()) and not args.force:
         raise UsageError(f"{args.out} already exists; pass --force to overwrite it")
-    env = run_env_config(args.run_dir, perturb=True if args.perturb else None)
+    env = run_env_config(args.run_dir, perturb=True if args.perturb else None,
+                         force_range=args.force_range)
     table = sweep_checkpoints(args.run_dir, env, episodes=args.episodes, seed=args.seed,
                               min_steps=args.min_steps)
     best = best_checkpoint(table)
@@ -87,7 +90,7 @@ def _promote(args: argparse.Namespace) -> int:
     write_json(args.out / SELECTION_FILE, {
         "run_dir": str(args.run_dir), "chosen": best, "rule": __doc__.strip().splitlines()[-1],
         "episodes": args.episodes, "seed": args.seed, "perturb": env.perturbation.enabled,
-        "min_steps": args.min_steps,
+        "min_steps": args.min_steps, "force_range": args.force_range,
         "checkpoints": table})
     print(f"best: {best['checkpoint']} ({best['env_steps']:,} env steps, survived "
           f"{best['survived_fraction']:.0%}, return {best['return']:.1f}); wrote {args.out}")
