@@ -21,23 +21,44 @@ from drake_ferl.cli import UsageError, run_main, write_json
 from drake_ferl.config import atomic_write_bytes
 from drake_ferl.runs import PROGRESS_FILE
 
+# --metric: the progress.csv column each curve shows, and its axis label. Rewards of runs with
+# different reward variants do not compare; episode length and speed do.
+METRICS = {
+    "reward": ("mean_episode_reward", "mean training-episode reward"),
+    "episode_seconds": ("mean_episode_seconds", "mean training-episode length [s]"),
+    "full_length": ("full_length_fraction", "training episodes lasting the whole 25 s"),
+    "forward_speed": ("mean_forward_speed", "mean training-episode forward speed [m/s]"),
+}
+
 
 @dataclasses.dataclass(frozen=True)
 class Curve:
     label: str
     paper_steps: np.ndarray
     wall_seconds: np.ndarray
-    reward: np.ndarray  # mean episode reward per update (NaN where no episode ended)
+    reward: np.ndarray  # the metric per update (NaN where no episode ended): by default the
+    # mean episode reward
     episode_seconds: np.ndarray
 
 
-def load_curve(run_dir: Path, label: str | None = None) -> Curve:
+def load_curve(run_dir: Path, label: str | None = None, metric: str = "reward",
+               max_paper_steps: float | None = None) -> Curve:
+    """A run's learning curve from its progress.csv, up to ``max_paper_steps`` if given."""
     path = Path(run_dir) / PROGRESS_FILE
     if not path.is_file():
         raise UsageError(f"run folder {run_dir} has no {PROGRESS_FILE}")
+    if metric not in METRICS:
+        raise UsageError(f"unknown metric {metric!r} (known: {', '.join(METRICS)})")
     table = np.atleast_1d(np.genfromtxt(path, delimiter=",", names=True))
+    column = METRICS[metric][0]
+    if column not in table.dtype.names:
+        raise UsageError(f"{path} has no column {column}")
+    if max_paper_steps is not None:
+        table = table[table["paper_steps"] <= max_paper_steps]
+        if len(table) == 0:
+            raise UsageError(f"{path} has no update within {max_paper_steps:g} paper steps")
     return Curve(label or Path(run_dir).name, table["paper_steps"], table["wall_seconds"],
-                 table["mean_episode_reward"], table["mean_episode_seconds"])
+                 table[column], table["mean_episode_seconds"])
 
 
 def smooth(values: np.ndarray, window: int) -> np.ndarray:
@@ -74,7 +95,7 @@ def steps_to_fraction_of_final(curve: Curve, fraction: float = 0.95, window: int
     return float(curve.paper_steps[first]), final
 
 
-def plot(curves: list[Curve], window: int = 3):
+def plot(curves: list[Curve], window: int = 3, ylabel: str = METRICS["reward"][1]):
     import matplotlib
 
     matplotlib.use("Agg")
@@ -91,7 +112,7 @@ def plot(curves: list[Curve], window: int = 3):
     ax_steps.set_xlabel("paper-equivalent steps (simulated s / 5 ms) [M]")
     ax_wall.set_xlabel("wall-clock time on this machine [min]")
     for ax in (ax_steps, ax_wall):
-        ax.set_ylabel("mean training-episode reward")
+        ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3)
         ax.legend()
     fig.suptitle(f"Learning curves (smoothed over {window} updates; dotted: 95 % of the maximum)")
@@ -103,7 +124,8 @@ def _main(args: argparse.Namespace) -> int:
     labels = args.labels or [None] * len(args.run_dirs)
     if len(labels) != len(args.run_dirs):
         raise UsageError(f"{len(labels)} labels for {len(args.run_dirs)} run folders")
-    curves = [load_curve(run, label) for run, label in zip(args.run_dirs, labels, strict=True)]
+    curves = [load_curve(run, label, args.metric, args.max_paper_steps)
+              for run, label in zip(args.run_dirs, labels, strict=True)]
     summary = {}
     for curve in curves:
         at, best = steps_to_fraction_of_max(curve, 0.95, args.window)
@@ -115,12 +137,12 @@ def _main(args: argparse.Namespace) -> int:
                                 "wall_minutes_total": float(curve.wall_seconds[-1] / 60)}
         reach = f"{at / 1e6:.2f} M" if at is not None else "never"
         reach_final = f"{at_final / 1e6:.2f} M" if at_final is not None else "never"
-        print(f"{curve.label}: 95 % of max ({best:.0f}) at {reach} paper steps; 95 % of final "
-              f"({final:.0f}) at {reach_final}; {curve.paper_steps[-1] / 1e6:.2f} M steps, "
+        print(f"{curve.label}: 95 % of max ({best:.4g}) at {reach} paper steps; 95 % of final "
+              f"({final:.4g}) at {reach_final}; {curve.paper_steps[-1] / 1e6:.2f} M steps, "
               f"{curve.wall_seconds[-1] / 60:.1f} min")
     if args.out:
         buffer = io.BytesIO()
-        plot(curves, args.window).savefig(buffer, format="png", dpi=110)
+        plot(curves, args.window, METRICS[args.metric][1]).savefig(buffer, format="png", dpi=110)
         atomic_write_bytes(args.out, buffer.getvalue())
         print(f"wrote {args.out}")
     if args.json:
@@ -133,6 +155,10 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("run_dirs", type=Path, nargs="+", metavar="RUN_DIR")
     p.add_argument("--labels", nargs="+", help="one legend label per run folder")
     p.add_argument("--window", type=int, default=3, help="smoothing window in updates")
+    p.add_argument("--metric", default="reward", choices=tuple(METRICS),
+                   help="what to plot and measure (default: the episode reward)")
+    p.add_argument("--max-paper-steps", type=float,
+                   help="cut every curve at this many paper steps (a common budget)")
     p.add_argument("--out", type=Path, help="write the plot (PNG)")
     p.add_argument("--json", type=Path, help="write the efficiency figures")
     return run_main(_main, p, argv)

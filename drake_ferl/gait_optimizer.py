@@ -69,8 +69,10 @@ class GaitBounds:
     # inside its ankle-roll axis (SDF), so 10 mm leaves a 13 mm gap between the soles
     stance_height: tuple[float, float] = (0.185, 0.228)  # m; hip-roll axes above the soles,
     # 0.233 m with straight legs; khr3hv.md suggests a hip-pitch height of 0.17-0.18 m (0.21-0.22)
-    stance_x: tuple[float, float] = (-0.015, 0.02)  # m; both ankles ahead (+) of the hips
-    sway_amplitude: tuple[float, float] = (0.0, 0.05)  # m; the sole's centre is 42 mm out
+    stance_x: tuple[float, float] = (-0.015, 0.03)  # m; both ankles ahead (+) of the hips (the
+    # sole's centre is 21 mm behind the ankle, the trunk's CoM ahead of the hips)
+    sway_amplitude: tuple[float, float] = (0.0, 0.06)  # m; each sole's centre is 24 mm outward
+    # of its ankle, so at most stance_width + 24 mm from the mid-plane
     sway_phase: tuple[float, float] = (0.0, 0.5 * math.pi)  # rad; pi/2 puts the sway's peak
     # at the end of single support (0: at its start, the default gait's choice)
     double_support_ratio: tuple[float, float] = (0.1, 0.6)  # of each half cycle

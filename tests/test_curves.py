@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 
@@ -44,6 +46,13 @@ def test_cli_on_a_progress_file(tmp_path):
     assert curves.main([str(run), "--window", "1", "--out", str(out)]) == 0
     assert out.read_bytes()[:4] == b"\x89PNG"
     assert curves.main([str(tmp_path / "none")]) == 2
+    # another metric, cut at a common budget: episode length 3 s in every kept update
+    summary = tmp_path / "s.json"
+    assert curves.main([str(run), "--window", "1", "--metric", "episode_seconds",
+                        "--max-paper-steps", "163840", "--json", str(summary)]) == 0
+    data = json.loads(summary.read_text())["run"]
+    assert data["paper_steps_total"] == 163840 and data["max_reward"] == 3
+    assert curves.main([str(run), "--max-paper-steps", "1"]) == 2
 
 
 @pytest.mark.parametrize("fraction", [0.5, 0.95])

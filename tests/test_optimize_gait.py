@@ -1,0 +1,271 @@
+"""The gait optimiser: its result passes the feasibility pass at the requested speed, it improves
+on its starting point, and bad or impossible requests give the promised exit statuses.
+
+Independent truths used here: the feasibility pass itself (``check_gait`` and its CLI, run on the
+written YAML), the objective recomputed from the pass's reported worst margins and the sole's
+contact points, and the definition of the nominal speed (2 * step_length / period).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from drake_ferl import feasibility, optimize_gait, play
+from drake_ferl.config import ConfigError, GaitConfig, load_config
+from drake_ferl.feasibility import CHECKS, check_gait
+from drake_ferl.gait_optimizer import (
+    FREE_PARAMETERS,
+    GaitBounds,
+    GaitProblem,
+    SearchSettings,
+    latin_hypercube,
+    margin_scales,
+    sample_margins,
+    start_points,
+)
+from drake_ferl.whole_body import whole_body_model
+
+# A small search budget: enough to find a feasible gait at 0.125 m/s, a few seconds of work.
+FAST = ["--starts", "2", "--screen", "32", "--max-evals", "80", "--samples", "120"]
+SPEED = 0.125  # the default gait's nominal speed, so the optimiser's start is the default gait
+
+
+@pytest.fixture(scope="module")
+def model():
+    return whole_body_model()
+
+
+@pytest.fixture(scope="module")
+def optimised(tmp_path_factory):
+    """One optimisation through the CLI, shared by the tests that read its outputs."""
+    folder = tmp_path_factory.mktemp("opt")
+    out, report = folder / "gait.yaml", folder / "result.json"
+    status = optimize_gait.main(["--speed", str(SPEED), *FAST, "--out", str(out),
+                                 "--json", str(report)])
+    return status, out, json.loads(report.read_text())
+
+
+def _objective(report, scales: dict[str, float]) -> float:
+    """min(balance / half sole width, torque margin / effort limit) + 0.1 * their mean."""
+    b = report.checks["balance"].worst_margin / scales["balance"]
+    e = report.checks["effort"].worst_margin / scales["effort"]
+    return min(b, e) + 0.1 * (b + e) / 2
+
+
+def test_result_passes_check_gait_at_the_requested_speed(optimised, model):
+    status, out, data = optimised
+    assert status == 0 and data["feasible"], data["message"]
+    config = load_config(GaitConfig, out)
+    assert config.nominal_speed == pytest.approx(SPEED, abs=1e-4)
+    assert 2 * config.step_length / config.period == pytest.approx(SPEED, abs=1e-4)
+    report = check_gait(config, model=model)  # the pass's own default sampling (400)
+    assert report.feasible, report.summary()
+    bounds = GaitBounds()
+    for name in FREE_PARAMETERS:
+        lo, hi = bounds.interval(name)
+        assert lo - 1e-9 <= getattr(config, name) <= hi + 1e-9, name
+    # The required friction is met too (the optimiser's extra constraint).
+    contact = report.checks["contact"].extra
+    assert contact["max_friction_ratio"] <= contact["sole_friction"]
+
+
+def test_result_improves_the_objective_over_its_start(optimised, model):
+    status, out, data = optimised
+    start = GaitConfig(**data["start"]["gait"])
+    assert start == GaitConfig()  # the hand-set default is the optimiser's reference start
+    scales = margin_scales(model)
+    assert scales["balance"] == pytest.approx(24.5)  # half of the 49 mm between contact points
+    start_report = check_gait(start, model=model)
+    result_report = check_gait(load_config(GaitConfig, out), model=model)
+    before, after = _objective(start_report, scales), _objective(result_report, scales)
+    assert data["start"]["objective"] == pytest.approx(before, abs=1e-9)
+    assert data["objective"] == pytest.approx(after, abs=1e-9)
+    assert after > before + 0.5  # from about -0.97 (the default's ZMP leaves the foot) to > 0
+    assert not start_report.feasible and result_report.feasible
+    assert result_report.checks["balance"].worst_margin > 0 > start_report.checks["balance"].worst_margin
+
+
+def test_json_has_parameters_margins_speed_and_optimizer_status(optimised):
+    _, _, data = optimised
+    assert data["speed"] == SPEED and data["mode"] == "speed"
+    assert set(data["parameters"]) == {"step_length", *FREE_PARAMETERS}
+    for name in CHECKS:
+        assert data["margins"][name]["feasible"] is True
+        assert isinstance(data["margins"][name]["worst_margin"], float)
+    assert data["margins"]["friction"]["feasible"] is True
+    opt = data["optimizer"]
+    assert opt["method"] == "COBYLA" and opt["status"] == "feasible"
+    assert opt["iterations"] > 0 and opt["evaluations"] >= opt["iterations"]
+    assert {p["phase"] for p in opt["phases"]} == {1, 2}
+    assert all(isinstance(p["message"], str) for p in opt["phases"])
+
+
+def test_written_yaml_round_trips_into_the_feasibility_cli_and_play(optimised, tmp_path):
+    _, out, data = optimised
+    config = load_config(GaitConfig, out)
+    assert GaitConfig(**data["gait"]) == config
+    report = tmp_path / "feasibility.json"
+    assert feasibility.main(["--gait", str(out), "--json", str(report)]) == 0
+    checked = json.loads(report.read_text())
+    assert checked["feasible"] is True
+    for name in CHECKS:
+        assert checked[name]["worst_margin"] == pytest.approx(data["margins"][name]["worst_margin"])
+    summary = tmp_path / "play.json"
+    assert play.main(["--gait", str(out), "--seconds", "0.2", "--json", str(summary)]) == 0
+    assert json.loads(summary.read_text())["nominal_speed"] == pytest.approx(SPEED, abs=1e-4)
+
+
+def test_an_impossible_speed_is_infeasible_with_the_best_margin(tmp_path, capsys):
+    report = tmp_path / "r.json"
+    out = tmp_path / "never.yaml"
+    status = optimize_gait.main(["--speed", "2", *FAST, "--json", str(report), "--out", str(out)])
+    assert status == 1
+    text = capsys.readouterr().out
+    assert "infeasible: no gait within the bounds reaches 2 m/s" in text
+    assert "worst normalised margin of -" in text and "reach" in text
+    assert not out.exists()  # an infeasible gait is not written as a gait file
+    data = json.loads(report.read_text())
+    assert data["feasible"] is False and data["optimizer"]["status"] == "infeasible"
+    assert data["worst_normalized_margin"] < 0
+    assert data["margins"]["reach"]["worst_margin"] < 0  # steps of 0.5 m or more: out of reach
+    assert "reach" in data["failed"]
+
+
+@pytest.mark.parametrize(("argv", "message"), [
+    (["--speed", "-0.1"], "--speed must be a finite speed > 0 m/s, got -0.1"),
+    (["--speed", "0"], "got 0.0"),
+    (["--speed", "nan"], "got nan"),
+    (["--speeds", "0.1", "-1"], "--speeds must be a finite speed > 0 m/s, got -1.0"),
+    (["--speed", "0.1", "--starts", "0"], "starts must be >= 1, got 0"),
+    (["--speed", "0.1", "--samples", "10"], "samples must be >= 40, got 10"),
+    (["--speed", "0.1", "--free", "period", "bogus"], "bogus"),
+    (["--speed", "0.1", "--out", "gait.txt"], "--out must name a .yaml file, got gait.txt"),
+    (["--max-speed", "--speed-range", "0.3", "0.1"], "LOW < HIGH, got 0.3 0.1"),
+    (["--max-speed", "--speed-tol", "0"], "--speed-tol must be > 0 m/s, got 0.0"),
+    (["--speed", "0.1", "--speed-tol", "0.01"], "go with --max-speed"),
+    (["--speed", "0.1", "--base", "/nonexistent/gait.yaml"], "/nonexistent/gait.yaml does not exist"),
+])
+def test_bad_input_exits_2_naming_the_value(argv, message, capsys):
+    assert optimize_gait.main(argv) == 2
+    err = capsys.readouterr().err
+    assert message in err and len(err.strip().splitlines()) == 1
+
+
+def test_malformed_base_yaml_names_the_field(tmp_path, capsys):
+    base = tmp_path / "base.yaml"
+    base.write_text("period: fast\n")
+    assert optimize_gait.main(["--speed", "0.1", "--base", str(base)]) == 2
+    assert "config field period must be a number, got 'fast'" in capsys.readouterr().err
+    base.write_text("perod: 1.0\n")
+    assert optimize_gait.main(["--speed", "0.1", "--base", str(base)]) == 2
+    assert "unknown config field perod" in capsys.readouterr().err
+    base.write_text("period: [1.0\n")
+    assert optimize_gait.main(["--speed", "0.1", "--base", str(base)]) == 2
+    assert "is not valid YAML" in capsys.readouterr().err
+
+
+def test_argparse_rejects_a_non_number_speed():
+    with pytest.raises(SystemExit) as exit_info:
+        optimize_gait.main(["--speed", "fast"])
+    assert exit_info.value.code == 2
+
+
+# --- the pieces ------------------------------------------------------------------------------
+
+def test_sample_margins_agree_with_the_checks(model):
+    """The per-sample constraints the optimiser uses have the pass's worst margins as minima."""
+    for config in (GaitConfig(), GaitConfig(period=0.6, step_length=0.08, sway_amplitude=0.01)):
+        report = check_gait(config, samples=120, model=model)
+        per_sample = sample_margins(report)
+        for name in CHECKS:
+            assert per_sample[name].shape == (120,)
+            assert per_sample[name].min() == pytest.approx(report.checks[name].worst_margin, abs=1e-9)
+        contact = report.checks["contact"].extra
+        assert per_sample["friction"].min() == pytest.approx(
+            contact["sole_friction"] - contact["max_friction_ratio"], abs=1e-9)
+
+
+def test_unreachable_gait_has_no_sample_margins(model):
+    report = check_gait(GaitConfig(step_length=0.3), samples=40, model=model)
+    assert sample_margins(report) is None
+
+
+def test_the_speed_fixes_the_step_length(model):
+    problem = GaitProblem(0.2, GaitConfig(), SearchSettings(), model)
+    for z in latin_hypercube(5, len(problem.free), np.random.default_rng(3)):
+        config = problem.config_at(z)
+        assert config.nominal_speed == pytest.approx(0.2, abs=2e-5)
+        assert problem.to_unit(config) == pytest.approx(z, abs=1e-3)  # rounded to the YAML's digits
+
+
+def test_latin_hypercube_fills_every_slice():
+    points = latin_hypercube(16, 3, np.random.default_rng(0))
+    assert points.shape == (16, 3) and (0 <= points).all() and (points < 1).all()
+    for axis in range(3):
+        assert sorted(np.floor(points[:, axis] * 16).astype(int)) == list(range(16))
+
+
+def test_starts_come_from_the_seeded_generator_only(model):
+    settings = SearchSettings(starts=3, screen=8, screen_samples=40)
+
+    def starts(seed: int) -> list[np.ndarray]:
+        problem = GaitProblem(0.1, GaitConfig(), settings, model)
+        return start_points(problem, (), np.random.default_rng(seed))
+
+    first, again, other = starts(5), starts(5), starts(6)
+    assert len(first) == 3
+    assert all(np.array_equal(a, b) for a, b in zip(first, again, strict=True))
+    assert not all(np.array_equal(a, b) for a, b in zip(first, other, strict=True))
+    for a in first:
+        assert all(np.linalg.norm(a - b) >= settings.start_spacing for b in first if b is not a)
+
+
+@pytest.mark.parametrize("bad", [dict(period=(1.0, 0.5)), dict(period=(0.0, 1.0)),
+                                 dict(double_support_ratio=(0.2, 1.0))])
+def test_bad_bounds_are_refused(bad):
+    with pytest.raises(ConfigError):
+        GaitBounds(**bad)
+
+
+def test_bad_settings_are_refused():
+    with pytest.raises(ConfigError, match="free parameters"):
+        SearchSettings(free=("period", "period"))
+    with pytest.raises(ConfigError, match="rhoend"):
+        SearchSettings(rhobeg=0.01, rhoend=0.1)
+    with pytest.raises(ConfigError, match="speed must be a finite number > 0 m/s, got -1"):
+        from drake_ferl.gait_optimizer import optimize_at_speed
+
+        optimize_at_speed(-1.0)
+    assert math.isfinite(SearchSettings().rhobeg)
+
+
+# --- slower: the sweep and the fastest-speed search -------------------------------------------
+
+@pytest.mark.slow
+def test_sweep_writes_gaits_table_json_and_plot(tmp_path):
+    out = tmp_path / "sweep"
+    status = optimize_gait.main(["--speeds", "0.1", "2", *FAST, "--out-dir", str(out)])
+    assert status == 0  # 0.1 m/s is feasible, 2 m/s is not
+    data = json.loads((out / "sweep.json").read_text())
+    assert data["feasible"] == [True, False] and data["fastest_feasible"] == 0.1
+    assert load_config(GaitConfig, out / "gait_v0.100.yaml").nominal_speed == pytest.approx(0.1, abs=1e-4)
+    assert not (out / "gait_v2.000.yaml").exists()
+    table = (out / "sweep.md").read_text()
+    assert "| 0.1 | yes |" in table and "| 2 | **no** |" in table
+    assert (out / "margins_vs_speed.png").stat().st_size > 10_000
+
+
+@pytest.mark.slow
+def test_max_speed_bisection_brackets_the_fastest_feasible_speed(tmp_path):
+    report = tmp_path / "fastest.json"
+    status = optimize_gait.main(["--max-speed", "--speed-range", "0.1", "1.0", "--speed-tol", "0.05",
+                                 *FAST, "--json", str(report)])
+    data = json.loads(report.read_text())
+    assert status == 0 and data["feasible"]
+    fastest, above = data["fastest_feasible"], data["first_infeasible"]
+    assert 0.1 <= fastest < above <= 1.0 and above - fastest <= 0.05 + 1e-9
+    assert data["nominal_speed"] == pytest.approx(fastest, abs=1e-4)
