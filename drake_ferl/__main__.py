@@ -5,7 +5,8 @@ from __future__ import annotations
 import importlib
 import sys
 
-VERBS = ("train", "evaluate", "promote", "play", "diagram", "plot_gait", "curves", "bench", "feasibility")
+VERBS = ("train", "evaluate", "promote", "play", "diagram", "plot_gait", "curves", "bench",
+         "feasibility", "optimize_gait")
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -14,16 +14,18 @@ to the support polygon's edge, as a fraction of half the sole's width: the most 
 foot can have) and torque (as a fraction of the servo's effort limit), plus ``tie_break`` times
 their mean, so that the larger one still improves once the smaller is at its best.
 
-Method: COBYLA (scipy), a derivative-free trust-region method with linear models. The margins
-are minima over the samples of a cycle, so they have kinks where the worst sample moves, and the
-stance flags of the fixed sample grid flip as ``double_support_ratio`` changes; finite-difference
-gradients (SLSQP) see those as noise, while COBYLA's models span the whole trust region (a fifth
-of the box at the start) and shrink only as far as ``rhoend``. The max-min is written in
-epigraph form (an extra variable s with ``margin_i - s >= 0``), which is smooth in the variables.
-Two phases per start: phase 1 maximises the worst normalised constraint margin (always
-well-posed, and its optimum < 0 says "infeasible" and by how much); phase 2, from phase 1's
-point, maximises the objective subject to all constraints. Starts: the base gait at the speed,
-any warm starts, and random points of the box drawn from one seeded ``numpy.random.Generator``.
+Method: COBYLA (scipy), a derivative-free trust-region method with linear models, in the unit
+box. A check's margin is a minimum over the samples of a cycle, with kinks wherever the worst
+sample moves, and the stance flags of the fixed sample grid flip as ``double_support_ratio``
+changes; finite-difference gradients (SLSQP) see those as noise. So the constraints are handed
+to COBYLA per sample (each sample's margin is smooth in the parameters), and the max-min terms
+are written in epigraph form (an extra variable s with ``margin_i - s >= 0``). Two phases per
+start: phase 1 maximises the worst normalised constraint margin (always well posed; an optimum
+< 0 says "infeasible" and by how much); phase 2, from phase 1's point, maximises the objective
+subject to all constraints. The max-min margins have many local maxima in distinct basins, so
+the starts are the best points of a cheap screening (Latin-hypercube points of the box, the
+base gait and any warm starts), drawn from one seeded ``numpy.random.Generator``. This is a
+multi-start local search: it does not prove global optimality.
 
 The search samples ``samples`` points per cycle (fewer than the feasibility CLI's 400, for speed);
 the chosen gait is rounded as it will be written to YAML and checked again at ``verify_samples``
@@ -42,7 +44,8 @@ from typing import Any
 import numpy as np
 
 from drake_ferl.config import ConfigError, GaitConfig, to_dict
-from drake_ferl.feasibility import CHECKS, MIN_SAMPLES, FeasibilityReport, check_gait
+from drake_ferl.feasibility import CHECKS, MIN_SAMPLES, FeasibilityReport, check_gait, reach_margin
+from drake_ferl.gait import SinusoidalGait
 from drake_ferl.whole_body import WholeBodyModel
 
 FREE_PARAMETERS = ("period", "step_height", "stance_width", "stance_height", "stance_x",
@@ -50,6 +53,7 @@ FREE_PARAMETERS = ("period", "step_height", "stance_width", "stance_height", "st
 CONSTRAINTS = (*CHECKS, "friction")
 OBJECTIVE_CHECKS = ("balance", "effort")
 METHOD = "COBYLA"
+_STENCIL = 1e-5  # s, gait.py's central-difference step for the joint rates
 _ROUND = {"period": 4, "step_length": 6, "step_height": 5, "stance_width": 5, "stance_height": 5,
           "stance_x": 5, "sway_amplitude": 5, "sway_phase": 4, "double_support_ratio": 4}
 
@@ -61,8 +65,8 @@ class GaitBounds:
     The step length is not free (``speed * period / 2``); the reach check bounds it.
     """
 
-    period: tuple[float, float] = (0.5, 2.0)  # s; 0.6 s already fell alone in design.md 5,
-    # and beyond 2 s a walk at any useful speed needs steps longer than the legs reach
+    period: tuple[float, float] = (0.5, 2.0)  # s; 0.6 s cycles already fell alone in design.md 5;
+    # beyond 2 s the steps of a useful speed outgrow the legs' reach
     step_height: tuple[float, float] = (0.015, 0.04)  # m; >= 15 mm so that the 3 mm sole spheres
     # clear the ground while the trunk rocks (an estimate); above 40 mm the reach margin goes
     stance_width: tuple[float, float] = (0.010, 0.035)  # m; each sole's inner edge is 3.6 mm
@@ -73,8 +77,8 @@ class GaitBounds:
     # sole's centre is 21 mm behind the ankle, the trunk's CoM ahead of the hips)
     sway_amplitude: tuple[float, float] = (0.0, 0.06)  # m; each sole's centre is 24 mm outward
     # of its ankle, so at most stance_width + 24 mm from the mid-plane
-    sway_phase: tuple[float, float] = (0.0, 0.5 * math.pi)  # rad; pi/2 puts the sway's peak
-    # at the end of single support (0: at its start, the default gait's choice)
+    sway_phase: tuple[float, float] = (0.0, 0.5 * math.pi)  # rad; delays the sway's peak from
+    # the end of double support (0, the default gait's) by up to a quarter cycle
     double_support_ratio: tuple[float, float] = (0.1, 0.6)  # of each half cycle
 
     def __post_init__(self) -> None:
@@ -187,7 +191,7 @@ class OptimizationResult:
     """The best gait found at one speed, verified by the feasibility pass."""
 
     speed: float
-    feasible: bool  # the verified report says feasible
+    feasible: bool  # the verified report says feasible (and the friction constraint holds)
     config: GaitConfig  # the best feasible gait, or the least infeasible one found
     report: FeasibilityReport  # check_gait of ``config`` at verify_samples, no slack
     objective: float  # of ``config`` (at the verification's sampling)
@@ -374,13 +378,39 @@ class GaitProblem:
         return self._cache[key]
 
     def evaluate_config(self, config: GaitConfig, samples: int | None = None, slack: bool = True
-                        ) -> tuple[FeasibilityReport, Evaluation]:
-        """Check one gait; ``slack=False`` judges it with no required margins (the verdict)."""
+                        ) -> tuple[FeasibilityReport | None, Evaluation]:
+        """Check one gait; ``slack=False`` judges it with no required margins (the verdict).
+
+        The report is None when ``check_gait`` raised: an ankle target that is just reachable
+        at every sample can be out of reach at the rates' central-difference stencil (t +- 10
+        us), and the pass's rate evaluation then raises ValueError. Such a gait counts as
+        out of reach by a hair."""
         self.evaluations += 1
-        report = check_gait(config, samples=samples or self.settings.samples, model=self.model)
+        samples = samples or self.settings.samples
+        try:
+            report = check_gait(config, samples=samples, model=self.model)
+        except ValueError:
+            return None, self._at_reach_edge(config, samples, slack)
         return report, evaluation_of(report, self.settings, self.scales, self.constraint_names, slack)
 
-    def verify(self, z: np.ndarray) -> tuple[FeasibilityReport, Evaluation]:
+    def _at_reach_edge(self, config: GaitConfig, samples: int, slack: bool) -> Evaluation:
+        gait = SinusoidalGait(config, self.model.robot, validate=False)
+        t = gait.sample_cycle(samples)
+        paths = gait.foot_paths(np.concatenate([t - _STENCIL, t, t + _STENCIL]))
+        legs = self.model.robot.legs
+        reach = 1e3 * min(float(reach_margin(paths.left, legs["left"]).min()),
+                          float(reach_margin(paths.right, legs["right"]).min()), 0.0) - 1e-3
+        required = self.settings.required.reach if slack else 0.0
+        fallback = (reach - required) / self.scales["reach"] - 1.0
+        k = len(self.constraint_names)
+        margins: dict[str, float | None] = dict.fromkeys(CONSTRAINTS)
+        margins["reach"] = reach
+        objective_margins = np.full(len(OBJECTIVE_CHECKS), fallback)
+        return Evaluation(config, margins, np.full(k * samples, fallback),
+                          np.full(len(OBJECTIVE_CHECKS) * samples, fallback), objective_margins,
+                          float(fallback * (1.0 + self.settings.tie_break)))
+
+    def verify(self, z: np.ndarray) -> tuple[FeasibilityReport | None, Evaluation]:
         """The gait at ``z`` judged as the feasibility CLI would (verify_samples, no slack)."""
         return self.evaluate_config(self.config_at(z), self.settings.verify_samples, slack=False)
 
@@ -442,19 +472,20 @@ def start_points(problem: GaitProblem, warm: Sequence[GaitConfig], rng: np.rando
     ones with a narrow sway), and a cheap global look finds better basins than random starts.
     """
     settings = problem.settings
-    points = [problem.to_unit(problem.base)] + [problem.to_unit(c) for c in warm]
+    base = problem.to_unit(problem.base)
+    points = [base] + [problem.to_unit(c) for c in warm]
     points += list(latin_hypercube(settings.screen, len(problem.free), rng))
+    chosen: list[np.ndarray] = []
     scored = []
     for z in points:
         _, ev = problem.evaluate_config(problem.config_at(z), settings.screen_samples)
         scored.append(((ev.worst >= 0, ev.objective if ev.worst >= 0 else ev.worst), z))
     scored.sort(key=lambda item: item[0], reverse=True)
-    chosen: list[np.ndarray] = []
     for _, z in scored:
+        if len(chosen) >= settings.starts:
+            break
         if all(np.linalg.norm(z - c) >= settings.start_spacing for c in chosen):
             chosen.append(z)
-        if len(chosen) == settings.starts:
-            break
     return chosen
 
 
@@ -512,7 +543,13 @@ def optimize_at_speed(speed: float, base: GaitConfig | None = None,
                 break
     if chosen is None:
         pool = infeasible + [(problem.evaluate(z).worst, z) for _, z in candidates]
-        chosen = problem.verify(max(pool, key=lambda c: c[0])[1])
+        for _, z in sorted(pool, key=lambda c: -c[0]) + [(0.0, problem.to_unit(base))]:
+            report, ev = problem.verify(z)
+            if report is not None:
+                chosen = (report, ev)
+                break
+        else:
+            raise RuntimeError(f"check_gait failed on every gait found at {speed} m/s")
     report, ev = chosen
     result = OptimizationResult(
         speed=float(speed), feasible=_passes(report, ev), config=report.config, report=report,
@@ -524,9 +561,9 @@ def optimize_at_speed(speed: float, base: GaitConfig | None = None,
     return dataclasses.replace(result, message=describe(result, found_at_search=bool(candidates)))
 
 
-def _passes(report: FeasibilityReport, ev: Evaluation) -> bool:
+def _passes(report: FeasibilityReport | None, ev: Evaluation) -> bool:
     """Feasible by the pass's verdict and (when required) by friction; no slack."""
-    return bool(report.feasible and ev.worst >= 0)
+    return bool(report is not None and report.feasible and ev.worst >= 0)
 
 
 def _verified(problem: GaitProblem, z: np.ndarray) -> tuple[FeasibilityReport, Evaluation] | None:

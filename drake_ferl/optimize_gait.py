@@ -32,6 +32,7 @@ from drake_ferl.cli import UsageError, run_main, write_json
 from drake_ferl.config import GaitConfig, atomic_write_bytes, atomic_write_text, load_config, to_dict
 from drake_ferl.gait_optimizer import (
     FREE_PARAMETERS,
+    GaitBounds,
     OptimizationResult,
     SearchSettings,
     SpeedSearch,
@@ -206,6 +207,9 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--verify-samples", type=int,
                    help=f"samples per cycle of the final check (default {d.verify_samples})")
     p.add_argument("--max-evals", type=int, help=f"evaluations per COBYLA run (default {d.max_evals})")
+    p.add_argument("--bound", nargs=3, action="append", metavar=("NAME", "LOW", "HIGH"),
+                   help="replace one parameter's search interval (repeatable; defaults: "
+                        "gait_optimizer.GaitBounds)")
     p.add_argument("--no-friction", action="store_true",
                    help="do not require the needed friction ratio to stay under the sole's mu")
     p.add_argument("--out", type=Path, metavar="FILE.yaml", help="write the optimised gait "
@@ -216,8 +220,24 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
+def _bounds(given: list[list[str]] | None) -> GaitBounds:
+    """GaitBounds with the intervals of ``--bound NAME LOW HIGH`` replaced."""
+    changes = {}
+    for name, low, high in given or ():
+        if name not in FREE_PARAMETERS:
+            raise UsageError(f"--bound: unknown parameter {name!r} (known: {', '.join(FREE_PARAMETERS)})")
+        try:
+            interval = (float(low), float(high))
+        except ValueError:
+            raise UsageError(f"--bound {name}: LOW and HIGH must be numbers, got {low!r} {high!r}") from None
+        if not all(math.isfinite(x) for x in interval):
+            raise UsageError(f"--bound {name}: LOW and HIGH must be finite, got {low} {high}")
+        changes[name] = interval
+    return dataclasses.replace(GaitBounds(), **changes)
+
+
 def _settings(args: argparse.Namespace) -> SearchSettings:
-    changes = {"starts": args.starts, "screen": args.screen, "seed": args.seed,
+    changes = {"bounds": _bounds(args.bound),"starts": args.starts, "screen": args.screen, "seed": args.seed,
                "samples": args.samples, "verify_samples": args.verify_samples,
                "max_evals": args.max_evals,
                "free": tuple(args.free) if args.free else None,

@@ -148,6 +148,9 @@ def test_an_impossible_speed_is_infeasible_with_the_best_margin(tmp_path, capsys
     (["--max-speed", "--speed-tol", "0"], "--speed-tol must be > 0 m/s, got 0.0"),
     (["--speed", "0.1", "--speed-tol", "0.01"], "go with --max-speed"),
     (["--speed", "0.1", "--base", "/nonexistent/gait.yaml"], "/nonexistent/gait.yaml does not exist"),
+    (["--speed", "0.1", "--bound", "perod", "0", "1"], "--bound: unknown parameter 'perod'"),
+    (["--speed", "0.1", "--bound", "period", "1", "0.5"], "lower < upper, got (1.0, 0.5)"),
+    (["--speed", "0.1", "--bound", "period", "0.5", "x"], "LOW and HIGH must be numbers, got '0.5' 'x'"),
 ])
 def test_bad_input_exits_2_naming_the_value(argv, message, capsys):
     assert optimize_gait.main(argv) == 2
@@ -224,6 +227,12 @@ def test_starts_come_from_the_seeded_generator_only(model):
         assert all(np.linalg.norm(a - b) >= settings.start_spacing for b in first if b is not a)
 
 
+def test_bound_flags_replace_only_the_named_intervals():
+    bounds = optimize_gait._bounds([["sway_amplitude", "0", "0.025"], ["period", "0.5", "0.8"]])
+    assert bounds.sway_amplitude == (0.0, 0.025) and bounds.period == (0.5, 0.8)
+    assert bounds.stance_width == GaitBounds().stance_width
+
+
 @pytest.mark.parametrize("bad", [dict(period=(1.0, 0.5)), dict(period=(0.0, 1.0)),
                                  dict(double_support_ratio=(0.2, 1.0))])
 def test_bad_bounds_are_refused(bad):
@@ -269,3 +278,30 @@ def test_max_speed_bisection_brackets_the_fastest_feasible_speed(tmp_path):
     fastest, above = data["fastest_feasible"], data["first_infeasible"]
     assert 0.1 <= fastest < above <= 1.0 and above - fastest <= 0.05 + 1e-9
     assert data["nominal_speed"] == pytest.approx(fastest, abs=1e-4)
+
+
+def test_a_gait_at_the_edge_of_reach_does_not_crash_the_search(model):
+    """A step length whose ankle targets are just reachable at every sample can be out of reach
+    at the rates' central-difference stencil (t +- 10 us), where ``check_gait`` raises; the
+    optimiser counts such a gait as out of reach by a hair instead of crashing."""
+    from drake_ferl.feasibility import reach_margin
+    from drake_ferl.gait import SinusoidalGait
+
+    robot = model.robot
+
+    def worst_reach(step: float) -> float:
+        gait = SinusoidalGait(GaitConfig(step_length=step), robot, validate=False)
+        paths = gait.foot_paths(gait.sample_cycle(40))
+        return min(reach_margin(paths.left, robot.legs["left"]).min(),
+                   reach_margin(paths.right, robot.legs["right"]).min())
+
+    lo, hi = 0.05, 0.3  # reachable, unreachable
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if worst_reach(mid) > 0 else (lo, mid)
+    problem = GaitProblem(0.1, GaitConfig(), SearchSettings(), model)
+    report, evaluation = problem.evaluate_config(GaitConfig(step_length=lo), samples=40)
+    if report is None:
+        assert evaluation.margins["reach"] < 0 and evaluation.worst < -1.0
+    else:
+        assert report.checks["reach"].worst_margin >= 0
