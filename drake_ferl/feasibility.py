@@ -360,15 +360,20 @@ def check_gait(config: GaitConfig, robot: RobotModel | None = None, samples: int
     trace_base = dict(time=cycle_time, gait_time=t, stance=stance, q=q, reach_margin=margins)
     checks: dict[str, CheckResult] = {"reach": _reach(margins, reachable, where, samples),
                                       "kinematics": _joint_limits(q, reachable, robot, where)}
-    if not reachable.all():
-        reason = "some ankle targets are out of reach (see reach)"
+    qdot_ref, reason = None, "some ankle targets are out of reach (see reach)"
+    if reachable.all():
+        try:  # the rates' central differences step 10 us either side of each sample
+            _, qdot_ref = gait.reference_and_rates(t)
+        except ValueError:
+            reason = "the gait sits on the edge of reach: just beside a sample it is unreachable"
+            checks["reach"] = dataclasses.replace(checks["reach"], feasible=False)
+    if qdot_ref is None:
         for name in CHECKS[2:]:
             checks[name] = CheckResult(name, False, None, _UNITS[name], None, None, reason,
                                        evaluated=False)
         return FeasibilityReport(config, checks, CycleTrace(**trace_base), samples, t0, zmp_model,
                                  support, _time.perf_counter() - start, robot)
 
-    _, qdot_ref = gait.reference_and_rates(t)
     checks["joint_rates"] = _joint_rates(qdot_ref, robot, where)
 
     # Pose the floating-base trajectory and differentiate it over the periodic grid.

@@ -389,3 +389,14 @@ def test_cli_bad_gait_file_exits_2_naming_the_field(tmp_path, yaml_text, message
 def test_cli_bad_arguments_exit_2(argv, message, capsys):
     assert feasibility.main(argv) == 2
     assert message in capsys.readouterr().err
+
+
+def test_a_gait_on_the_edge_of_reach_is_reported_not_raised(model, monkeypatch):
+    # every sample reachable, but the rates' finite differences step just outside the reach
+    def unreachable_beside_the_samples(self, t):
+        raise ValueError("ankle target out of reach")
+
+    monkeypatch.setattr(SinusoidalGait, "reference_and_rates", unreachable_beside_the_samples)
+    report = check_gait(GaitConfig(), model=model)
+    assert not report.feasible and not report.checks["reach"].feasible
+    assert not report.checks["balance"].evaluated and "edge of reach" in report.checks["balance"].where
