@@ -213,7 +213,9 @@ class TrainingMonitor(BaseCallback):
             self.bar.set_postfix_str(
                 f"sim {self.num_timesteps * self.period:,.0f} s, ep reward {reward:.0f}, "
                 f"{rate:,.0f} steps/s{pushes}", refresh=False)
-        if self.num_timesteps >= self.next_checkpoint:
+        # Not at the last step: train() saves that checkpoint after the last update, and one
+        # name must not hold two different models (one before that update, one after).
+        if self.next_checkpoint <= self.num_timesteps < self.config.timesteps:
             self.checkpoint(numbered=True)
             self.next_checkpoint += self.config.checkpoint_every
         return True
