@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import functools
 import shutil
 import sys
 from pathlib import Path
@@ -65,6 +66,15 @@ class FerlDiagram:
     def trunk(self):
         return self.plant.GetBodyByName(TRUNK_BODY, self.model)
 
+    @functools.cached_property
+    def trunk_state_slices(self) -> tuple[slice, slice]:
+        """Where the trunk's floating-base [quaternion wxyz, position] (7) and [angular,
+        translational velocity] (6) sit in the plant's state vector [q; v]."""
+        trunk = self.trunk()
+        q_start = trunk.floating_positions_start()
+        v_start = self.plant.num_positions() + trunk.floating_velocities_start_in_v()
+        return slice(q_start, q_start + 7), slice(v_start, v_start + 6)
+
 
 def build_diagram(scenario: Scenario, *, action_source: str = "port",
                   policy: PolicyFn | None = None, include_phase: bool = False,
@@ -91,6 +101,9 @@ def build_diagram(scenario: Scenario, *, action_source: str = "port",
     model = add_robot(plant, sim.sdf)
     add_terrain(plant, sim)
     plant.Finalize()
+    if not plant.GetBodyByName(TRUNK_BODY, model).is_floating_base_body():
+        # rollout.trunk_state reads the trunk's pose and velocity from its floating-base state.
+        raise ConfigError(f"the SDF's {TRUNK_BODY!r} link must be the robot's floating base")
     robot = load_robot(sim.sdf)
     actuated = [plant.get_joint_actuator(i).joint().name() for i in plant.GetJointActuatorIndices()]
     if tuple(actuated) != robot.joint_names:

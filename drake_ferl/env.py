@@ -127,6 +127,7 @@ class KHR3HVEnv(gym.Env):
         self._rollout = Rollout(self.ferl)
         self._context = self._rollout.context
         self._simulator = self._rollout.simulator
+        self._plant_context = self.ferl.plant.GetMyContextFromRoot(self._context)
         size = self.ferl.observer.size
         self._obs_bound = observation_bound(config.include_phase).astype(np.float32)
         self.observation_space = gym.spaces.Box(-self._obs_bound, self._obs_bound, (size,),
@@ -177,11 +178,12 @@ class KHR3HVEnv(gym.Env):
                         push_impulse=0.0)
             return self._last_obs, 0.0, False, True, info
         self._steps += 1
-        state = trunk_state(self.ferl, self._context)
+        plant_state = self.ferl.plant.GetPositionsAndVelocities(self._plant_context)
+        state = trunk_state(self.ferl, self._context, plant_state)
         terms = self._reward(reward_state(state, self.config.target_speed))
         fell = is_fallen(self.ferl, state)
         truncated = (not fell) and t_next >= self.config.episode_seconds - 1e-9
-        self._last_obs = self._observe()
+        self._last_obs = self._observe(plant_state)
         info.update(time=t_next, reward_terms=terms, fell=fell, x=float(state.position[0]),
                     y=float(state.position[1]), vx=float(state.velocity[0]),
                     push_impulse=self._impulse_between(t_start, t_next))
@@ -191,8 +193,11 @@ class KHR3HVEnv(gym.Env):
         return None  # "human": the MeshcatVisualizer publishes as the simulation runs
 
     # --- helpers ----------------------------------------------------------------------------
-    def _observe(self) -> np.ndarray:
-        obs = np.asarray(self.ferl.observation_port.Eval(self._context), dtype=np.float32)
+    def _observe(self, plant_state: np.ndarray | None = None) -> np.ndarray:
+        if plant_state is None or self.config.include_phase:
+            obs = np.asarray(self.ferl.observation_port.Eval(self._context), dtype=np.float32)
+        else:  # the observer's own selection, without a second read of the plant state
+            obs = self.ferl.observer.observe(plant_state).astype(np.float32)
         return np.minimum(np.maximum(obs, -self._obs_bound), self._obs_bound)
 
     def _impulse_between(self, t0: float, t1: float) -> float:

@@ -7,10 +7,12 @@ Gymnasium env uses the same fall test, so "fell" means one thing everywhere.
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Sequence
 
 import numpy as np
-from pydrake.math import RollPitchYaw, RotationMatrix
+from pydrake.common.eigen_geometry import Quaternion
+from pydrake.math import RotationMatrix
 from pydrake.systems.analysis import Simulator
 
 from drake_ferl.diagram import FerlDiagram, set_initial_state
@@ -24,36 +26,61 @@ BASE_VELOCITY_COLUMNS = ("base_vx", "base_vy", "base_vz")
 
 @dataclasses.dataclass(frozen=True)
 class TrunkState:
-    """The trunk's pose and velocity in the world frame."""
+    """The trunk's pose and velocity in the world frame.
+
+    Orientation is kept as the unit quaternion; the rotation matrix, tilt and roll-pitch-yaw
+    are computed from it with scalar math (the env evaluates them at every control step, and a
+    few scalar formulas cost less than building Drake rotation objects there).
+    """
 
     position: np.ndarray  # (3,) trunk origin, m
-    quaternion: np.ndarray  # (4,) [w, x, y, z]
-    rotation: np.ndarray  # (3, 3) R_WT
+    quaternion: np.ndarray  # (4,) [w, x, y, z], unit
     velocity: np.ndarray  # (3,) trunk origin velocity, m/s
     angular_velocity: np.ndarray  # (3,) rad/s
 
     @property
+    def rotation(self) -> np.ndarray:
+        """R_WT (3 x 3)."""
+        return RotationMatrix(Quaternion(self.quaternion)).matrix()
+
+    @property
     def tilt(self) -> float:
-        """Angle between the trunk's z axis and world z (rad)."""
-        return float(np.arccos(np.clip(self.rotation[2, 2], -1.0, 1.0)))
+        """Angle between the trunk's z axis and world z (rad): R_WT[2, 2] = 1 - 2 (x^2 + y^2)."""
+        _, x, y, _ = self.quaternion.tolist()
+        return math.acos(min(1.0, max(-1.0, 1.0 - 2.0 * (x * x + y * y))))
+
+    @property
+    def roll_pitch_yaw(self) -> tuple[float, float, float]:
+        """Drake's RollPitchYaw convention, R_WT = Rz(yaw) Ry(pitch) Rx(roll)."""
+        w, x, y, z = self.quaternion.tolist()
+        roll = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
+        pitch = math.asin(min(1.0, max(-1.0, 2.0 * (w * y - z * x))))
+        yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+        return roll, pitch, yaw
 
 
-def trunk_state(ferl: FerlDiagram, root_context) -> TrunkState:
-    plant_context = ferl.plant.GetMyContextFromRoot(root_context)
-    trunk = ferl.trunk()
-    X = ferl.plant.EvalBodyPoseInWorld(plant_context, trunk)
-    V = ferl.plant.EvalBodySpatialVelocityInWorld(plant_context, trunk)
-    q = X.rotation().ToQuaternion()
-    return TrunkState(X.translation().copy(), np.array([q.w(), q.x(), q.y(), q.z()]),
-                      X.rotation().matrix().copy(), V.translational().copy(),
-                      V.rotational().copy())
+def trunk_state(ferl: FerlDiagram, root_context,
+                plant_state: np.ndarray | None = None) -> TrunkState:
+    """The trunk's world pose and velocity, read from its floating-base state.
+
+    The trunk is the robot's floating base, so its quaternion, origin position, angular and
+    origin velocity (world frame) are entries of the plant state [q; v]: reading them costs no
+    kinematics pass (EvalBodyPoseInWorld would recompute the whole tree after each step).
+    Pass ``plant_state`` when it has been read already.
+    """
+    if plant_state is None:
+        plant_state = ferl.plant.GetPositionsAndVelocities(
+            ferl.plant.GetMyContextFromRoot(root_context))
+    q_slice, v_slice = ferl.trunk_state_slices
+    q, v = plant_state[q_slice], plant_state[v_slice]
+    return TrunkState(q[4:7], q[:4] / math.sqrt(q[:4] @ q[:4]), v[3:6], v[:3])
 
 
 def reward_state(state: TrunkState, target_speed: float) -> RewardState:
     """What the rewards of Table III look at, from the trunk's state."""
-    roll, pitch, yaw = RollPitchYaw(RotationMatrix(state.rotation)).vector()
-    return RewardState(roll=float(roll), pitch=float(pitch), yaw=float(yaw),
-                       velocity=state.velocity, position=state.position, target_speed=target_speed)
+    roll, pitch, yaw = state.roll_pitch_yaw
+    return RewardState(roll=roll, pitch=pitch, yaw=yaw, velocity=state.velocity,
+                       position=state.position, target_speed=target_speed)
 
 
 def is_fallen(ferl: FerlDiagram, state: TrunkState) -> bool:

@@ -4,11 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from pydrake.math import RollPitchYaw
 from pydrake.systems.analysis import Simulator
 
 from drake_ferl.config import ControlConfig, GaitConfig, Scenario, SimConfig
 from drake_ferl.diagram import build_diagram, set_initial_state
 from drake_ferl.gait import SinusoidalGait
+from drake_ferl.rollout import trunk_state
 from drake_ferl.systems.adder import WeightedAdder
 from drake_ferl.systems.pusher import Push
 from drake_ferl.systems.reference import ReferenceGaitSystem
@@ -112,6 +114,43 @@ def test_observer_gives_table_two_from_the_plant_state(rng):
     assert obs[10] >= 0 and np.allclose(obs[10:14], expected_q, atol=1e-9)
     assert np.allclose(obs[14:17], V.rotational())
     assert np.allclose(obs[17:20], V.translational())
+
+
+@pytest.mark.parametrize("draw", range(5))
+def test_trunk_state_matches_drakes_kinematics(draw):
+    """trunk_state reads the floating-base state; Drake's body kinematics is the truth."""
+    rng = np.random.default_rng(draw)
+    ferl = build_diagram(Scenario(), action_source="port")
+    context = ferl.diagram.CreateDefaultContext()
+    plant = ferl.plant
+    plant_context = plant.GetMyMutableContextFromRoot(context)
+    q = plant.GetPositions(plant_context)
+    start = ferl.trunk().floating_positions_start()
+    quaternion = rng.normal(size=4)
+    q[start:start + 4] = quaternion / np.linalg.norm(quaternion)
+    q[start + 4:start + 7] = [0.4, -0.1, 0.3]
+    plant.SetPositions(plant_context, q)
+    plant.SetVelocities(plant_context, rng.normal(size=plant.num_velocities()))
+    state = trunk_state(ferl, context)
+    X = plant.EvalBodyPoseInWorld(plant_context, ferl.trunk())
+    V = plant.EvalBodySpatialVelocityInWorld(plant_context, ferl.trunk())
+    assert np.allclose(state.position, X.translation())
+    assert np.allclose(state.rotation, X.rotation().matrix(), atol=1e-12)
+    assert np.allclose(state.velocity, V.translational())
+    assert np.allclose(state.angular_velocity, V.rotational())
+    assert np.allclose(state.roll_pitch_yaw, RollPitchYaw(X.rotation()).vector())
+    assert state.tilt == pytest.approx(np.arccos(X.rotation().matrix()[2, 2]))
+
+
+def test_adder_is_made_of_cpp_blocks_only(robot):
+    """The plant reads the adder at every physics step: no Python system inside it."""
+    from pydrake.systems.framework import LeafSystem
+
+    adder = WeightedAdder(span=robot.span(0.5), lower=robot.lower, upper=robot.upper, weight=0.2)
+    leaves = adder.GetSystems()
+    assert len(leaves) == 5
+    assert not any(type(system).__module__.startswith("drake_ferl") for system in leaves)
+    assert all(isinstance(system, LeafSystem) for system in leaves)
 
 
 def test_observer_phase_option_adds_sin_and_cos():
