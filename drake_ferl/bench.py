@@ -31,7 +31,7 @@ from drake_ferl.config import Scenario, with_overrides
 @dataclasses.dataclass
 class BenchConfig:
     seconds: float = 20.0  # simulated seconds per measurement
-    repeats: int = 3  # the best of this many runs is reported
+    repeats: int = 5  # interleaved rounds; the best round of each figure is reported
     n_envs: int = 2  # SubprocVecEnv workers for the vector-env figure
     ppo_update: bool = True  # also time one PPO update at Table I's sizes
 
@@ -156,26 +156,38 @@ def _bare_plant_rtf(scenario: Scenario, seconds: float) -> float:
 
 
 def measure(config: BenchConfig, scenario: Scenario) -> dict:
-    """Best-of-``repeats`` real-time factors."""
-    results = {
-        "closed_loop_rtf": max(_closed_loop_rtf(scenario, config.seconds, False)
-                               for _ in range(config.repeats)),
-        "closed_loop_with_pusher_rtf": max(_closed_loop_rtf(scenario, config.seconds, True)
-                                           for _ in range(config.repeats)),
-        "bare_plant_rtf": max(_bare_plant_rtf(scenario, config.seconds)
-                              for _ in range(config.repeats)),
-    }
-    results["closed_loop_fraction_of_bare"] = results["closed_loop_rtf"] / results["bare_plant_rtf"]
+    """Real-time factors, measured in ``repeats`` interleaved rounds.
+
+    This machine's speed drifts by 2x within seconds (shared cores), and noise only ever slows
+    a run down, so every figure is the best of its rounds (as timeit's minimum), and the
+    rounds interleave the figures so that each one sees the same spells of the machine. Each
+    ratio (env / bare plant, ...) is the ratio of the two best figures; the JSON keeps every
+    round.
+    """
     period = scenario.sim.control_period
-    results["env_steps_per_second"] = max(_env_steps_per_second(scenario, config.seconds)
-                                          for _ in range(config.repeats))
+    rounds = []
+    for _ in range(config.repeats):
+        rounds.append({
+            "closed_loop_rtf": _closed_loop_rtf(scenario, config.seconds, False),
+            "closed_loop_with_pusher_rtf": _closed_loop_rtf(scenario, config.seconds, True),
+            "bare_plant_rtf": _bare_plant_rtf(scenario, config.seconds),
+            "env_steps_per_second": _env_steps_per_second(scenario, config.seconds),
+            "vec_env_steps_per_second": _vec_env_steps_per_second(config.n_envs,
+                                                                  config.seconds),
+        })
+    results = {key: max(r[key] for r in rounds) for key in rounds[0]}
+
+    def best_ratio(numerator, denominator, scale=1.0):
+        return results[numerator] * scale / results[denominator]
+
+    results["closed_loop_fraction_of_bare"] = best_ratio("closed_loop_rtf", "bare_plant_rtf")
     results["env_rtf"] = results["env_steps_per_second"] * period
-    results["env_fraction_of_bare"] = results["env_rtf"] / results["bare_plant_rtf"]
+    results["env_fraction_of_bare"] = best_ratio("env_steps_per_second", "bare_plant_rtf", period)
     results["vec_env_n"] = config.n_envs
-    results["vec_env_steps_per_second"] = max(_vec_env_steps_per_second(config.n_envs,
-                                                                        config.seconds)
-                                              for _ in range(config.repeats))
     results["vec_env_rtf"] = results["vec_env_steps_per_second"] * period
+    results["vec_env_speedup_over_env"] = best_ratio("vec_env_steps_per_second",
+                                                     "env_steps_per_second")
+    results["rounds"] = rounds
     if config.ppo_update:
         results["ppo_update_seconds_1_thread"] = _ppo_update_seconds(1)
         results["ppo_update_seconds_2_threads"] = _ppo_update_seconds(2)
@@ -208,7 +220,7 @@ def _bench(args: argparse.Namespace) -> int:
     s = results["settings"]
     print(f"plant step {s['time_step'] * 1e3:.1f} ms, control period "
           f"{s['control_period'] * 1e3:.1f} ms, {s['contact_approximation']} SAP, "
-          f"best of {config.repeats} x {config.seconds:g} s simulated")
+          f"{config.repeats} interleaved rounds of {config.seconds:g} s simulated; best round shown")
     print(f"  closed-loop FERL diagram (reference gait): {results['closed_loop_rtf']:6.1f} x real time")
     print(f"  the same with the Pusher system in place:  "
           f"{results['closed_loop_with_pusher_rtf']:6.1f} x real time")
@@ -216,8 +228,9 @@ def _bench(args: argparse.Namespace) -> int:
     print(f"  closed loop / bare plant:                  {results['closed_loop_fraction_of_bare']:6.0%}")
     print(f"  Gymnasium env, 1 env:     {results['env_steps_per_second']:6.0f} steps/s = "
           f"{results['env_rtf']:5.1f} x real time ({results['env_fraction_of_bare']:.0%} of the bare plant)")
-    print(f"  SubprocVecEnv, {results['vec_env_n']} envs: {results['vec_env_steps_per_second']:6.0f} "
-          f"steps/s = {results['vec_env_rtf']:5.1f} x real time in all")
+    print(f"  SubprocVecEnv, {results['vec_env_n']} envs:    {results['vec_env_steps_per_second']:6.0f} "
+          f"steps/s = {results['vec_env_rtf']:5.1f} x real time in all "
+          f"({results['vec_env_speedup_over_env']:.2f} x one env)")
     if config.ppo_update:
         print(f"  PPO update at Table I sizes: {results['ppo_update_seconds_1_thread']:.2f} s "
               f"(1 torch thread), {results['ppo_update_seconds_2_threads']:.2f} s (2 threads)")
