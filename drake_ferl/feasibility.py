@@ -16,6 +16,11 @@ is sampled densely and checked against the robot model in Drake:
   effort limit. Margin in N m.
 - ``contact``: the feet never need to pull on the ground: the normal force of every loaded
   foot stays positive. Margin: the smallest normal force (N).
+- ``walks_alone`` (the command line adds it; ``with_walk_check`` in code): the reference played
+  alone in the simulator stays up for ``--walk-seconds`` from each of ``--walk-seeds`` seeds
+  (``drake_ferl.walk_alone``). The six checks above judge the nominal motion; this one judges
+  whether the simulated robot actually follows it without falling. Margin: trunk tilt to the
+  fall threshold (rad).
 
 How the motion is posed: the reference gives the joint angles q_ref(t) and says which feet are
 on the ground (``FootPaths.left_swing/right_swing``). Each stance sole is fixed flat on the
@@ -45,6 +50,7 @@ import dataclasses
 import io
 import sys
 import time as _time
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -55,6 +61,8 @@ from drake_ferl.config import GaitConfig, atomic_write_bytes, load_config, to_di
 from drake_ferl.gait import FootPaths, SinusoidalGait
 from drake_ferl.kinematics import leg_ik
 from drake_ferl.robot import SIDES, LegGeometry, RobotModel, load_robot
+from drake_ferl.walk_alone import DEFAULT_SECONDS as WALK_SECONDS
+from drake_ferl.walk_alone import DEFAULT_SEEDS as WALK_SEEDS
 from drake_ferl.whole_body import WholeBodyModel, solve_contact_wrenches, whole_body_model
 from drake_ferl.zmp import cart_table_zmp, center_of_pressure, convex_hull, signed_distance
 
@@ -173,6 +181,15 @@ class FeasibilityReport:
         return "\n".join(lines)
 
 
+def with_walk_check(report: FeasibilityReport, seconds: float = WALK_SECONDS,
+                    seeds: Sequence[int] = WALK_SEEDS) -> FeasibilityReport:
+    """The report plus the simulated ``walks_alone`` check (drake_ferl.walk_alone)."""
+    from drake_ferl.walk_alone import walk_alone_check
+
+    check = walk_alone_check(report.config, seconds, tuple(seeds))
+    return dataclasses.replace(report, checks={**report.checks, check.name: check})
+
+
 def _json_safe(value: Any) -> Any:
     """Plain JSON data: numpy scalars to Python numbers, NaN and infinities to None."""
     if isinstance(value, dict):
@@ -190,6 +207,11 @@ def _describe(check: CheckResult) -> str:
     if not check.evaluated:
         return f"not evaluated: {check.where}"
     x = check.extra
+    if check.name == "walks_alone":
+        return (f"{x['survived']} of {x['rollouts']} rollouts of {x['seconds']:g} s stay up "
+                f"(w = 0, seeds {x['seeds']}); tilt margin {x['worst_margin_deg']:.1f} deg "
+                f"to the {x['max_tilt_deg']:.0f} deg fall threshold ({check.where}, "
+                f"{check.worst_time:.2f} s); mean distance {x['mean_distance_x']:.2f} m")
     at = f"at {check.worst_time:.3f} s (phase {check.worst_phase:.3f}, {check.where})"
     if check.name == "reach":
         text = f"reach margin {check.worst_margin:.1f} mm {at}"
@@ -730,8 +752,13 @@ def _main(args: argparse.Namespace) -> int:
         raise UsageError(f"--samples must be >= {MIN_SAMPLES}, got {args.samples}")
     config = load_config(GaitConfig, args.gait) if args.gait else GaitConfig()
     robot = load_robot(args.sdf) if args.sdf else load_robot()
+    if args.walk_seconds < 0 or args.walk_seeds < 1:
+        raise UsageError(f"--walk-seconds must be >= 0 and --walk-seeds >= 1, got "
+                         f"{args.walk_seconds} and {args.walk_seeds}")
     report = check_gait(config, robot, args.samples, model=whole_body_model(robot.sdf_path),
                         zmp_model=args.zmp.replace("-", "_"), support=args.support)
+    if args.walk_seconds > 0:
+        report = with_walk_check(report, args.walk_seconds, range(args.walk_seeds))
     print(report.summary())
     if args.json:
         data = report.to_dict()
@@ -762,6 +789,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--plots", type=Path, metavar="DIR",
                         help="write zmp.png, torque.png and kinematics.png here")
     parser.add_argument("--sdf", type=Path, help="robot model (default: sdf/khr3hv.sdf)")
+    parser.add_argument("--walk-seconds", type=float, default=WALK_SECONDS,
+                        help="the walks_alone check: simulate the reference alone (w = 0) this "
+                             f"long from each seed (default {WALK_SECONDS:g}; 0 skips it)")
+    parser.add_argument("--walk-seeds", type=int, default=len(WALK_SEEDS),
+                        help=f"rollouts of the walks_alone check, seeds 0..N-1 of the initial "
+                             f"joint noise (default {len(WALK_SEEDS)})")
     return run_main(_main, parser, argv)
 
 

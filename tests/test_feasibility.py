@@ -9,6 +9,7 @@ the IK's own refusals.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 
@@ -337,9 +338,10 @@ def test_cli_exit_0_json_and_plots_for_a_feasible_gait(tmp_path):
     gait = _write_gait(tmp_path / "slow.yaml", SLOW)
     out = tmp_path / "report.json"
     assert feasibility.main(["--gait", gait, "--json", str(out), "--plots", str(tmp_path / "p"),
-                             "--samples", "200"]) == 0
+                             "--samples", "200", "--walk-seconds", "0"]) == 0
     data = json.loads(out.read_text())
     assert data["feasible"] is True and data["failed"] == []
+    assert "walks_alone" not in data  # --walk-seconds 0 skips the simulated check
     for name in CHECKS:
         assert {"feasible", "worst_margin", "worst_time", "worst_phase", "unit"} <= set(data[name])
         assert data[name]["feasible"] is True
@@ -351,7 +353,7 @@ def test_cli_exit_0_json_and_plots_for_a_feasible_gait(tmp_path):
 
 def test_cli_exit_1_for_the_default_gait(tmp_path, capsys):
     out = tmp_path / "report.json"
-    assert feasibility.main(["--json", str(out), "--samples", "200"]) == 1
+    assert feasibility.main(["--json", str(out), "--samples", "200", "--walk-seconds", "0"]) == 1
     text = capsys.readouterr().out
     assert "joint_rates  FAIL" in text and "INFEASIBLE" in text
     data = json.loads(out.read_text())
@@ -362,7 +364,8 @@ def test_cli_exit_1_for_the_default_gait(tmp_path, capsys):
 def test_cli_exit_1_for_an_unreachable_gait_with_null_margins(tmp_path):
     out = tmp_path / "report.json"
     gait = _write_gait(tmp_path / "long.yaml", {"step_length": 0.12})
-    assert feasibility.main(["--gait", gait, "--json", str(out), "--plots", str(tmp_path)]) == 1
+    assert feasibility.main(["--gait", gait, "--json", str(out), "--plots", str(tmp_path),
+                             "--walk-seconds", "0"]) == 1
     data = json.loads(out.read_text())
     assert data["reach"]["feasible"] is False and data["effort"]["worst_margin"] is None
     assert (tmp_path / "kinematics.png").exists()
@@ -385,6 +388,8 @@ def test_cli_bad_gait_file_exits_2_naming_the_field(tmp_path, yaml_text, message
     (["--samples", "5"], "--samples must be >= 40, got 5"),
     (["--gait", "/nonexistent/gait.yaml"], "does not exist"),
     (["--sdf", "/nonexistent/robot.sdf"], "robot SDF /nonexistent/robot.sdf does not exist"),
+    (["--walk-seconds", "-1"], "--walk-seconds must be >= 0 and --walk-seeds >= 1, got -1.0"),
+    (["--walk-seeds", "0"], "--walk-seeds >= 1, got 10.0 and 0"),
 ])
 def test_cli_bad_arguments_exit_2(argv, message, capsys):
     assert feasibility.main(argv) == 2
@@ -400,3 +405,31 @@ def test_a_gait_on_the_edge_of_reach_is_reported_not_raised(model, monkeypatch):
     report = check_gait(GaitConfig(), model=model)
     assert not report.feasible and not report.checks["reach"].feasible
     assert not report.checks["balance"].evaluated and "edge of reach" in report.checks["balance"].where
+
+
+# --- walks_alone: the reference played alone in the simulator ---------------------------------
+
+def test_walk_check_passes_a_gait_that_walks_and_fails_one_that_falls():
+    """Ground truth from the simulator itself: the hand-set default walks alone (5/5 over 25 s
+    in analysis/gait_opt), and the same gait with a 35 mm sway rocks over within 2 s."""
+    from drake_ferl.walk_alone import walk_alone_check
+
+    walks = walk_alone_check(GaitConfig(), seconds=4.0, seeds=(0,))
+    assert walks.feasible and walks.extra["survived"] == 1
+    assert 0 < walks.worst_margin < math.radians(45)  # some tilt, far from the threshold
+    assert walks.extra["mean_distance_x"] > 0.2  # it went forward
+    falls = walk_alone_check(dataclasses.replace(GaitConfig(), sway_amplitude=0.035),
+                             seconds=4.0, seeds=(0,))
+    assert not falls.feasible and falls.extra["survived"] == 0
+    assert falls.worst_time < 4.0 and "fell at" in falls.where
+
+
+def test_cli_walk_check_joins_the_verdict_and_the_json(tmp_path, capsys):
+    gait = _write_gait(tmp_path / "sway.yaml", {"sway_amplitude": 0.035})
+    out = tmp_path / "report.json"
+    assert feasibility.main(["--gait", gait, "--samples", "80", "--walk-seconds", "3",
+                             "--walk-seeds", "2", "--json", str(out)]) == 1
+    data = json.loads(out.read_text())
+    assert data["walks_alone"]["feasible"] is False and "walks_alone" in data["failed"]
+    assert data["walks_alone"]["seeds"] == [0, 1] and data["walks_alone"]["rollouts"] == 2
+    assert "walks_alone  FAIL" in capsys.readouterr().out
