@@ -8,7 +8,17 @@
 init_from: analysis/policies/ferl_walk_w0.2
 scenario:
   control: {weight: 0.2}
-  gait: {period: 0.6, step_length: 0.08, sway_amplitude: 0.01}
+  gait:  # the fast gait (configs/gait_fast.yaml), every field written out
+    period: 0.6
+    step_length: 0.08
+    step_height: 0.03
+    stance_width: 0.0177
+    stance_height: 0.215
+    stance_x: 0.0
+    sway_amplitude: 0.01
+    double_support_ratio: 0.5
+    sway_phase: 0.0
+    ramp_time: 0.8
 env: {task: walk, reward: straight, perturbation: {enabled: true}}
 ppo: {log_std_init: -3.0, target_kl: 0.02}
 push_curriculum: {enabled: true, start_force_max: 50.0, step: 25.0, promote_at: 0.5}

@@ -10,3 +10,6 @@ stance_x: 0.00997
 sway_amplitude: 0.01752
 double_support_ratio: 0.2758
 sway_phase: 0.4276
+# Fields not set above keep the hand-set gait's values (the GaitConfig defaults before
+# session 3, drake_ferl/configs/gait_hand.yaml), written out so this file means what it did.
+ramp_time: 0.8
