@@ -44,16 +44,21 @@ class GaitConfig:
     single-support phase, so the nominal walking speed is ``2 * step_length / period``.
     """
 
-    period: float = 0.8  # s, whole two-step cycle
-    step_length: float = 0.05  # m, fore-aft travel of each foot per step
-    step_height: float = 0.03  # m, peak lift of the swing foot's ankle
-    stance_width: float = 0.0177  # m, lateral distance of each ankle-roll axis from the mid-plane
-    stance_height: float = 0.215  # m, height of the hip-roll axes above the soles (crouch)
-    stance_x: float = 0.0  # m, fore-aft offset of both ankles from the hip axes (+ = forward)
+    # The defaults pass every check of ``python -m drake_ferl.feasibility`` (joint rates under
+    # the servo's 7.48 rad/s, ZMP inside the stance sole, torques, contact, walks alone 25 s
+    # from 5 seeds): found by screening 2000 random gaits of a box with the six nominal checks
+    # and then the simulated one (analysis/gait_default/README.md). The hand-set gait they
+    # replace is configs/gait_hand.yaml.
+    period: float = 0.69  # s, whole two-step cycle
+    step_length: float = 0.047  # m, fore-aft travel of each foot per step (nominal 0.136 m/s)
+    step_height: float = 0.016  # m, peak lift of the swing foot's ankle
+    stance_width: float = 0.0102  # m, lateral distance of each ankle-roll axis from the mid-plane
+    stance_height: float = 0.205  # m, height of the hip-roll axes above the soles (crouch)
+    stance_x: float = 0.0055  # m, fore-aft offset of both ankles from the hip axes (+ = forward)
     sway_amplitude: float = 0.015  # m, lateral trunk sway over the support foot
-    double_support_ratio: float = 0.5  # fraction of each half cycle with both feet down
-    sway_phase: float = 0.0  # rad, phase lag of the sway; 0 puts its peak at the end of double support
-    ramp_time: float = 0.8  # s, smooth start: step length and sway grow from 0 over this time
+    double_support_ratio: float = 0.31  # fraction of each half cycle with both feet down
+    sway_phase: float = 0.45  # rad, phase lag of the sway; 0 peaks it a quarter cycle after touchdown
+    ramp_time: float = 0.69  # s, smooth start: step length and sway grow from 0 over this time
 
     def __post_init__(self) -> None:
         _require(self.period > 0, f"gait.period must be > 0 s, got {self.period}")

@@ -40,6 +40,8 @@ from drake_ferl.gait_optimizer import (
     optimize_at_speed,
     sweep,
 )
+from drake_ferl.walk_alone import DEFAULT_SECONDS as WALK_SECONDS
+from drake_ferl.walk_alone import DEFAULT_SEEDS as WALK_SEEDS
 
 PROG = "python -m drake_ferl.optimize_gait"
 
@@ -217,6 +219,12 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--out-dir", type=Path, metavar="DIR", help="--speeds: write each feasible "
                    "gait, sweep.md, sweep.json and margins_vs_speed.png here")
     p.add_argument("--json", type=Path, metavar="FILE", help="write the result(s) as JSON")
+    p.add_argument("--walk-seconds", type=float, default=WALK_SECONDS,
+                   help="--speed and --max-speed: then play the chosen gait alone (w = 0) this "
+                        f"long from each of --walk-seeds seeds, the feasibility pass's "
+                        f"walks_alone check (default {WALK_SECONDS:g}; 0 skips it)")
+    p.add_argument("--walk-seeds", type=int, default=len(WALK_SEEDS),
+                   help=f"rollouts of that check (default {len(WALK_SEEDS)})")
     return p
 
 
@@ -264,6 +272,9 @@ def _main(args: argparse.Namespace) -> int:
         raise UsageError("--speed-range and --speed-tol go with --max-speed")
     if args.out and args.out.suffix not in (".yaml", ".yml"):
         raise UsageError(f"--out must name a .yaml file, got {args.out}")
+    if args.walk_seconds < 0 or args.walk_seeds < 1:
+        raise UsageError(f"--walk-seconds must be >= 0 and --walk-seeds >= 1, got "
+                         f"{args.walk_seconds} and {args.walk_seeds}")
     settings = _settings(args)
     base = load_config(GaitConfig, args.base) if args.base else GaitConfig()
     from drake_ferl.whole_body import whole_body_model
@@ -272,8 +283,10 @@ def _main(args: argparse.Namespace) -> int:
     if args.speed is not None:
         result = optimize_at_speed(args.speed, base, settings, model=model)
         print_result(result)
-        _write_single(args, result, command, extra={"mode": "speed", "command": command})
-        return 0 if result.feasible else 1
+        walks = _walk_check(args, result)
+        _write_single(args, result, command, extra={"mode": "speed", "command": command,
+                                                    **walks})
+        return 0 if result.feasible and walks.get("walks", True) else 1
     if args.speeds:
         return _sweep(args, base, settings, model, command)
     return _max_speed(args, base, settings, model, command)
@@ -352,9 +365,26 @@ def _max_speed(args, base, settings, model, command) -> int:
     above = (f"; {search.first_infeasible:.4f} m/s was infeasible" if search.first_infeasible
              else f" (the top of the bracket, {high:g} m/s, is feasible)")
     print(f"fastest feasible speed: {search.fastest.speed:.4f} m/s{above}")
+    walks = _walk_check(args, search.fastest)
     _write_single(args, search.fastest, command,
-                  extra={**extra, "fastest_feasible": search.fastest.speed})
-    return 0 if search.fastest.feasible else 1
+                  extra={**extra, "fastest_feasible": search.fastest.speed, **walks})
+    return 0 if search.fastest.feasible and walks.get("walks", True) else 1
+
+
+def _walk_check(args: argparse.Namespace, result: OptimizationResult) -> dict:
+    """The simulated walks_alone check on a feasible result (the six nominal checks judge the
+    planned motion only: the first optimised gaits passed them and fell within 2 s alone)."""
+    if args.walk_seconds == 0 or not result.feasible:
+        return {}
+    from drake_ferl.walk_alone import walk_alone_check
+
+    check = walk_alone_check(result.config, args.walk_seconds, tuple(range(args.walk_seeds)))
+    x = check.extra
+    print(f"walks_alone: {'PASS' if check.feasible else 'FAIL'} - {x['survived']} of "
+          f"{x['rollouts']} rollouts of {x['seconds']:g} s stay up ({check.where})")
+    if not check.feasible:
+        print("the gait passes the nominal checks but falls when played alone (w = 0)")
+    return {"walks": check.feasible, "walks_alone": check.to_dict()}
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -171,7 +171,8 @@ def test_pushes_once_per_cycle_within_the_papers_range():
     env.reset(seed=5)
     pushes = env.pushes
     period = env.scenario.gait.period
-    assert len(pushes) in (31, 32)  # one per 0.8 s cycle, those before 25 s
+    cycles_in_episode = 25.0 / period  # 36.2 for the default 0.69 s cycle
+    assert len(pushes) in (int(cycles_in_episode), int(cycles_in_episode) + 1)  # those before 25 s
     cycles = [int(p.time // period) for p in pushes]
     assert len(set(cycles)) == len(cycles)  # one per cycle
     for p in pushes:

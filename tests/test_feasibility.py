@@ -26,9 +26,13 @@ from drake_ferl.whole_body import solve_contact_wrenches, whole_body_model
 from drake_ferl.zmp import cart_table_zmp, center_of_pressure, convex_hull, signed_distance
 
 FAST_GAIT = "drake_ferl/configs/gait_fast.yaml"
-# A slow gait whose sway peaks in the middle of each single support: it passes every check
-# (measured margins: balance 6.6 mm, joint rates 1.9 rad/s, torque 0.91 N m).
-SLOW = dict(period=1.6, sway_phase=math.pi / 4, sway_amplitude=0.035, step_height=0.02)
+HAND_GAIT = "drake_ferl/configs/gait_hand.yaml"  # the hand-set gait, the defaults before session 3
+HAND = load_config(GaitConfig, HAND_GAIT)
+# The hand-set gait slowed down, with its sway peaking in the middle of each single support: it
+# passes every nominal check (measured margins: balance 6.6 mm, joint rates 1.9 rad/s, torque
+# 0.91 N m) but falls when played alone (at 5 s).
+SLOW = {**dataclasses.asdict(HAND), "period": 1.6, "sway_phase": math.pi / 4,
+        "sway_amplitude": 0.035, "step_height": 0.02}
 
 
 @pytest.fixture(scope="module")
@@ -39,6 +43,11 @@ def model():
 @pytest.fixture(scope="module")
 def default_report(model):
     return check_gait(GaitConfig(), model=model)
+
+
+@pytest.fixture(scope="module")
+def hand_report(model):
+    return check_gait(HAND, model=model)
 
 
 @pytest.fixture(scope="module")
@@ -57,12 +66,24 @@ def _outside_switches(stance: np.ndarray, width: int = 3) -> np.ndarray:
 
 # --- verdicts on known gaits -----------------------------------------------------------------
 
-def test_default_gait_verdicts(default_report):
-    """The hand-set default passes reach, joint limits, torque and contact, and fails two
+def test_the_default_gait_passes_every_nominal_check(default_report):
+    """The issue's requirement: the default reference is feasible, with margin to spare on
+    every check (measured: reach 21.6 mm, limits 0.49 rad, rates 0.58 rad/s, balance 2.5 mm,
+    torque 0.91 N m, normal force 6.9 N)."""
+    assert default_report.feasible, default_report.summary()
+    for check in default_report.checks.values():
+        assert check.evaluated and check.worst_margin > 0, check
+    assert default_report.checks["balance"].worst_margin > 1.0  # mm
+    assert default_report.checks["joint_rates"].extra["peak"] < 7.48
+
+
+def test_hand_set_gait_verdicts(hand_report):
+    """The hand-set gait passes reach, joint limits, torque and contact, and fails two
     checks for reasons that hold for any model of this reference: the swing knee's reference
     rate is about twice the servo's no-load speed, and the sway (peak at the end of double
     support) brings the trunk back to the mid-plane while on one foot, so the ZMP leaves the
     stance sole toward the swing foot at the end of each single support."""
+    default_report = hand_report
     checks = default_report.checks
     for name in ("reach", "kinematics", "effort", "contact"):
         assert checks[name].feasible, checks[name]
@@ -85,11 +106,11 @@ def test_a_slow_gait_with_centred_sway_passes_every_check(slow_report):
 
 def test_fast_gait_is_reported_in_full(model):
     """gait_fast.yaml (it walks alone in the simulator) is evaluated on every check; its
-    torques come closer to the servo limit than the default's."""
+    torques come closer to the servo limit than the hand-set gait's."""
     report = check_gait(load_config(GaitConfig, FAST_GAIT), model=model)
     print(report.summary())
     assert all(c.evaluated for c in report.checks.values())
-    default = check_gait(GaitConfig(), model=model)
+    default = check_gait(HAND, model=model)
     assert report.checks["effort"].worst_margin < default.checks["effort"].worst_margin
     assert report.checks["joint_rates"].extra["peak"] > default.checks["joint_rates"].extra["peak"]
 
@@ -109,7 +130,7 @@ def test_a_step_longer_than_the_legs_is_caught_not_raised(model, robot):
 
 
 def test_a_too_short_period_exceeds_the_servo_rates_and_torques(model):
-    report = check_gait(GaitConfig(period=0.4), model=model)
+    report = check_gait(dataclasses.replace(HAND, period=0.4), model=model)
     assert report.checks["reach"].feasible and report.checks["kinematics"].feasible
     assert not report.checks["joint_rates"].feasible
     effort = report.checks["effort"]
@@ -351,9 +372,19 @@ def test_cli_exit_0_json_and_plots_for_a_feasible_gait(tmp_path):
         assert (tmp_path / "p" / name).stat().st_size > 10_000
 
 
-def test_cli_exit_1_for_the_default_gait(tmp_path, capsys):
+def test_cli_exit_0_for_the_default_gait_with_the_walk_check(tmp_path, capsys):
     out = tmp_path / "report.json"
-    assert feasibility.main(["--json", str(out), "--samples", "200", "--walk-seconds", "0"]) == 1
+    assert feasibility.main(["--json", str(out), "--samples", "200", "--walk-seconds", "6",
+                             "--walk-seeds", "2"]) == 0
+    assert "overall: FEASIBLE" in capsys.readouterr().out
+    data = json.loads(out.read_text())
+    assert data["feasible"] is True and data["walks_alone"]["survived"] == 2
+
+
+def test_cli_exit_1_for_the_hand_set_gait(tmp_path, capsys):
+    out = tmp_path / "report.json"
+    assert feasibility.main(["--gait", HAND_GAIT, "--json", str(out), "--samples", "200",
+                             "--walk-seconds", "0"]) == 1
     text = capsys.readouterr().out
     assert "joint_rates  FAIL" in text and "INFEASIBLE" in text
     data = json.loads(out.read_text())
@@ -410,22 +441,22 @@ def test_a_gait_on_the_edge_of_reach_is_reported_not_raised(model, monkeypatch):
 # --- walks_alone: the reference played alone in the simulator ---------------------------------
 
 def test_walk_check_passes_a_gait_that_walks_and_fails_one_that_falls():
-    """Ground truth from the simulator itself: the hand-set default walks alone (5/5 over 25 s
-    in analysis/gait_opt), and the same gait with a 35 mm sway rocks over within 2 s."""
+    """Ground truth from the simulator itself: the hand-set gait walks alone (10/10 over 25 s,
+    gait_hand.yaml's comment), and the same gait with a 35 mm sway rocks over within 2 s."""
     from drake_ferl.walk_alone import walk_alone_check
 
-    walks = walk_alone_check(GaitConfig(), seconds=4.0, seeds=(0,))
+    walks = walk_alone_check(HAND, seconds=4.0, seeds=(0,))
     assert walks.feasible and walks.extra["survived"] == 1
     assert 0 < walks.worst_margin < math.radians(45)  # some tilt, far from the threshold
     assert walks.extra["mean_distance_x"] > 0.2  # it went forward
-    falls = walk_alone_check(dataclasses.replace(GaitConfig(), sway_amplitude=0.035),
+    falls = walk_alone_check(dataclasses.replace(HAND, sway_amplitude=0.035),
                              seconds=4.0, seeds=(0,))
     assert not falls.feasible and falls.extra["survived"] == 0
     assert falls.worst_time < 4.0 and "fell at" in falls.where
 
 
 def test_cli_walk_check_joins_the_verdict_and_the_json(tmp_path, capsys):
-    gait = _write_gait(tmp_path / "sway.yaml", {"sway_amplitude": 0.035})
+    gait = _write_gait(tmp_path / "sway.yaml", {**dataclasses.asdict(HAND), "sway_amplitude": 0.035})
     out = tmp_path / "report.json"
     assert feasibility.main(["--gait", gait, "--samples", "80", "--walk-seconds", "3",
                              "--walk-seeds", "2", "--json", str(out)]) == 1

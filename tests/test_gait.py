@@ -82,9 +82,13 @@ def test_four_phase_structure(gait):
     assert not paths.left_swing[phase1 | phase2 | phase3].any()
     assert not paths.right_swing[phase1 | phase3 | phase4].any()
     assert paths.right_swing[phase2].mean() > 0.99 and paths.left_swing[phase4].mean() > 0.99
-    # The trunk sways over the left foot in phase 1 and over the right foot in phase 3.
-    assert paths.sway[np.argmax(phase1 * paths.sway)] == pytest.approx(c.sway_amplitude, rel=1e-3)
-    assert paths.sway[phase3].min() < -0.99 * c.sway_amplitude
+    # The trunk sways over the left foot in the first half cycle and over the right foot in the
+    # second, peaking a quarter cycle plus sway_phase (as a fraction of 2 pi) after touchdown.
+    assert paths.sway.max() == pytest.approx(c.sway_amplitude, rel=1e-3)
+    assert paths.sway.min() == pytest.approx(-c.sway_amplitude, rel=1e-3)
+    peak = tau[np.argmax(paths.sway)]
+    assert peak == pytest.approx((0.25 + c.sway_phase / (2 * np.pi)) * c.period, abs=2e-3)
+    assert tau[np.argmin(paths.sway)] == pytest.approx(peak + half, abs=2e-3)
     # The stance foot moves backward at the nominal speed: stationary in the world.
     vx_left = np.diff(paths.left[:, 0]) / dt
     stance = ~paths.left_swing[:-1] & ~paths.left_swing[1:]

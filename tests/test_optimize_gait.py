@@ -31,7 +31,8 @@ from drake_ferl.whole_body import whole_body_model
 
 # A small search budget: enough to find a feasible gait at 0.125 m/s, a few seconds of work.
 FAST = ["--starts", "2", "--screen", "32", "--max-evals", "80", "--samples", "120"]
-SPEED = 0.125  # the default gait's nominal speed, so the optimiser's start is the default gait
+SPEED = 0.125  # m/s: the hand-set gait's nominal speed, so the optimiser's start is that gait
+HAND_GAIT = "drake_ferl/configs/gait_hand.yaml"  # infeasible: a start the optimiser must improve
 
 
 @pytest.fixture(scope="module")
@@ -44,8 +45,9 @@ def optimised(tmp_path_factory):
     """One optimisation through the CLI, shared by the tests that read its outputs."""
     folder = tmp_path_factory.mktemp("opt")
     out, report = folder / "gait.yaml", folder / "result.json"
-    status = optimize_gait.main(["--speed", str(SPEED), *FAST, "--out", str(out),
-                                 "--json", str(report)])
+    status = optimize_gait.main(["--speed", str(SPEED), *FAST, "--base", HAND_GAIT,
+                                 "--walk-seconds", "3", "--walk-seeds", "1",
+                                 "--out", str(out), "--json", str(report)])
     return status, out, json.loads(report.read_text())
 
 
@@ -58,7 +60,8 @@ def _objective(report, scales: dict[str, float]) -> float:
 
 def test_result_passes_check_gait_at_the_requested_speed(optimised, model):
     status, out, data = optimised
-    assert status == 0 and data["feasible"], data["message"]
+    assert data["feasible"], data["message"]
+    assert status == (0 if data["walks"] else 1)  # exit 0 only when it also walks alone
     config = load_config(GaitConfig, out)
     assert config.nominal_speed == pytest.approx(SPEED, abs=1e-4)
     assert 2 * config.step_length / config.period == pytest.approx(SPEED, abs=1e-4)
@@ -76,7 +79,7 @@ def test_result_passes_check_gait_at_the_requested_speed(optimised, model):
 def test_result_improves_the_objective_over_its_start(optimised, model):
     status, out, data = optimised
     start = GaitConfig(**data["start"]["gait"])
-    assert start == GaitConfig()  # the hand-set default is the optimiser's reference start
+    assert start == load_config(GaitConfig, HAND_GAIT)  # --base, already at SPEED
     scales = margin_scales(model)
     assert scales["balance"] == pytest.approx(24.5)  # half of the 49 mm between contact points
     start_report = check_gait(start, model=model)
@@ -84,7 +87,7 @@ def test_result_improves_the_objective_over_its_start(optimised, model):
     before, after = _objective(start_report, scales), _objective(result_report, scales)
     assert data["start"]["objective"] == pytest.approx(before, abs=1e-9)
     assert data["objective"] == pytest.approx(after, abs=1e-9)
-    assert after > before + 0.5  # from about -0.97 (the default's ZMP leaves the foot) to > 0
+    assert after > before + 0.5  # from about -0.97 (the hand gait's ZMP leaves the foot) to > 0
     assert not start_report.feasible and result_report.feasible
     assert result_report.checks["balance"].worst_margin > 0 > start_report.checks["balance"].worst_margin
 
@@ -109,8 +112,13 @@ def test_written_yaml_round_trips_into_the_feasibility_cli_and_play(optimised, t
     config = load_config(GaitConfig, out)
     assert GaitConfig(**data["gait"]) == config
     report = tmp_path / "feasibility.json"
-    assert feasibility.main(["--gait", str(out), "--json", str(report)]) == 0
+    walks = data["walks_alone"]["feasible"]  # the simulated check, on 1 seed for 3 s
+    assert data["walks"] is walks and data["walks_alone"]["seconds"] == 3.0
+    assert feasibility.main(["--gait", str(out), "--json", str(report), "--walk-seconds", "3",
+                             "--walk-seeds", "1"]) == (0 if walks else 1)
     checked = json.loads(report.read_text())
+    assert checked["walks_alone"]["feasible"] is walks  # the same rollout, the same verdict
+    checked["feasible"] = all(checked[name]["feasible"] for name in CHECKS)
     assert checked["feasible"] is True
     for name in CHECKS:
         assert checked[name]["worst_margin"] == pytest.approx(data["margins"][name]["worst_margin"])
@@ -151,6 +159,7 @@ def test_an_impossible_speed_is_infeasible_with_the_best_margin(tmp_path, capsys
     (["--speed", "0.1", "--bound", "perod", "0", "1"], "--bound: unknown parameter 'perod'"),
     (["--speed", "0.1", "--bound", "period", "1", "0.5"], "lower < upper, got (1.0, 0.5)"),
     (["--speed", "0.1", "--bound", "period", "0.5", "x"], "LOW and HIGH must be numbers, got '0.5' 'x'"),
+    (["--speed", "0.1", "--walk-seconds", "-2"], "--walk-seeds >= 1, got -2.0 and 3"),
 ])
 def test_bad_input_exits_2_naming_the_value(argv, message, capsys):
     assert optimize_gait.main(argv) == 2
@@ -272,9 +281,9 @@ def test_sweep_writes_gaits_table_json_and_plot(tmp_path):
 def test_max_speed_bisection_brackets_the_fastest_feasible_speed(tmp_path):
     report = tmp_path / "fastest.json"
     status = optimize_gait.main(["--max-speed", "--speed-range", "0.1", "1.0", "--speed-tol", "0.05",
-                                 *FAST, "--json", str(report)])
+                                 *FAST, "--walk-seconds", "0", "--json", str(report)])
     data = json.loads(report.read_text())
-    assert status == 0 and data["feasible"]
+    assert status == 0 and data["feasible"] and "walks_alone" not in data
     fastest, above = data["fastest_feasible"], data["first_infeasible"]
     assert 0.1 <= fastest < above <= 1.0 and above - fastest <= 0.05 + 1e-9
     assert data["nominal_speed"] == pytest.approx(fastest, abs=1e-4)

@@ -158,10 +158,14 @@ def test_observer_phase_option_adds_sin_and_cos():
     context = ferl.diagram.CreateDefaultContext()
     ferl.action_port.FixValue(context, np.zeros(10))
     simulator = Simulator(ferl.diagram, context)
-    simulator.AdvanceTo(0.2 + 1e-4)  # a quarter of the 0.8 s cycle
+    quarter = ferl.scenario.gait.period / 4
+    simulator.AdvanceTo(quarter + 1e-4)  # a quarter cycle: phase angle pi / 2
     obs = ferl.observation_port.Eval(context)
     assert obs.shape == (22,)
-    assert np.allclose(obs[20:], [1.0, 0.0], atol=1e-9)
+    # The update at the last control tick before the quarter stored the phase of that tick.
+    tick = np.floor((quarter + 1e-4) / ferl.scenario.sim.control_period) * ferl.scenario.sim.control_period
+    angle = 2 * np.pi * tick / ferl.scenario.gait.period
+    assert np.allclose(obs[20:], [np.sin(angle), np.cos(angle)], atol=1e-9)
 
 
 def test_pusher_changes_momentum_by_the_impulse():

@@ -15,7 +15,7 @@ import yaml
 from helpers import make_run_folder
 
 from drake_ferl import evaluate, train
-from drake_ferl.config import TrainConfig, load_config
+from drake_ferl.config import GaitConfig, TrainConfig, load_config
 
 SMALL = {"ppo": {"buffer_size": 64, "batch_size": 32, "hidden_units": 32, "n_epochs": 2},
          "checkpoint_every": 64}
@@ -161,10 +161,11 @@ def test_evaluate_force_range(tmp_path, capsys):
     pushes = data["settings"]["perturbation"]
     assert pushes["enabled"] and (pushes["force_min"], pushes["force_max"]) == (20.0, 40.0)
     episode = data["episodes"][0]
-    # every push is 20-40 N for 5 ms: 0.1-0.2 N s each, one per 0.8 s cycle of the 25 s (the
-    # 32nd cycle ends after 25 s, so its push falls inside the episode with probability 1/4)
+    # every push is 20-40 N for 5 ms: 0.1-0.2 N s each, one per gait cycle of the 25 s (the
+    # last, partial cycle's push falls inside the episode or after it)
     assert 0.1 * episode["pushes"] <= episode["impulse_total"] <= 0.2 * episode["pushes"]
-    assert episode["pushes"] in (31, 32)
+    cycles = 25.0 / GaitConfig().period
+    assert episode["pushes"] in (int(cycles), int(cycles) + 1)
     assert evaluate.main(["--reference-only", "--force-range", "300", "10"]) == 2
     assert "force_min <= force_max" in capsys.readouterr().err
 
