@@ -1,0 +1,71 @@
+"""The gait screen: draws inside its box, the rounding it writes, a small run end to end."""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import json
+
+import numpy as np
+import pytest
+
+from drake_ferl import gait_screen
+from drake_ferl.config import GaitConfig, load_config
+from drake_ferl.feasibility import check_gait
+
+
+def test_draws_lie_in_the_box_at_the_drawn_speed():
+    box = gait_screen.ScreenBox()
+    rng = np.random.default_rng(0)
+    for _ in range(50):
+        config = gait_screen.draw_gait(rng, box)
+        assert box.speed[0] <= config.nominal_speed <= box.speed[1]
+        for field in dataclasses.fields(box):
+            if field.name != "speed":
+                low, high = getattr(box, field.name)
+                assert low <= getattr(config, field.name) <= high, field.name
+        assert config.ramp_time == config.period  # the ramp lasts one cycle
+
+
+def test_same_seed_same_draws():
+    box = gait_screen.ScreenBox()
+    a = [gait_screen.draw_gait(np.random.default_rng(3), box) for _ in range(2)]
+    assert a[0] == a[1]
+
+
+def test_rounding_keeps_four_significant_digits():
+    config = GaitConfig(period=0.693512, step_length=0.0472391)
+    r = gait_screen.rounded(config)
+    assert (r.period, r.step_length) == (0.6935, 0.04724)
+
+
+def test_a_small_screen_writes_its_records_and_a_verified_walker(tmp_path):
+    """120 draws of seed 1 hold a few feasible gaits; stage 3 re-checks the walkers at 400
+    samples after rounding (one of them fails there) and keeps the fastest that passes."""
+    out = tmp_path / "screen"
+    status = gait_screen.main(["--out", str(out), "--draws", "120", "--seed", "1",
+                               "--walk-seconds", "2", "--walk-seeds", "1", "--verify", "3",
+                               "--verify-seconds", "3", "--verify-seeds", "1",
+                               "--min-balance", "0"])
+    assert status == 0
+    rows = list(csv.DictReader((out / "screen.csv").open()))
+    assert len(rows) == 120
+    data = json.loads((out / "walkers.json").read_text())
+    assert data["feasible"] == sum(r["feasible"] == "True" for r in rows) > 0
+    assert data["settings"]["draws"] == 120 and "--draws 120" in data["command"]
+    best = load_config(GaitConfig, out / "best.yaml")
+    assert check_gait(best).feasible  # independent of the screen's own records
+    assert data["best"]["survived"] == data["best"]["rollouts"] == 1
+    speeds = [v["nominal_speed"] for v in data["verified"] if v["feasible"] and v["survived"]]
+    assert data["best"]["nominal_speed"] == max(speeds)
+
+
+@pytest.mark.parametrize(("argv", "message"), [
+    (["--draws", "0"], "--draws, --walk-seeds, --verify and --verify-seeds must be >= 1"),
+    (["--walk-seconds", "0"], "--walk-seconds and --verify-seconds must be > 0"),
+    (["--box", "period", "0.9", "0.5"], "box period needs finite LOW < HIGH, got 0.9 0.5"),
+    (["--box", "perod", "0.5", "0.9"], "perod"),
+])
+def test_bad_input_exits_2(tmp_path, argv, message, capsys):
+    assert gait_screen.main(["--out", str(tmp_path / "x"), *argv]) == 2
+    assert message in capsys.readouterr().err
