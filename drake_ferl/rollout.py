@@ -73,7 +73,9 @@ def trunk_state(ferl: FerlDiagram, root_context,
             ferl.plant.GetMyContextFromRoot(root_context))
     q_slice, v_slice = ferl.trunk_state_slices
     q, v = plant_state[q_slice], plant_state[v_slice]
-    return TrunkState(q[4:7], q[:4] / math.sqrt(q[:4] @ q[:4]), v[3:6], v[:3])
+    # Unit length, and w >= 0 (q and -q are the same rotation; as RotationMatrix.ToQuaternion).
+    scale = math.copysign(1.0 / math.sqrt(q[:4] @ q[:4]), q[0])
+    return TrunkState(q[4:7], q[:4] * scale, v[3:6], v[:3])
 
 
 def reward_state(state: TrunkState, target_speed: float) -> RewardState:

@@ -139,6 +139,7 @@ def test_trunk_state_matches_drakes_kinematics(draw):
     assert np.allclose(state.velocity, V.translational())
     assert np.allclose(state.angular_velocity, V.rotational())
     assert np.allclose(state.roll_pitch_yaw, RollPitchYaw(X.rotation()).vector())
+    assert np.allclose(state.quaternion, X.rotation().ToQuaternion().wxyz())  # w >= 0 as Drake's
     assert state.tilt == pytest.approx(np.arccos(X.rotation().matrix()[2, 2]))
 
 
