@@ -34,13 +34,14 @@ if [ ! -x .venv/bin/python ] || ! is_py312 .venv/bin/python; then
 fi
 
 stamp=".venv/.drake_ferl-installed"
-want="$(sha256sum pyproject.toml | cut -d' ' -f1)"
+extras="dev,ray"  # the tests start a real local Ray instance (montecarlo --backend ray)
+want="$(sha256sum pyproject.toml | cut -d' ' -f1) $extras"
 if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$want" ]; then
   echo "setup: .venv is up to date (pyproject.toml unchanged); skipping install"
 else
   echo "setup: installing drake_ferl and its dependencies into .venv (first time: a few minutes)"
   .venv/bin/python -m pip install --quiet --upgrade pip
-  .venv/bin/python -m pip install --quiet -e ".[dev]"
+  .venv/bin/python -m pip install --quiet -e ".[$extras]"
   echo "$want" > "$stamp"
 fi
 
