@@ -228,7 +228,10 @@ def wilson_interval(successes: int, n: int, z: float = WILSON_Z) -> tuple[float,
     denominator = 1.0 + z * z / n
     centre = (p + z * z / (2 * n)) / denominator
     half = z / denominator * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
-    return max(0.0, centre - half), min(1.0, centre + half)
+    # Exact ends at 0 and n successes (rounding would leave the bound a hair inside p).
+    low = 0.0 if successes == 0 else max(0.0, centre - half)
+    high = 1.0 if successes == n else min(1.0, centre + half)
+    return low, high
 
 
 def recover_time(times: np.ndarray, tilt: np.ndarray, push_time: float, threshold: float,
@@ -566,7 +569,8 @@ def _errorbars(ax, x: np.ndarray, rows: list[dict], label: str, **style) -> None
     p = np.array([rows[k]["p"] for k in keep])
     lo = np.array([rows[k]["ci95"][0] for k in keep])
     hi = np.array([rows[k]["ci95"][1] for k in keep])
-    ax.errorbar(np.asarray(x)[keep], p, yerr=[p - lo, hi - p], capsize=3, label=label, **style)
+    yerr = [np.maximum(p - lo, 0.0), np.maximum(hi - p, 0.0)]
+    ax.errorbar(np.asarray(x)[keep], p, yerr=yerr, capsize=3, label=label, **style)
 
 
 def _save(fig, path: Path) -> None:

@@ -233,3 +233,13 @@ def test_reference_gait_option(tmp_path, capsys):
     assert "perod" in capsys.readouterr().err
     assert main([str(POLICY_DIR), "--gait", fast, "--out", str(tmp_path / "p")]) == 2
     assert "goes with --reference-only" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("n", [1, 3, 7, 60, 97])
+def test_wilson_ends_are_exact(n):
+    """All-fall and all-survive bins: the bound at p must be p itself (the plots draw p - low
+    and high - p as error bars, which must not be negative)."""
+    assert wilson_interval(0, n)[0] == 0.0 and wilson_interval(n, n)[1] == 1.0
+    for k in range(n + 1):
+        low, high = wilson_interval(k, n)
+        assert low <= k / n <= high
