@@ -23,8 +23,12 @@ class UsageError(ValueError):
 
 def run_main(body: Callable[[argparse.Namespace], int], parser: argparse.ArgumentParser,
              argv: list[str] | None) -> int:
-    """Parse ``argv`` and run ``body``; bad input prints one clear line and returns 2."""
+    """Parse ``argv`` and run ``body``; bad input prints one clear line and returns 2.
+
+    ``args.argv`` keeps the arguments as given (for the command line a result records)."""
+    argv = list(sys.argv[1:] if argv is None else argv)
     args = parser.parse_args(argv)  # argparse itself exits with status 2 on bad syntax
+    args.argv = argv
     try:
         return body(args)
     except (UsageError, ConfigError, ModelError) as error:

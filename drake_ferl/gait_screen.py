@@ -212,13 +212,7 @@ def main(argv: list[str] | None = None) -> int:
                    help=f"stage 3 needs this balance margin, mm (default {s.min_balance:g})")
     p.add_argument("--box", nargs=3, action="append", metavar=("NAME", "LOW", "HIGH"),
                    help="replace one interval of the box (repeatable; defaults: ScreenBox)")
-    argv = list(sys.argv[1:] if argv is None else argv)
-
-    def body(args: argparse.Namespace) -> int:
-        args.argv = argv
-        return _main(args)
-
-    return run_main(body, p, argv)
+    return run_main(_main, p, argv)
 
 
 if __name__ == "__main__":

@@ -389,13 +389,7 @@ def _walk_check(args: argparse.Namespace, result: OptimizationResult) -> dict:
 
 def main(argv: list[str] | None = None) -> int:
     parser = _parser()
-    argv = list(sys.argv[1:] if argv is None else argv)
-
-    def body(args: argparse.Namespace) -> int:
-        args.argv = argv
-        return _main(args)
-
-    return run_main(body, parser, argv)
+    return run_main(_main, parser, argv)
 
 
 if __name__ == "__main__":

@@ -411,13 +411,7 @@ def _raise_keyboard_interrupt(signum, frame):
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = _parser()
-
-    def body(args):
-        args.argv = sys.argv[1:] if argv is None else list(argv)
-        return _train(args)
-
-    return run_main(body, parser, argv)
+    return run_main(_train, _parser(), argv)
 
 
 if __name__ == "__main__":
