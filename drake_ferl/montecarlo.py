@@ -403,7 +403,9 @@ def simulate_trial(simulation: TrialSimulation, policy: PolicySpec, settings: Mo
                       simulator_error=str(error).splitlines()[0] if str(error) else repr(error))
         return record
     trace = result.trace
-    tilt = np.arccos(np.clip(1.0 - 2.0 * (trace["base_qx"] ** 2 + trace["base_qy"] ** 2), -1.0, 1.0))
+    from drake_ferl.rollout import trace_tilt
+
+    tilt = trace_tilt(trace)
     after = trace["time"] >= primary.push.time - 1e-9
     record.update(
         survived=not result.fell, fell=result.fell, fall_time=result.fall_time,

@@ -78,6 +78,12 @@ def trunk_state(ferl: FerlDiagram, root_context,
     return TrunkState(q[4:7], q[:4] * scale, v[3:6], v[:3])
 
 
+def trace_tilt(trace: dict[str, np.ndarray]) -> np.ndarray:
+    """Trunk tilt (rad) at every row of a recorded trace, as ``TrunkState.tilt``."""
+    qx, qy = trace["base_qx"], trace["base_qy"]
+    return np.arccos(np.clip(1.0 - 2.0 * (qx * qx + qy * qy), -1.0, 1.0))
+
+
 def reward_state(state: TrunkState, target_speed: float) -> RewardState:
     """What the rewards of Table III look at, from the trunk's state."""
     roll, pitch, yaw = state.roll_pitch_yaw

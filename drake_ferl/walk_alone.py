@@ -45,7 +45,7 @@ def rollout_reference(gait: GaitConfig, seconds: float = DEFAULT_SECONDS,
                       scenario: Scenario | None = None) -> list[WalkRollout]:
     """Play ``gait`` alone (w = 0) for ``seconds`` from each seed; one diagram for all."""
     from drake_ferl.diagram import build_diagram
-    from drake_ferl.rollout import Rollout
+    from drake_ferl.rollout import Rollout, trace_tilt
 
     if seconds <= 0:
         raise ValueError(f"seconds must be > 0, got {seconds}")
@@ -60,8 +60,7 @@ def rollout_reference(gait: GaitConfig, seconds: float = DEFAULT_SECONDS,
         rollout.reset(np.random.default_rng(seed))
         run = rollout.run(seconds, record=True, stop_on_fall=True)
         trace = run.trace
-        qx, qy = trace["base_qx"], trace["base_qy"]
-        tilt = np.arccos(np.clip(1.0 - 2.0 * (qx * qx + qy * qy), -1.0, 1.0))
+        tilt = trace_tilt(trace)
         worst = int(np.argmax(tilt))
         results.append(WalkRollout(seed=int(seed), fell=run.fell, fall_time=run.fall_time,
                                    distance_x=run.distance_x, lateral_drift=run.lateral_drift,

@@ -10,7 +10,7 @@ from pydrake.systems.analysis import Simulator
 from drake_ferl.config import ControlConfig, GaitConfig, Scenario, SimConfig
 from drake_ferl.diagram import build_diagram, set_initial_state
 from drake_ferl.gait import SinusoidalGait
-from drake_ferl.rollout import trunk_state
+from drake_ferl.rollout import trace_tilt, trunk_state
 from drake_ferl.systems.adder import WeightedAdder
 from drake_ferl.systems.pusher import Push
 from drake_ferl.systems.reference import ReferenceGaitSystem
@@ -141,6 +141,8 @@ def test_trunk_state_matches_drakes_kinematics(draw):
     assert np.allclose(state.roll_pitch_yaw, RollPitchYaw(X.rotation()).vector())
     assert np.allclose(state.quaternion, X.rotation().ToQuaternion().wxyz())  # w >= 0 as Drake's
     assert state.tilt == pytest.approx(np.arccos(X.rotation().matrix()[2, 2]))
+    trace = {"base_qx": np.array([state.quaternion[1]]), "base_qy": np.array([state.quaternion[2]])}
+    assert trace_tilt(trace)[0] == pytest.approx(state.tilt)
 
 
 def test_adder_is_made_of_cpp_blocks_only(robot):
