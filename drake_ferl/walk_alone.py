@@ -22,7 +22,7 @@ import numpy as np
 
 from drake_ferl.config import GaitConfig, Scenario
 
-DEFAULT_SECONDS = 10.0  # simulated per rollout: 12 cycles of the default gait after its ramp
+DEFAULT_SECONDS = 10.0  # simulated per rollout: about 13 cycles of the default gait after its ramp
 DEFAULT_SEEDS = (0, 1, 2)
 CHECK_NAME = "walks_alone"
 
