@@ -73,13 +73,16 @@ def test_weight_outside_unit_interval_is_refused():
         ControlConfig(weight=1.2)
 
 
-@pytest.mark.parametrize("period", [0.8, 0.73])  # tabulated, and computed on the fly
-def test_reference_system_samples_the_gait(robot, period):
+# 0.8 s: 40 control periods per cycle; 0.69 s: 34.5, so two cycles repeat; 0.7311 s: no
+# whole number of cycles up to 50 is a whole number of periods, so every sample is computed.
+@pytest.mark.parametrize(("period", "tabulated"), [(0.8, True), (0.69, True), (0.7311, False)])
+def test_reference_system_samples_the_gait(robot, period, tabulated):
     gait = SinusoidalGait(GaitConfig(period=period), robot)
     system = ReferenceGaitSystem(gait, control_period=0.02)
+    assert system.tabulated == tabulated
     simulator = Simulator(system)
     context = simulator.get_mutable_context()
-    for t in [0.0, 0.02, 0.5, 1.34, 7.3, 20.02]:
+    for t in [0.0, 0.02, 0.5, 1.34, 1.36, 2.04, 7.3, 20.02, 24.98]:
         simulator.AdvanceTo(t + 1e-4)  # just past the update at t
         k = round(t / 0.02)
         q, v = gait.reference_and_rates(k * 0.02)

@@ -27,10 +27,14 @@ class ReferenceGaitSystem(LeafSystem):
 
     The values are held in discrete state and refreshed every ``control_period`` seconds
     (the update at time t_k stores the gait at t_k). Outputs are state outputs, so reading
-    them costs no Python call. When the gait period is a whole number of control periods,
-    the samples are tabulated once (the start-up ramp, then one cycle, which repeats
-    exactly), so an update is a table look-up instead of an IK solve.
+    them costs no Python call. When a whole number of gait cycles (up to
+    ``MAX_TABLE_CYCLES``) is a whole number of control periods, the samples are tabulated
+    once (the start-up ramp, then those cycles, which repeat exactly), so an update is a table
+    look-up instead of an IK solve: the default gait's 0.69 s cycle is 34.5 control periods,
+    so two cycles (69 samples) repeat.
     """
+
+    MAX_TABLE_CYCLES = 50
 
     def __init__(self, gait: SinusoidalGait, control_period: float) -> None:
         super().__init__()
@@ -54,12 +58,20 @@ class ReferenceGaitSystem(LeafSystem):
     def _tabulate(self):
         h = self.control_period
         per_cycle = self.gait.config.period / h
-        if abs(per_cycle - round(per_cycle)) > 1e-9:
+        for cycles in range(1, self.MAX_TABLE_CYCLES + 1):
+            if abs(cycles * per_cycle - round(cycles * per_cycle)) < 1e-9:
+                break
+        else:
             return None
-        self._cycle_steps = int(round(per_cycle))
+        self._cycle_steps = int(round(cycles * per_cycle))  # samples before the table repeats
         self._periodic_from = math.ceil(self.gait.periodic_from() / h - 1e-9)
         count = self._periodic_from + self._cycle_steps
         return self._compute(np.arange(count) * h)
+
+    @property
+    def tabulated(self) -> bool:
+        """Whether updates are table look-ups (else each one solves the IK)."""
+        return self._table is not None
 
     def _sample(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         if self._table is not None:
