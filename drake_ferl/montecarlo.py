@@ -48,14 +48,12 @@ from __future__ import annotations
 import argparse
 import contextlib
 import dataclasses
-import importlib.util
 import io
 import json
 import math
 import multiprocessing
 import os
 import signal
-import socket
 import sys
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -74,6 +72,7 @@ from drake_ferl.config import (
     from_dict,
     with_overrides,
 )
+from drake_ferl.ray_backend import THREAD_VARIABLES, check_ray, run_ray_tasks
 from drake_ferl.systems.pusher import Push
 
 AXIS_DIRECTIONS = ("x+", "x-", "y+", "y-", "z+", "z-")
@@ -86,7 +85,6 @@ IMPULSE_PLOT = "survival_vs_impulse.png"
 PHASE_DIRECTION_PLOT = "survival_vs_phase_direction.png"
 WILSON_Z = 1.959963984540054  # two-sided 95 % normal quantile
 MAX_PUSHES = 64  # the Pusher's schedule size
-RAY_INSTALL_HINT = "pip install drake_ferl[ray]"
 
 
 @dataclasses.dataclass
@@ -468,7 +466,6 @@ class RecordWriter:
 # --- backends -------------------------------------------------------------------------------
 
 Task = tuple[PolicySpec, int]
-THREAD_VARIABLES = ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS")
 
 
 @contextlib.contextmanager
@@ -509,57 +506,12 @@ def run_local(tasks: Sequence[Task], settings: MonteCarloConfig,
         pool.shutdown(wait=True)
 
 
-def check_ray(address: str | None) -> None:
-    """Refuse early: Ray missing, or an address nothing listens on."""
-    if address is not None and address != "auto":
-        host_port = address.removeprefix("ray://")
-        host, _, port = host_port.rpartition(":")
-        if not host or not port.isdigit():
-            raise UsageError(f"--address {address!r} is not HOST:PORT (or ray://HOST:PORT, auto)")
-        try:
-            socket.create_connection((host, int(port)), timeout=5.0).close()
-        except OSError as error:
-            raise UsageError(f"Ray address {address} is unreachable: {error}") from None
-    if importlib.util.find_spec("ray") is None:
-        raise UsageError(f"--backend ray needs Ray, which is not installed: {RAY_INSTALL_HINT}")
-
-
 def run_ray(tasks: Sequence[Task], settings: MonteCarloConfig, on_record: Callable[[dict], None],
             address: str | None = None) -> None:
-    """Run ``tasks`` as Ray tasks (one CPU each). Uses the running Ray connection if there is
-    one, otherwise connects to ``address`` or starts a local instance of ``workers`` CPUs."""
-    import ray
-
-    started = False
-    if not ray.is_initialized():
-        runtime_env = {"env_vars": dict.fromkeys(THREAD_VARIABLES, "1")}
-        try:
-            if address is None:
-                ray.init(num_cpus=settings.workers, include_dashboard=False,
-                         runtime_env=runtime_env)
-            else:
-                ray.init(address=address, runtime_env=runtime_env)
-        except Exception as error:  # Ray raises ConnectionError, RuntimeError, TimeoutError...
-            where = f"at {address}" if address else "locally"
-            raise UsageError(f"cannot start or reach Ray {where}: {error}") from None
-        started = True
-    try:
-        if not tasks:
-            return
-        remote = ray.remote(num_cpus=1)(run_trial)
-        pending = [remote.remote(policy, settings, index) for policy, index in tasks]
-        try:
-            while pending:
-                done, pending = ray.wait(pending, num_returns=1)
-                for ref in done:
-                    on_record(ray.get(ref))
-        except BaseException:
-            for ref in pending:
-                ray.cancel(ref)
-            raise
-    finally:
-        if started:
-            ray.shutdown()
+    """Run ``tasks`` as Ray tasks (one CPU each) on ``address``, or on a local instance of
+    ``workers`` CPUs."""
+    run_ray_tasks(run_trial, [(policy, settings, index) for policy, index in tasks], num_cpus=1,
+                  on_result=on_record, address=address, local_cpus=settings.workers)
 
 
 # --- plots ----------------------------------------------------------------------------------
