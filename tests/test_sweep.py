@@ -1,0 +1,202 @@
+"""The sweep: the grid, its bad inputs, and a tiny grid run, skipped, extended and resumed."""
+
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import yaml
+
+from drake_ferl import sweep
+from drake_ferl.config import Scenario
+from drake_ferl.runs import PAPER_TIME_STEP, read_state
+from drake_ferl.train import read_progress
+
+SMALL_PPO = {"ppo": {"buffer_size": 64, "batch_size": 32, "hidden_units": 32, "n_epochs": 2},
+             "checkpoint_every": 64}
+
+
+def test_default_grid_is_the_papers_weight_sweep():
+    config = sweep.SweepConfig()
+    by_name = {e.name: e for e in config.entries}
+    assert not by_name["reference"].train and by_name["reference"].weight == 0.0
+    assert [by_name[f"ferl-w{w}"].weight for w in ("0.2", "0.4", "0.6", "0.8", "1.0")] == \
+        [0.2, 0.4, 0.6, 0.8, 1.0]
+    assert len(by_name["ferl-w0.2"].seeds) >= 3 and len(by_name["plain"].seeds) >= 3
+    assert not by_name["plain"].reference
+    paper_steps = config.timesteps * Scenario().sim.control_period / PAPER_TIME_STEP
+    assert paper_steps == pytest.approx(4e6)
+
+
+def test_runs_go_in_seed_major_order():
+    config = sweep.SweepConfig(entries=[
+        sweep.SweepEntry("reference", weight=0.0, train=False),
+        sweep.SweepEntry("a", seeds=[0, 1, 2]), sweep.SweepEntry("b", seeds=[5]),
+        sweep.SweepEntry("c", reference=False, seeds=[3, 4])])
+    names = [sweep.run_name(e, s) for e, s in sweep.expand(config)]
+    assert names == ["reference", "a-seed0", "b-seed5", "c-seed3", "a-seed1", "c-seed4",
+                     "a-seed2"]
+
+
+def _write_grid(path: Path, grid: dict) -> Path:
+    path.write_text(yaml.safe_dump(grid))
+    return path
+
+
+@pytest.mark.parametrize(("grid", "args", "message"), [
+    ({"entries": [{"name": "a", "wieght": 0.2}]}, [], "unknown config field entries[0].wieght"),
+    ({"entries": [{"name": "a", "weight": 1.5}]}, [], "weight must be in [0, 1], got 1.5"),
+    ({"entries": [{"name": "a", "seeds": []}]}, [], "entry 'a': seeds must not be empty"),
+    ({"entries": [{"name": "a"}, {"name": "a"}]}, [], "entry names repeat: a"),
+    ({"entries": [{"name": "r", "train": False, "weight": 0.2}]}, [], "the reference alone"),
+    ({"entries": [{"name": "a", "task": "run"}]}, [], "task must be walk or stairs"),
+    ({"entries": []}, [], "the grid has no entries"),
+    ({"gait": "/nonexistent.yaml"}, [], "the grid's gait /nonexistent.yaml does not exist"),
+    ({}, ["--timesteps", "0"], "timesteps must be > 0, got 0"),
+    ({}, ["--parallel", "0"], "parallel must be >= 1, got 0"),
+    ({}, ["--only", "ferl-w0.3"], "--only ferl-w0.3: no such entry"),
+    ({}, ["--address", "127.0.0.1:1"], "--address needs --backend ray"),
+    ({}, ["--backend", "ray", "--address", "127.0.0.1:1"], "127.0.0.1:1"),
+])
+def test_bad_input_is_named_with_exit_status_two(tmp_path, capsys, grid, args, message):
+    path = _write_grid(tmp_path / "grid.yaml", grid)
+    code = sweep.main(["--grid", str(path), "--out", str(tmp_path / "out"), "--status", *args])
+    assert code == 2
+    assert message in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
+
+
+def test_missing_grid_file(tmp_path, capsys):
+    assert sweep.main(["--grid", str(tmp_path / "none.yaml"), "--status"]) == 2
+    assert "none.yaml does not exist" in capsys.readouterr().err
+
+
+def _tiny_grid(tmp_path: Path, timesteps: int = 64, weight: float = 0.2,
+               evaluate_pushes: bool = True) -> Path:
+    base = _write_grid(tmp_path / "small_ppo.yaml", SMALL_PPO)
+    return _write_grid(tmp_path / "tiny_grid.yaml", {
+        "entries": [{"name": "reference", "weight": 0.0, "train": False},
+                    {"name": "ferl", "weight": weight, "seeds": [0]},
+                    {"name": "plain", "reference": False, "seeds": [1]}],
+        "timesteps": timesteps, "base_config": str(base), "evaluate_episodes": 1,
+        "evaluate_pushes": evaluate_pushes})
+
+
+@pytest.fixture(scope="module")
+def tiny_sweep(tmp_path_factory):
+    """The tiny grid run once by the local backend (2 runs at once)."""
+    tmp_path = tmp_path_factory.mktemp("sweep")
+    grid = _tiny_grid(tmp_path)
+    out = tmp_path / "out"
+    assert sweep.main(["--grid", str(grid), "--out", str(out)]) == 0
+    return grid, out
+
+
+def test_a_sweep_trains_and_evaluates_every_run(tiny_sweep):
+    grid, out = tiny_sweep
+    for name in ("ferl-seed0", "plain-seed1"):
+        run = out / name
+        for file in ("config.yaml", "model.zip", "vecnormalize.pkl", "progress.csv",
+                     "evaluation.json", "evaluation_push.json"):
+            assert (run / file).is_file(), f"{name}/{file}"
+        assert "drake_ferl.train" in (out / "logs" / f"{name}.log").read_text()
+        assert read_state(run) == pytest.approx({**read_state(run), "env_steps": 64,
+                                                 "finished": True})
+    assert yaml.safe_load((out / "plain-seed1" / "config.yaml").read_text())["scenario"][
+        "control"]["reference"] is False
+    reference = json.loads((out / "reference" / "evaluation.json").read_text())
+    assert reference["settings"]["run_dir"] == "reference-only"
+    assert reference["settings"]["weight"] == 0.0 and len(reference["episodes"]) == 1
+    pushed = json.loads((out / "ferl-seed0" / "evaluation_push.json").read_text())
+    assert pushed["settings"]["perturbation"]["enabled"] is True
+    status = json.loads((out / "sweep.json").read_text())
+    assert {r["name"]: r["status"] for r in status["runs"]} == {
+        "reference": "complete", "ferl-seed0": "complete", "plain-seed1": "complete"}
+
+
+def test_a_complete_sweep_runs_nothing_again(tiny_sweep, capsys):
+    grid, out = tiny_sweep
+    before = {p: p.stat().st_mtime_ns for p in out.rglob("*") if p.is_file()}
+    assert sweep.main(["--grid", str(grid), "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert printed.count("complete") >= 3
+    after = {p: p.stat().st_mtime_ns for p in before}
+    changed = [p.name for p in before if after[p] != before[p] and p.name != "sweep.json"]
+    assert changed == []
+
+
+def test_a_folder_of_other_settings_is_refused(tiny_sweep, tmp_path, capsys):
+    _, out = tiny_sweep
+    other = _tiny_grid(tmp_path, weight=0.4)
+    assert sweep.main(["--grid", str(other), "--out", str(out), "--status"]) == 2
+    error = capsys.readouterr().err
+    assert "ferl-seed0 was made with other settings: weight 0.2 (the grid: 0.4)" in error
+
+
+def test_more_timesteps_continue_the_runs_and_redo_their_evaluations(tmp_path):
+    grid = _tiny_grid(tmp_path, evaluate_pushes=False)
+    out = tmp_path / "out"
+    assert sweep.main(["--grid", str(grid), "--out", str(out), "--only", "ferl"]) == 0
+    evaluated = (out / "ferl-seed0" / "evaluation.json").stat().st_mtime_ns
+    assert not (out / "plain-seed1").exists()
+    assert sweep.main(["--grid", str(grid), "--out", str(out), "--only", "ferl",
+                       "--timesteps", "128"]) == 0
+    run = out / "ferl-seed0"
+    assert read_state(run)["env_steps"] == 128
+    assert [r["env_steps"] for r in read_progress(run)] == [64, 128]
+    assert (run / "evaluation.json").stat().st_mtime_ns > evaluated
+    assert "--resume" in (run / "command.txt").read_text()
+
+
+def test_sigterm_checkpoints_the_trainings_and_the_same_command_resumes(tmp_path):
+    grid = _tiny_grid(tmp_path, timesteps=20_000, evaluate_pushes=False)
+    out = tmp_path / "out"
+    command = [sys.executable, "-m", "drake_ferl.sweep", "--grid", str(grid), "--out", str(out),
+               "--only", "ferl"]
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    progress = out / "ferl-seed0" / "progress.csv"
+    deadline = time.monotonic() + 240
+    while not (progress.is_file() and len(progress.read_text().splitlines()) >= 3):
+        assert process.poll() is None and time.monotonic() < deadline, process.communicate()
+        time.sleep(0.5)
+    process.send_signal(signal.SIGTERM)
+    _, err = process.communicate(timeout=120)
+    assert process.returncode == 130, err
+    assert "run the same command to resume" in err
+    run = out / "ferl-seed0"
+    stopped = read_state(run)
+    assert not stopped["finished"] and 0 < stopped["env_steps"] < 20_000
+    assert not (run / "evaluation.json").exists()
+    resumed = subprocess.run([*command, "--timesteps", str(stopped["env_steps"] + 128)],
+                             capture_output=True, text=True, timeout=300)
+    assert resumed.returncode == 0, resumed.stderr
+    steps = [r["env_steps"] for r in read_progress(run)]
+    done_before = [s for s in steps if s <= stopped["env_steps"]]
+    assert done_before == list(range(64, 64 * len(done_before) + 1, 64))  # kept as they were
+    assert steps == sorted(set(steps)) and steps[-1] >= stopped["env_steps"] + 128
+    assert read_state(run)["finished"]
+    assert (run / "evaluation.json").is_file()
+
+
+def test_ray_backend_writes_the_same_runs(tiny_sweep, tmp_path):
+    ray = pytest.importorskip("ray")
+    grid, local_out = tiny_sweep
+    ray.init(num_cpus=2, include_dashboard=False)
+    try:
+        out = tmp_path / "ray"
+        assert sweep.main(["--grid", str(grid), "--out", str(out), "--backend", "ray"]) == 0
+    finally:
+        ray.shutdown()
+    for name in ("ferl-seed0", "plain-seed1"):
+        local, remote = read_progress(local_out / name), read_progress(out / name)
+        for column in ("env_steps", "mean_episode_reward", "mean_episode_seconds"):
+            assert [r[column] for r in remote] == [r[column] for r in local], (name, column)
+    for name in ("reference", "ferl-seed0", "plain-seed1"):
+        local = json.loads((local_out / name / "evaluation.json").read_text())["episodes"]
+        remote = json.loads((out / name / "evaluation.json").read_text())["episodes"]
+        assert remote == local, name
