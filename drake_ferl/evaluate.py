@@ -130,8 +130,7 @@ def _evaluate(args: argparse.Namespace) -> int:
         loaded = load_policy(args.run_dir, args.model)
         policy, include_phase, scenario = loaded.act, loaded.include_phase, loaded.scenario
         env = run_env_config(args.run_dir, perturb=False)
-    if env.task == "stairs":
-        scenario = dataclasses.replace(scenario, sim=with_overrides(scenario.sim, terrain="stairs"))
+    scenario = scenario_for_task(scenario, env.task)
     env = with_pushes(env, args.perturb, args.force_range)
     summary = evaluate_episodes(scenario, env, policy=policy, include_phase=include_phase,
                                 episodes=settings.episodes, seed=settings.seed, html=args.html)
@@ -178,6 +177,13 @@ def sweep_checkpoints(run_dir: Path, env: EnvConfig, *, episodes: int, seed: int
                   f"{row['mean_vx']:>8.3f} {row['lateral_drift']:>9.3f} "
                   f"{row['max_lateral_drift']:>9.3f} {row['return']:>8.1f}", flush=True)
     return table
+
+
+def scenario_for_task(scenario: Scenario, task: str) -> Scenario:
+    """The scenario with the task's terrain (the stairs task walks on the stairs)."""
+    if task != "stairs":
+        return scenario
+    return dataclasses.replace(scenario, sim=with_overrides(scenario.sim, terrain="stairs"))
 
 
 def run_env_config(run_dir: Path, perturb: bool | None,

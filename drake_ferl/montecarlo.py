@@ -325,16 +325,14 @@ def policy_scenario(policy: PolicySpec) -> Scenario:
     """The scenario a policy walks in (validates a run folder without loading its model)."""
     if policy.run_dir is None:
         return reference_scenario(policy.gait)
-    from drake_ferl.evaluate import run_env_config
+    from drake_ferl.evaluate import run_env_config, scenario_for_task
     from drake_ferl.policy_io import CONFIG_FILE, read_run_config
 
     try:
         scenario = from_dict(Scenario, read_run_config(Path(policy.run_dir))["scenario"], "scenario")
     except ConfigError as error:
         raise UsageError(f"{Path(policy.run_dir) / CONFIG_FILE}: {error}") from None
-    if run_env_config(Path(policy.run_dir), perturb=None).task == "stairs":
-        scenario = dataclasses.replace(scenario, sim=with_overrides(scenario.sim, terrain="stairs"))
-    return scenario
+    return scenario_for_task(scenario, run_env_config(Path(policy.run_dir), perturb=None).task)
 
 
 def build_simulation(policy: PolicySpec, meshcat=None) -> TrialSimulation:

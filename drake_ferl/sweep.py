@@ -14,8 +14,9 @@ experiments' grids.
 
 Every run is a folder ``OUT/<entry>-seed<k>`` made by ``python -m drake_ferl.train`` (the
 reference alone: ``OUT/<entry>``; every command's output goes to ``OUT/logs/<run>.log``), then
-evaluated by ``python -m drake_ferl.evaluate`` on flat
-ground (``evaluation.json``) and with the paper's pushes (``evaluation_push.json``). Runs go
+evaluated by ``python -m drake_ferl.evaluate`` on flat ground (``evaluation.json``) and with
+the paper's pushes (``evaluation_push.json``), and measured by ``python -m
+drake_ferl.gait_quality`` (``gait/``: gait metrics, a snapshot strip and a Meshcat replay). Runs go
 in seed-major order (every entry's first seed, then the second seeds, ...), so a partial sweep
 already covers every configuration once. Re-running the command skips what is complete,
 resumes interrupted trainings from their last checkpoint (``train --resume``), continues
@@ -67,6 +68,7 @@ BACKENDS = ("local", "ray")
 TASKS = ("walk", "stairs")
 EVALUATION_FILE = "evaluation.json"
 PUSH_EVALUATION_FILE = "evaluation_push.json"
+GAIT_DIR = "gait"  # python -m drake_ferl.gait_quality: metrics, snapshot strip, Meshcat replay
 LOG_DIR = "logs"  # OUT/logs/<run>.log: each run's command output (not in the run folder,
 # which train must find empty or absent)
 STATUS_FILE = "sweep.json"
@@ -121,6 +123,7 @@ class SweepConfig:
     evaluate_episodes: int = EvaluateConfig.episodes  # per evaluation, flat and pushed
     evaluate_seed: int = EvaluateConfig.seed
     evaluate_pushes: bool = True  # also evaluate with the paper's pushes on
+    gait_quality: bool = True  # gait metrics, snapshot strip and replay of every run
 
     def __post_init__(self) -> None:
         _require(len(self.entries) > 0, "the grid has no entries")
@@ -202,6 +205,12 @@ def evaluation_commands(config: SweepConfig, entry: SweepEntry,
     if config.evaluate_pushes:
         commands.append((PUSH_EVALUATION_FILE,
                          [*base, "--perturb", "--json", str(run_dir / PUSH_EVALUATION_FILE)]))
+    if config.gait_quality:
+        from drake_ferl.gait_quality import SUMMARY_FILE
+
+        commands.append((f"{GAIT_DIR}/{SUMMARY_FILE}",
+                         [PYTHON, "-m", "drake_ferl.gait_quality", *target,
+                          "--out", str(run_dir / GAIT_DIR)]))
     return commands
 
 

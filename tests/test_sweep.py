@@ -77,14 +77,15 @@ def test_missing_grid_file(tmp_path, capsys):
 
 
 def _tiny_grid(tmp_path: Path, timesteps: int = 64, weight: float = 0.2,
-               evaluate_pushes: bool = True) -> Path:
+               extras: bool = True) -> Path:
+    """Three runs of a 64-step PPO; ``extras``: also the pushed evaluation and gait quality."""
     base = _write_grid(tmp_path / "small_ppo.yaml", SMALL_PPO)
     return _write_grid(tmp_path / "tiny_grid.yaml", {
         "entries": [{"name": "reference", "weight": 0.0, "train": False},
                     {"name": "ferl", "weight": weight, "seeds": [0]},
                     {"name": "plain", "reference": False, "seeds": [1]}],
         "timesteps": timesteps, "base_config": str(base), "evaluate_episodes": 1,
-        "evaluate_pushes": evaluate_pushes})
+        "evaluate_pushes": extras, "gait_quality": extras})
 
 
 @pytest.fixture(scope="module")
@@ -112,6 +113,10 @@ def test_a_sweep_trains_and_evaluates_every_run(tiny_sweep):
     reference = json.loads((out / "reference" / "evaluation.json").read_text())
     assert reference["settings"]["run_dir"] == "reference-only"
     assert reference["settings"]["weight"] == 0.0 and len(reference["episodes"]) == 1
+    for name in ("reference", "ferl-seed0", "plain-seed1"):
+        gait = out / name / "gait"
+        assert json.loads((gait / "gait_quality.json").read_text())["policies"].keys() == {name}
+        assert (gait / name / "strip.png").is_file() and (gait / name / "replay.html").is_file()
     pushed = json.loads((out / "ferl-seed0" / "evaluation_push.json").read_text())
     assert pushed["settings"]["perturbation"]["enabled"] is True
     status = json.loads((out / "sweep.json").read_text())
@@ -139,7 +144,7 @@ def test_a_folder_of_other_settings_is_refused(tiny_sweep, tmp_path, capsys):
 
 
 def test_more_timesteps_continue_the_runs_and_redo_their_evaluations(tmp_path):
-    grid = _tiny_grid(tmp_path, evaluate_pushes=False)
+    grid = _tiny_grid(tmp_path, extras=False)
     out = tmp_path / "out"
     assert sweep.main(["--grid", str(grid), "--out", str(out), "--only", "ferl"]) == 0
     evaluated = (out / "ferl-seed0" / "evaluation.json").stat().st_mtime_ns
@@ -154,7 +159,7 @@ def test_more_timesteps_continue_the_runs_and_redo_their_evaluations(tmp_path):
 
 
 def test_sigterm_checkpoints_the_trainings_and_the_same_command_resumes(tmp_path):
-    grid = _tiny_grid(tmp_path, timesteps=20_000, evaluate_pushes=False)
+    grid = _tiny_grid(tmp_path, timesteps=20_000, extras=False)
     out = tmp_path / "out"
     command = [sys.executable, "-m", "drake_ferl.sweep", "--grid", str(grid), "--out", str(out),
                "--only", "ferl"]
