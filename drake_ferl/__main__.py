@@ -6,7 +6,7 @@ import importlib
 import sys
 
 VERBS = ("train", "evaluate", "promote", "play", "diagram", "plot_gait", "curves", "bench",
-         "feasibility", "optimize_gait", "gait_screen", "montecarlo", "sweep", "gait_quality")
+         "feasibility", "optimize_gait", "gait_screen", "montecarlo", "sweep", "sweep_report", "gait_quality")
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -9,6 +9,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -205,3 +206,49 @@ def test_ray_backend_writes_the_same_runs(tiny_sweep, tmp_path):
         local = json.loads((local_out / name / "evaluation.json").read_text())["episodes"]
         remote = json.loads((out / name / "evaluation.json").read_text())["episodes"]
         assert remote == local, name
+
+
+def _fake_run(run_dir: Path, rewards: list[float], survived: float, finished: bool = True):
+    """A run folder with a hand-written learning curve (updates of 81,920 paper steps) and
+    evaluation means, as train and evaluate would write them."""
+    run_dir.mkdir(parents=True)
+    lines = ["env_steps,simulated_seconds,paper_steps,wall_seconds,episodes,"
+             "mean_episode_reward,mean_episode_seconds,mean_forward_speed,full_length_fraction"]
+    for k, reward in enumerate(rewards, start=1):
+        lines.append(f"{20480 * k},{409.6 * k},{81920 * k},{60.0 * k},10,{reward},20,0.1,0.5")
+    (run_dir / "progress.csv").write_text("\n".join(lines) + "\n")
+    (run_dir / "state.json").write_text(json.dumps(
+        {"env_steps": 20480 * len(rewards), "finished": finished}))
+    mean = {"survived_fraction": survived, "survival_time": 25.0 * survived, "mean_vx": 0.1,
+            "lateral_drift": 0.2, "return": 1000.0}
+    (run_dir / "evaluation.json").write_text(json.dumps({"mean": mean, "episodes": [{}] * 10}))
+
+
+def test_the_report_aggregates_seeds_by_hand(tmp_path):
+    from drake_ferl import sweep_report
+
+    grid = _write_grid(tmp_path / "grid.yaml", {"entries": [
+        {"name": "ferl", "weight": 0.2, "seeds": [0, 1]}], "timesteps": 81920})
+    runs = tmp_path / "runs"
+    _fake_run(runs / "ferl-seed0", [0, 100, 200, 150], survived=1.0)
+    _fake_run(runs / "ferl-seed1", [0, 300, 150, 0], survived=0.5)
+    out = tmp_path / "report"
+    assert sweep_report.main(["--grid", str(grid), "--runs", str(runs), "--out", str(out)]) == 0
+    (row,) = json.loads((out / "report.json").read_text())["rows"]
+    # Trailing means over 3 updates. Seed 0 smooths to [0, 50, 100, 150]: max 150, 95 % first
+    # at update 4 (327,680 steps); seed 1 to [0, 150, 150, 150]: update 2 (163,840 steps).
+    assert row["paper_steps_to_95pct_of_max"] == [327680, 163840]
+    assert row["paper_steps_to_95pct_mean"] == pytest.approx(245760)
+    assert row["paper_steps_to_95pct_sd"] == pytest.approx(np.std([327680, 163840], ddof=1))
+    assert row["final_reward"] == [150, 150] and row["flat_survived"] == pytest.approx(0.75)
+    table = (out / "efficiency.md").read_text()
+    assert "| ferl | 2 / 2 | 0.25 | 0.12 | 150 | 75% |" in table
+    assert (out / "learning_curves.png").stat().st_size > 10_000
+    assert "ferl,0 1,245760," in (out / "efficiency.csv").read_text()
+
+
+def test_the_report_needs_the_runs_folder(tmp_path, capsys):
+    from drake_ferl import sweep_report
+
+    assert sweep_report.main(["--runs", str(tmp_path / "none"), "--out", str(tmp_path)]) == 2
+    assert "does not exist" in capsys.readouterr().err

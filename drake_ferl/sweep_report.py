@@ -1,0 +1,326 @@
+"""``python -m drake_ferl.sweep_report``: the tables and figures of a sweep (sections III-A/B).
+
+Usage::
+
+    python -m drake_ferl.sweep_report [--grid FILE.yaml] [--runs runs/sweep] --out DIR
+
+Reads the run folders that ``python -m drake_ferl.sweep`` made for the grid and writes to DIR:
+
+- ``learning_curves.png``: per entry, the mean training-episode reward over its seeds (line)
+  and their range (band), against paper-equivalent steps and against wall-clock; the reference
+  alone's evaluation return is a dashed line (deterministic, so an upper mark for noisy
+  training episodes at w = 0);
+- ``efficiency.csv`` / ``efficiency.md``: per entry, the seeds trained and their budget, paper
+  steps to 95 % of each seed's maximum smoothed reward (mean, sd, per seed), the final and
+  maximum rewards, wall-clock minutes, the flat and pushed evaluations, and the gait metrics;
+- ``gait/<entry>.png`` and ``gait/<entry>.html``: the snapshot strip and Meshcat replay of
+  the entry's first seed, and ``gait_strips.png``: every entry's strip in one figure
+  (Figure 5);
+- ``report.json``: everything above as numbers, per seed.
+
+A run still training is reported with the steps it has; the table says how many.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import io
+import json
+import math
+import shutil
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from drake_ferl.cli import UsageError, run_main, write_json
+from drake_ferl.config import atomic_write_bytes, atomic_write_text
+from drake_ferl.curves import load_curve, smooth, steps_to_fraction_of_max
+from drake_ferl.gait_quality import SUMMARY_FILE as GAIT_SUMMARY
+from drake_ferl.runs import PROGRESS_FILE, read_state
+from drake_ferl.sweep import (
+    EVALUATION_FILE,
+    GAIT_DIR,
+    PUSH_EVALUATION_FILE,
+    SweepEntry,
+    expand,
+    load_grid,
+    run_name,
+)
+
+SMOOTHING = 3  # PPO updates, as curves.py
+GAIT_COLUMNS = ("reference_correlation", "duty_factor_mean", "duty_factor_asymmetry",
+                "range_symmetry_index", "trunk_roll_std_deg", "trunk_pitch_std_deg",
+                "foot_clearance_mm", "command_step_mean", "command_high_frequency_fraction",
+                "torque_peak", "torque_saturated_fraction")
+
+
+@dataclasses.dataclass
+class RunResult:
+    name: str
+    seed: int | None
+    env_steps: int
+    finished: bool
+    curve: object | None  # curves.Curve
+    evaluation: dict | None
+    evaluation_push: dict | None
+    gait: dict | None
+    gait_folder: Path | None
+
+
+def _read_json(path: Path) -> dict | None:
+    return json.loads(path.read_text()) if path.is_file() else None
+
+
+def read_run(out: Path, entry: SweepEntry, seed: int | None) -> RunResult:
+    name = run_name(entry, seed)
+    run_dir = out / name
+    curve = None
+    if seed is not None and (run_dir / PROGRESS_FILE).is_file():
+        try:
+            curve = load_curve(run_dir, name)
+        except UsageError:
+            curve = None  # a progress.csv with no update yet
+    state = read_state(run_dir)
+    gait = _read_json(run_dir / GAIT_DIR / GAIT_SUMMARY)
+    return RunResult(
+        name=name, seed=seed, env_steps=int(state.get("env_steps", 0)),
+        finished=bool(state.get("finished", seed is None)), curve=curve,
+        evaluation=_read_json(run_dir / EVALUATION_FILE),
+        evaluation_push=_read_json(run_dir / PUSH_EVALUATION_FILE),
+        gait=None if gait is None else gait["policies"][name if seed is not None else "reference"],
+        gait_folder=run_dir / GAIT_DIR / (name if seed is not None else "reference"))
+
+
+def _mean_sd(values: list[float]) -> tuple[float, float]:
+    finite = [v for v in values if v is not None and math.isfinite(v)]
+    if not finite:
+        return math.nan, math.nan
+    return float(np.mean(finite)), float(np.std(finite, ddof=1)) if len(finite) > 1 else math.nan
+
+
+def entry_row(entry: SweepEntry, runs: list[RunResult]) -> dict:
+    """The entry's line of the efficiency table (means over its seeds, and per seed)."""
+    row: dict = {"entry": entry.name, "weight": entry.weight if entry.reference else None,
+                 "plain_rl": not entry.reference, "trained": entry.train,
+                 "seeds": [r.seed for r in runs], "env_steps": [r.env_steps for r in runs],
+                 "finished": [r.finished for r in runs]}
+    curves = [r.curve for r in runs if r.curve is not None]
+    if curves:
+        reach = [steps_to_fraction_of_max(c, 0.95, SMOOTHING) for c in curves]
+        row["paper_steps_to_95pct_of_max"] = [at for at, _ in reach]
+        row["paper_steps_to_95pct_mean"], row["paper_steps_to_95pct_sd"] = _mean_sd(
+            [at for at, _ in reach])
+        row["max_reward_mean"], _ = _mean_sd([best for _, best in reach])
+        finals = [float(smooth(c.reward, SMOOTHING)[-1]) for c in curves]
+        row["final_reward"] = finals
+        row["final_reward_mean"], row["final_reward_sd"] = _mean_sd(finals)
+        row["wall_minutes"] = [float(c.wall_seconds[-1] / 60) for c in curves]
+        row["paper_steps_trained"] = [float(c.paper_steps[-1]) for c in curves]
+    for key, attr in (("flat", "evaluation"), ("pushed", "evaluation_push")):
+        evaluations = [getattr(r, attr) for r in runs if getattr(r, attr) is not None]
+        if evaluations:
+            means = [e["mean"] for e in evaluations]
+            row[f"{key}_survived"] = float(np.mean([m["survived_fraction"] for m in means]))
+            row[f"{key}_survival_time"] = float(np.mean([m["survival_time"] for m in means]))
+            row[f"{key}_mean_vx"] = float(np.mean([m["mean_vx"] for m in means]))
+            row[f"{key}_lateral_drift"] = float(np.mean([m["lateral_drift"] for m in means]))
+            row[f"{key}_episodes"] = int(sum(len(e["episodes"]) for e in evaluations))
+    gaits = [r.gait for r in runs if r.gait is not None and r.gait.get("valid")]
+    row["gait_valid_runs"] = len(gaits)
+    for column in GAIT_COLUMNS:
+        row[f"gait_{column}"] = (float(np.mean([g[column] for g in gaits])) if gaits
+                                 else math.nan)
+    return row
+
+
+# --- figures --------------------------------------------------------------------------------
+
+def plot_learning_curves(entries: list[tuple[SweepEntry, list[RunResult]]],
+                         reference_return: float | None):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (ax_steps, ax_wall) = plt.subplots(1, 2, figsize=(13, 4.8))
+    for entry, runs in entries:
+        curves = [r.curve for r in runs if r.curve is not None]
+        if not curves:
+            continue
+        length = min(len(c.reward) for c in curves)
+        rewards = np.array([smooth(c.reward, SMOOTHING)[:length] for c in curves])
+        steps = curves[0].paper_steps[:length] / 1e6
+        wall = np.mean([c.wall_seconds[:length] for c in curves], axis=0) / 60
+        label = f"{entry.name} ({len(curves)} seed{'s' if len(curves) > 1 else ''})"
+        (line,) = ax_steps.plot(steps, rewards.mean(axis=0), label=label)
+        ax_wall.plot(wall, rewards.mean(axis=0), color=line.get_color(), label=label)
+        if len(curves) > 1:
+            for ax, x in ((ax_steps, steps), (ax_wall, wall)):
+                ax.fill_between(x, rewards.min(axis=0), rewards.max(axis=0),
+                                color=line.get_color(), alpha=0.15, linewidth=0)
+    for ax in (ax_steps, ax_wall):
+        if reference_return is not None:
+            ax.axhline(reference_return, color="grey", linestyle="--", linewidth=1,
+                       label="reference alone (evaluation return)")
+        ax.set_ylabel("mean training-episode reward (Table III)")
+        ax.grid(alpha=0.3)
+    ax_steps.set_xlabel("paper-equivalent steps (simulated s / 5 ms) [M]")
+    ax_wall.set_xlabel("wall-clock per run on this machine [min] (mean over seeds)")
+    ax_steps.legend(fontsize=8)
+    fig.suptitle(f"Learning curves: mean over seeds, band = their range (smoothed over "
+                 f"{SMOOTHING} updates)")
+    fig.tight_layout()
+    return fig
+
+
+def plot_strips(strips: list[tuple[str, Path]]):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.image as mpimg
+    import matplotlib.pyplot as plt
+
+    images = [(label, mpimg.imread(path)) for label, path in strips]
+    height = sum(img.shape[0] for _, img in images) / 100
+    fig, axes = plt.subplots(len(images), 1, figsize=(images[0][1].shape[1] / 100, height),
+                             squeeze=False)
+    for ax, (_, image) in zip(axes[:, 0], images, strict=True):
+        ax.imshow(image)
+        ax.axis("off")
+    fig.tight_layout(pad=0.2)
+    return fig
+
+
+def _save(fig, path: Path) -> None:
+    import matplotlib.pyplot as plt
+
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=100)
+    plt.close(fig)
+    atomic_write_bytes(path, buffer.getvalue())
+
+
+# --- tables ---------------------------------------------------------------------------------
+
+TABLE = (  # (column, header, format); paper steps are shown in millions
+    ("entry", "configuration", "{}"),
+    ("seeds_done", "seeds (trained / budget)", "{}"),
+    ("paper_steps_to_95pct_mean", "paper steps to 95 % of max [M]", "{:.2f}"),
+    ("paper_steps_to_95pct_sd", "sd [M]", "{:.2f}"),
+    ("final_reward_mean", "final reward", "{:.0f}"),
+    ("flat_survived", "survived 25 s, flat", "{:.0%}"),
+    ("flat_mean_vx", "speed [m/s]", "{:.3f}"),
+    ("flat_lateral_drift", "drift [m]", "{:.2f}"),
+    ("pushed_survived", "survived 25 s, pushes", "{:.0%}"),
+    ("pushed_survival_time", "mean survival, pushes [s]", "{:.1f}"),
+    ("gait_reference_correlation", "corr. with reference", "{:.2f}"),
+    ("gait_duty_factor_mean", "duty factor", "{:.2f}"),
+    ("gait_foot_clearance_mm", "clearance [mm]", "{:.1f}"),
+    ("gait_command_step_mean", "mean abs dq_cmd [rad]", "{:.4f}"),
+    ("gait_command_high_frequency_fraction", "cmd power > 5 Hz", "{:.3f}"),
+    ("gait_torque_peak", "peak torque [N m]", "{:.2f}"),
+)
+
+
+def _cell(value, fmt: str) -> str:
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return "–"
+    return fmt.format(value)
+
+
+def markdown_table(rows: list[dict], budget: int) -> str:
+    lines = ["| " + " | ".join(h for _, h, _ in TABLE) + " |",
+             "|" + "---|" * len(TABLE)]
+    for row in rows:
+        done = sum(1 for s, f in zip(row["env_steps"], row["finished"], strict=True)
+                   if f and s >= budget) if row["trained"] else None
+        row = {**row, "seeds_done": f"{done} / {len(row['seeds'])}" if row["trained"] else
+               "not trained"}
+        for key in ("paper_steps_to_95pct_mean", "paper_steps_to_95pct_sd"):
+            if row.get(key) is not None:
+                row[key] = row[key] / 1e6
+        lines.append("| " + " | ".join(_cell(row.get(k), f) for k, _, f in TABLE) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def csv_table(rows: list[dict]) -> str:
+    columns = [k for k, _, _ in TABLE if k != "seeds_done"] + [
+        "flat_episodes", "pushed_episodes", "gait_valid_runs",
+        *(f"gait_{c}" for c in GAIT_COLUMNS if f"gait_{c}" not in {k for k, _, _ in TABLE})]
+    out = [",".join(["entry", "seeds", *columns[1:]])]
+    for row in rows:
+        cells = [row["entry"], " ".join(str(s) for s in row["seeds"])]
+        for column in columns[1:]:
+            value = row.get(column)
+            cells.append("" if value is None or (isinstance(value, float) and
+                                                 not math.isfinite(value)) else f"{value:.6g}")
+        out.append(",".join(cells))
+    return "\n".join(out) + "\n"
+
+
+# --- the command ----------------------------------------------------------------------------
+
+def _report(args: argparse.Namespace) -> int:
+    config = load_grid(args.grid)
+    if not args.runs.is_dir():
+        raise UsageError(f"--runs {args.runs} does not exist (run python -m drake_ferl.sweep)")
+    by_entry: dict[str, list[RunResult]] = {e.name: [] for e in config.entries}
+    for entry, seed in expand(config):
+        by_entry[entry.name].append(read_run(args.runs, entry, seed))
+    entries = [(e, by_entry[e.name]) for e in config.entries]
+    rows = [entry_row(e, runs) for e, runs in entries]
+    reference = next((runs[0] for e, runs in entries if not e.train), None)
+    reference_return = (reference.evaluation["mean"]["return"]
+                        if reference is not None and reference.evaluation else None)
+    args.out.mkdir(parents=True, exist_ok=True)
+    trained = [(e, runs) for e, runs in entries if any(r.curve is not None for r in runs)]
+    if trained:
+        _save(plot_learning_curves(trained, reference_return), args.out / "learning_curves.png")
+    strips = []
+    for entry, runs in entries:
+        first = next((r for r in runs if r.gait_folder and (r.gait_folder / "strip.png").is_file()),
+                     None)
+        if first is None:
+            continue
+        gait_out = args.out / "gait"
+        gait_out.mkdir(exist_ok=True)
+        for suffix, source in ((".png", "strip.png"), (".html", "replay.html")):
+            if (first.gait_folder / source).is_file():
+                shutil.copyfile(first.gait_folder / source, gait_out / f"{entry.name}{suffix}")
+        strips.append((entry.name, gait_out / f"{entry.name}.png"))
+    if strips:
+        _save(plot_strips(strips), args.out / "gait_strips.png")
+    atomic_write_text(args.out / "efficiency.md", markdown_table(rows, config.timesteps))
+    atomic_write_text(args.out / "efficiency.csv", csv_table(rows))
+    write_json(args.out / "report.json", {
+        "budget_env_steps": config.timesteps, "rows": rows,
+        "runs": {r.name: {"seed": r.seed, "env_steps": r.env_steps, "finished": r.finished,
+                          "evaluation": r.evaluation and r.evaluation["mean"],
+                          "evaluation_push": r.evaluation_push and r.evaluation_push["mean"],
+                          "gait": r.gait}
+                 for runs in by_entry.values() for r in runs}})
+    print(markdown_table(rows, config.timesteps))
+    print(f"wrote {args.out}/{{learning_curves.png,efficiency.md,efficiency.csv,report.json}}"
+          + (", gait_strips.png and gait/" if strips else ""))
+    return 0
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="python -m drake_ferl.sweep_report",
+                                description=__doc__.split("\n")[0])
+    p.add_argument("--grid", type=Path, metavar="FILE.yaml", help="the sweep's grid (default: "
+                   "the weight sweep)")
+    p.add_argument("--runs", type=Path, default=Path("runs/sweep"),
+                   help="the sweep's --out (default runs/sweep)")
+    p.add_argument("--out", type=Path, required=True, help="where the tables and figures go")
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    return run_main(_report, _parser(), argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
