@@ -99,6 +99,16 @@ class StairsConfig:
     def top_height(self) -> float:
         return self.rise * self.count
 
+    @property
+    def landing_x(self) -> float:
+        """World x of the top riser: the landing starts here."""
+        return self.start_x + self.count * self.run
+
+    @property
+    def success_x(self) -> float:
+        """The stairs are climbed when the trunk gets half a step's run over the landing."""
+        return self.landing_x + 0.5 * self.run
+
 
 @dataclasses.dataclass
 class SimConfig:

@@ -31,6 +31,7 @@ from drake_ferl.diagram import build_diagram
 from drake_ferl.env import episode_pushes
 from drake_ferl.rewards import reward_function
 from drake_ferl.rollout import Rollout
+from drake_ferl.terrain import ground_height
 
 EPISODE_KEYS = ("survival_time", "fell", "distance_x", "lateral_drift", "mean_vx", "return")
 
@@ -69,8 +70,15 @@ def evaluate_episodes(scenario: Scenario, env: EnvConfig, *, policy=None,
             ferl.visualizer.StopRecording()
             ferl.visualizer.PublishRecording()
             atomic_write_text(html, meshcat.StaticHtml())
+        if env.task == "stairs":
+            stairs = scenario.sim.stairs
+            climbed = float(ground_height(result.max_x, scenario.sim)) / stairs.rise
+            extra = {"reached_top": bool(result.max_x >= stairs.success_x),
+                     "steps_climbed": int(round(climbed))}
+        else:
+            extra = {}
         records.append({
-            "seed": seed + i,
+            "seed": seed + i, **extra,
             "survival_time": result.fall_time if result.fell else result.seconds_simulated,
             "fell": result.fell, "distance_x": result.distance_x,
             "lateral_drift": result.lateral_drift, "mean_vx": result.mean_vx,
@@ -81,6 +89,9 @@ def evaluate_episodes(scenario: Scenario, env: EnvConfig, *, policy=None,
     mean["reward_terms"] = {t: float(np.mean([r["reward_terms"].get(t, 0.0) for r in records]))
                             for t in terms}
     mean["survived_fraction"] = float(np.mean([not r["fell"] for r in records]))
+    if env.task == "stairs":
+        mean["reached_top_fraction"] = float(np.mean([r["reached_top"] for r in records]))
+        mean["steps_climbed"] = float(np.mean([r["steps_climbed"] for r in records]))
     return {"episodes": records, "mean": mean,
             "settings": {"episodes": episodes, "seed": seed, "episode_seconds": env.episode_seconds,
                          "perturbation": dataclasses.asdict(env.perturbation),

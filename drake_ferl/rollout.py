@@ -110,6 +110,7 @@ class RolloutResult:
     lateral_drift: float
     mean_vx: float
     final_height: float
+    max_x: float = 0.0  # furthest trunk x up to the fall (or the end)
     episode_return: float = 0.0  # sum of the step rewards (when a reward was given)
     reward_terms: dict[str, float] = dataclasses.field(default_factory=dict)  # sums per term
     trace: dict[str, np.ndarray] | None = None
@@ -150,6 +151,7 @@ class Rollout:
         at_fall = None
         fall_time = None
         state = start
+        max_x = float(start.position[0])
         if record:
             rows.append(self._row(state))
         terms: dict[str, float] = {}
@@ -165,6 +167,8 @@ class Rollout:
                 fall_time, at_fall = k * period, state
                 if stop_on_fall:
                     break
+            if fall_time is None:
+                max_x = max(max_x, float(state.position[0]))
         end = at_fall or state
         t_end = fall_time if fall_time is not None else self.context.get_time()
         distance = float(end.position[0] - start.position[0])
@@ -180,6 +184,7 @@ class Rollout:
             lateral_drift=float(abs(end.position[1] - start.position[1])),
             mean_vx=distance / t_end if t_end > 0 else 0.0,
             final_height=float(state.position[2]),
+            max_x=max_x,
             episode_return=float(sum(terms.values())),
             reward_terms=terms,
             trace=trace)

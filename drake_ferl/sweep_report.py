@@ -118,7 +118,7 @@ def entry_row(entry: SweepEntry, runs: list[RunResult]) -> dict:
         row["final_reward_mean"], row["final_reward_sd"] = _mean_sd(finals)
         row["wall_minutes"] = [float(c.wall_seconds[-1] / 60) for c in curves]
         row["paper_steps_trained"] = [float(c.paper_steps[-1]) for c in curves]
-    for key, attr in (("flat", "evaluation"), ("pushed", "evaluation_push")):
+    for key, attr in (("eval", "evaluation"), ("pushed", "evaluation_push")):
         evaluations = [getattr(r, attr) for r in runs if getattr(r, attr) is not None]
         if evaluations:
             means = [e["mean"] for e in evaluations]
@@ -127,6 +127,10 @@ def entry_row(entry: SweepEntry, runs: list[RunResult]) -> dict:
             row[f"{key}_mean_vx"] = float(np.mean([m["mean_vx"] for m in means]))
             row[f"{key}_lateral_drift"] = float(np.mean([m["lateral_drift"] for m in means]))
             row[f"{key}_episodes"] = int(sum(len(e["episodes"]) for e in evaluations))
+            if all("reached_top_fraction" in m for m in means):  # the stairs task
+                row[f"{key}_reached_top"] = float(np.mean([m["reached_top_fraction"]
+                                                           for m in means]))
+                row[f"{key}_steps_climbed"] = float(np.mean([m["steps_climbed"] for m in means]))
     gaits = [r.gait for r in runs if r.gait is not None and r.gait.get("valid")]
     row["gait_valid_runs"] = len(gaits)
     for column in GAIT_COLUMNS:
@@ -210,9 +214,11 @@ TABLE = (  # (column, header, format); paper steps are shown in millions
     ("paper_steps_to_95pct_mean", "paper steps to 95 % of max [M]", "{:.2f}"),
     ("paper_steps_to_95pct_sd", "sd [M]", "{:.2f}"),
     ("final_reward_mean", "final reward", "{:.0f}"),
-    ("flat_survived", "survived 25 s, flat", "{:.0%}"),
-    ("flat_mean_vx", "speed [m/s]", "{:.3f}"),
-    ("flat_lateral_drift", "drift [m]", "{:.2f}"),
+    ("eval_survived", "survived 25 s", "{:.0%}"),
+    ("eval_reached_top", "reached the top", "{:.0%}"),
+    ("eval_steps_climbed", "steps climbed", "{:.1f}"),
+    ("eval_mean_vx", "speed [m/s]", "{:.3f}"),
+    ("eval_lateral_drift", "drift [m]", "{:.2f}"),
     ("pushed_survived", "survived 25 s, pushes", "{:.0%}"),
     ("pushed_survival_time", "mean survival, pushes [s]", "{:.1f}"),
     ("gait_reference_correlation", "corr. with reference", "{:.2f}"),
@@ -231,8 +237,12 @@ def _cell(value, fmt: str) -> str:
 
 
 def markdown_table(rows: list[dict], budget: int) -> str:
-    lines = ["| " + " | ".join(h for _, h, _ in TABLE) + " |",
-             "|" + "---|" * len(TABLE)]
+    """The efficiency table; columns no entry has (stairs columns on flat ground, say) are
+    left out."""
+    table = [c for c in TABLE if c[0] in ("entry", "seeds_done") or any(
+        _cell(r.get(c[0]), c[2]) != "–" for r in rows)]
+    lines = ["| " + " | ".join(h for _, h, _ in table) + " |",
+             "|" + "---|" * len(table)]
     for row in rows:
         done = sum(1 for s, f in zip(row["env_steps"], row["finished"], strict=True)
                    if f and s >= budget) if row["trained"] else None
@@ -241,13 +251,13 @@ def markdown_table(rows: list[dict], budget: int) -> str:
         for key in ("paper_steps_to_95pct_mean", "paper_steps_to_95pct_sd"):
             if row.get(key) is not None:
                 row[key] = row[key] / 1e6
-        lines.append("| " + " | ".join(_cell(row.get(k), f) for k, _, f in TABLE) + " |")
+        lines.append("| " + " | ".join(_cell(row.get(k), f) for k, _, f in table) + " |")
     return "\n".join(lines) + "\n"
 
 
 def csv_table(rows: list[dict]) -> str:
     columns = [k for k, _, _ in TABLE if k != "seeds_done"] + [
-        "flat_episodes", "pushed_episodes", "gait_valid_runs",
+        "eval_episodes", "pushed_episodes", "gait_valid_runs",
         *(f"gait_{c}" for c in GAIT_COLUMNS if f"gait_{c}" not in {k for k, _, _ in TABLE})]
     out = [",".join(["entry", "seeds", *columns[1:]])]
     for row in rows:

@@ -240,7 +240,7 @@ def test_the_report_aggregates_seeds_by_hand(tmp_path):
     assert row["paper_steps_to_95pct_of_max"] == [327680, 163840]
     assert row["paper_steps_to_95pct_mean"] == pytest.approx(245760)
     assert row["paper_steps_to_95pct_sd"] == pytest.approx(np.std([327680, 163840], ddof=1))
-    assert row["final_reward"] == [150, 150] and row["flat_survived"] == pytest.approx(0.75)
+    assert row["final_reward"] == [150, 150] and row["eval_survived"] == pytest.approx(0.75)
     table = (out / "efficiency.md").read_text()
     assert "| ferl | 2 / 2 | 0.25 | 0.12 | 150 | 75% |" in table
     assert (out / "learning_curves.png").stat().st_size > 10_000
@@ -252,3 +252,16 @@ def test_the_report_needs_the_runs_folder(tmp_path, capsys):
 
     assert sweep_report.main(["--runs", str(tmp_path / "none"), "--out", str(tmp_path)]) == 2
     assert "does not exist" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(("name", "task", "perturb"), [("sweep_push.yaml", "walk", True),
+                                                        ("sweep_stairs.yaml", "stairs", False)])
+def test_the_shipped_experiment_grids_load(name, task, perturb):
+    from drake_ferl.config import PACKAGE_ROOT
+
+    config = sweep.load_grid(PACKAGE_ROOT / "drake_ferl" / "configs" / name)
+    trained = [e for e in config.entries if e.train]
+    assert {e.reference for e in trained} == {True, False}  # FERL and plain RL
+    assert all(e.task == task and e.perturb == perturb for e in trained)
+    assert [e.weight for e in trained if e.reference] == [0.2]
+    assert config.timesteps == sweep.PAPER_BUDGET_ENV_STEPS

@@ -258,3 +258,23 @@ def test_push_curriculum_needs_pushes(tmp_path, capsys):
     config.write_text(yaml.safe_dump({"push_curriculum": {"enabled": True}}))
     assert train.main(["--config", str(config)]) == 2
     assert "push_curriculum.enabled needs env.perturbation.enabled" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(("start_x", "reached"), [(0.3, True), (6.0, False)])
+def test_stairs_success_is_the_trunk_over_the_landing(start_x, reached):
+    """One 2 mm step the reference walks over (landing at 0.44 m, success at 0.51 m), or one
+    6 m away, further than the reference walks in 25 s (2.7 m)."""
+    import dataclasses
+
+    from drake_ferl.config import EnvConfig, Scenario, StairsConfig, with_overrides
+
+    scenario = Scenario()
+    stairs = StairsConfig(rise=0.002, run=0.14, count=1, start_x=start_x)
+    scenario = dataclasses.replace(scenario, control=with_overrides(scenario.control, weight=0.0),
+                                   sim=with_overrides(scenario.sim, terrain="stairs", stairs=stairs))
+    summary = evaluate.evaluate_episodes(scenario, EnvConfig(task="stairs"), episodes=1, seed=0)
+    (episode,) = summary["episodes"]
+    assert not episode["fell"]
+    assert episode["reached_top"] is reached
+    assert episode["steps_climbed"] == (1 if reached else 0)
+    assert summary["mean"]["reached_top_fraction"] == float(reached)
