@@ -9,8 +9,8 @@ The default grid is the paper's weight sweep (section III-A/B): the reference al
 evaluated, not trained), FERL with w = 0.2 (3 seeds), 0.4, 0.6, 0.8, 1.0 (1 seed each) and
 plain RL (3 seeds), each trained for the paper's budget of 4 M paper-equivalent 5 ms steps
 (1 M env steps of 20 ms) with Table I's PPO and Table III's reward on the default gait.
-``drake_ferl/configs/sweep_push.yaml`` (III-C) and ``sweep_stairs.yaml`` (III-D) are the other
-experiments' grids.
+``drake_ferl/configs/sweep_paper.yaml`` adds the other experiments to it: training with
+pushes (III-C) and the stairs task (III-D), for FERL w = 0.2 and plain RL.
 
 Every run is a folder ``OUT/<entry>-seed<k>`` made by ``python -m drake_ferl.train`` (the
 reference alone: ``OUT/<entry>``; every command's output goes to ``OUT/logs/<run>.log``), then

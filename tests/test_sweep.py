@@ -254,14 +254,18 @@ def test_the_report_needs_the_runs_folder(tmp_path, capsys):
     assert "does not exist" in capsys.readouterr().err
 
 
-@pytest.mark.parametrize(("name", "task", "perturb"), [("sweep_push.yaml", "walk", True),
-                                                        ("sweep_stairs.yaml", "stairs", False)])
-def test_the_shipped_experiment_grids_load(name, task, perturb):
+def test_the_paper_grid_holds_the_weight_sweep_and_every_experiment():
     from drake_ferl.config import PACKAGE_ROOT
 
-    config = sweep.load_grid(PACKAGE_ROOT / "drake_ferl" / "configs" / name)
-    trained = [e for e in config.entries if e.train]
-    assert {e.reference for e in trained} == {True, False}  # FERL and plain RL
-    assert all(e.task == task and e.perturb == perturb for e in trained)
-    assert [e.weight for e in trained if e.reference] == [0.2]
-    assert config.timesteps == sweep.PAPER_BUDGET_ENV_STEPS
+    paper = sweep.load_grid(PACKAGE_ROOT / "drake_ferl" / "configs" / "sweep_paper.yaml")
+    entries = {e.name: e for e in paper.entries}
+    for entry in sweep.SweepConfig().entries:  # the default grid, unchanged
+        assert entries[entry.name] == entry
+    kinds = {(e.task, e.perturb, e.reference) for e in paper.entries if e.train}
+    assert {("walk", True, True), ("walk", True, False), ("stairs", False, True),
+            ("stairs", False, False)} <= kinds
+    assert [e.weight for e in paper.entries if e.train and (e.perturb or e.task == "stairs")
+            and e.reference] == [0.2, 0.2]
+    assert paper.timesteps == sweep.PAPER_BUDGET_ENV_STEPS
+    first_round = [sweep.run_name(e, s) for e, s in sweep.expand(paper)][:8]
+    assert first_round[:3] == ["reference", "ferl-w0.2-seed0", "plain-seed0"]
