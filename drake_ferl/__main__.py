@@ -6,7 +6,8 @@ import importlib
 import sys
 
 VERBS = ("train", "evaluate", "promote", "play", "diagram", "plot_gait", "curves", "bench",
-         "feasibility", "optimize_gait", "gait_screen", "montecarlo", "sweep", "sweep_report", "gait_quality")
+         "feasibility", "optimize_gait", "gait_screen", "montecarlo", "sweep", "sweep_report", "gait_quality",
+         "push_ceiling")
 
 
 def main(argv: list[str] | None = None) -> int:
