@@ -6,10 +6,12 @@ Usage::
 
 Reads the run folders that ``python -m drake_ferl.sweep`` made for the grid and writes to DIR:
 
-- ``learning_curves.png``: per entry, the mean training-episode reward over its seeds (line)
-  and their range (band), against paper-equivalent steps and against wall-clock; the reference
-  alone's evaluation return is a dashed line (deterministic, so an upper mark for noisy
-  training episodes at w = 0);
+- ``learning_curves.png`` (walking, Figure 6), ``learning_curves_push.png`` (walking trained
+  with pushes, Figure 8) and ``learning_curves_stairs.png``: per entry, the mean
+  training-episode reward over its seeds (line) and their range (band), against
+  paper-equivalent steps and against wall-clock; the reference alone's evaluation return on
+  the same task (pushed for the push figure) is a dashed line. Each figure holds one task's
+  reward only: Table III's two tasks score differently;
 - ``efficiency.csv`` / ``efficiency.md``: per entry, the seeds trained and their budget, paper
   steps to 95 % of each seed's maximum smoothed reward (mean, sd, per seed), the final and
   maximum rewards, wall-clock minutes, the flat and pushed evaluations, and the gait metrics;
@@ -141,8 +143,13 @@ def entry_row(entry: SweepEntry, runs: list[RunResult]) -> dict:
 
 # --- figures --------------------------------------------------------------------------------
 
+CURVE_FIGURES = {("walk", False): "learning_curves.png", ("walk", True): "learning_curves_push.png",
+                 ("stairs", False): "learning_curves_stairs.png",
+                 ("stairs", True): "learning_curves_stairs_push.png"}
+
+
 def plot_learning_curves(entries: list[tuple[SweepEntry, list[RunResult]]],
-                         reference_return: float | None):
+                         reference_return: float | None, title: str):
     import matplotlib
 
     matplotlib.use("Agg")
@@ -164,17 +171,23 @@ def plot_learning_curves(entries: list[tuple[SweepEntry, list[RunResult]]],
             for ax, x in ((ax_steps, steps), (ax_wall, wall)):
                 ax.fill_between(x, rewards.min(axis=0), rewards.max(axis=0),
                                 color=line.get_color(), alpha=0.15, linewidth=0)
+    top = max(float(np.nanmax(smooth(r.curve.reward, SMOOTHING))) for _, runs in entries
+              for r in runs if r.curve is not None)
     for ax in (ax_steps, ax_wall):
-        if reference_return is not None:
+        if reference_return is not None and reference_return <= 1.5 * top:
             ax.axhline(reference_return, color="grey", linestyle="--", linewidth=1,
                        label="reference alone (evaluation return)")
+        elif reference_return is not None:  # a line far above would flatten the curves
+            ax.text(0.01, 0.98, f"reference alone, evaluation return: {reference_return:.0f} "
+                    "(off the scale)", transform=ax.transAxes, va="top", fontsize=8,
+                    color="grey")
         ax.set_ylabel("mean training-episode reward (Table III)")
         ax.grid(alpha=0.3)
     ax_steps.set_xlabel("paper-equivalent steps (simulated s / 5 ms) [M]")
     ax_wall.set_xlabel("wall-clock per run on this machine [min] (mean over seeds)")
     ax_steps.legend(fontsize=8)
-    fig.suptitle(f"Learning curves: mean over seeds, band = their range (smoothed over "
-                 f"{SMOOTHING} updates)")
+    fig.suptitle(f"{title}: mean over seeds, band = their range (smoothed over {SMOOTHING} "
+                 "updates)")
     fig.tight_layout()
     return fig
 
@@ -281,13 +294,19 @@ def _report(args: argparse.Namespace) -> int:
         by_entry[entry.name].append(read_run(args.runs, entry, seed))
     entries = [(e, by_entry[e.name]) for e in config.entries]
     rows = [entry_row(e, runs) for e, runs in entries]
-    reference = next((runs[0] for e, runs in entries if not e.train), None)
-    reference_return = (reference.evaluation["mean"]["return"]
-                        if reference is not None and reference.evaluation else None)
     args.out.mkdir(parents=True, exist_ok=True)
-    trained = [(e, runs) for e, runs in entries if any(r.curve is not None for r in runs)]
-    if trained:
-        _save(plot_learning_curves(trained, reference_return), args.out / "learning_curves.png")
+    figures = []
+    for (task, perturb), name in CURVE_FIGURES.items():
+        group = [(e, runs) for e, runs in entries if e.train and e.task == task
+                 and e.perturb == perturb and any(r.curve is not None for r in runs)]
+        if not group:
+            continue
+        reference = next((runs[0] for e, runs in entries if not e.train and e.task == task), None)
+        evaluation = reference and (reference.evaluation_push if perturb else reference.evaluation)
+        title = f"Learning curves, {task}" + (", trained with the paper's pushes" if perturb else "")
+        _save(plot_learning_curves(group, evaluation["mean"]["return"] if evaluation else None,
+                                   title), args.out / name)
+        figures.append(name)
     strips = []
     for entry, runs in entries:
         first = next((r for r in runs if r.gait_folder and (r.gait_folder / "strip.png").is_file()),
@@ -312,7 +331,7 @@ def _report(args: argparse.Namespace) -> int:
                           "gait": r.gait}
                  for runs in by_entry.values() for r in runs}})
     print(markdown_table(rows, config.timesteps))
-    print(f"wrote {args.out}/{{learning_curves.png,efficiency.md,efficiency.csv,report.json}}"
+    print(f"wrote {args.out}/{{{','.join(figures + ['efficiency.md', 'efficiency.csv', 'report.json'])}}}"
           + (", gait_strips.png and gait/" if strips else ""))
     return 0
 
