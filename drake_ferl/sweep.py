@@ -221,6 +221,17 @@ def trained_steps(run_dir: Path) -> int:
     return int(read_state(run_dir).get("env_steps", 0))
 
 
+def expected_gait(config: SweepConfig) -> GaitConfig:
+    """The reference gait the grid's runs train with: the grid's gait file, else the base
+    config's, else the default. A run folder with another gait (say, made before the default
+    changed) is refused rather than resumed with a different reference."""
+    if config.gait:
+        return load_config(GaitConfig, config.gait)
+    if config.base_config:
+        return load_config(TrainConfig, config.base_config).scenario.gait
+    return GaitConfig()
+
+
 def check_run_folder(run_dir: Path, config: SweepConfig, entry: SweepEntry, seed: int) -> None:
     """Refuse a run folder that another grid made: the sweep never overwrites one."""
     if not (run_dir / CONFIG_FILE).is_file():
@@ -239,9 +250,7 @@ def check_run_folder(run_dir: Path, config: SweepConfig, entry: SweepEntry, seed
              "perturb": made.env.perturbation.enabled, "seed": made.seed, "n_envs": made.n_envs}
     if entry.reference:
         wanted["weight"], found["weight"] = entry.weight, control.weight
-    if config.gait:
-        wanted["gait"] = load_config(GaitConfig, config.gait)
-        found["gait"] = made.scenario.gait
+    wanted["gait"], found["gait"] = expected_gait(config), made.scenario.gait
     differ = [k for k in wanted if wanted[k] != found[k]]
     if differ:
         detail = ", ".join(f"{k} {found[k]!r} (the grid: {wanted[k]!r})" for k in differ

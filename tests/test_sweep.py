@@ -269,3 +269,14 @@ def test_the_paper_grid_holds_the_weight_sweep_and_every_experiment():
     assert paper.timesteps == sweep.PAPER_BUDGET_ENV_STEPS
     first_round = [sweep.run_name(e, s) for e, s in sweep.expand(paper)][:8]
     assert first_round[:3] == ["reference", "ferl-w0.2-seed0", "plain-seed0"]
+
+
+def test_a_folder_trained_with_another_gait_is_refused(tiny_sweep, tmp_path, capsys):
+    _, out = tiny_sweep
+    gait = tmp_path / "gait.yaml"
+    gait.write_text(yaml.safe_dump({"period": 0.8}))
+    grid = yaml.safe_load(_tiny_grid(tmp_path).read_text())
+    grid["gait"] = str(gait)
+    other = _write_grid(tmp_path / "other_gait.yaml", grid)
+    assert sweep.main(["--grid", str(other), "--out", str(out), "--status"]) == 2
+    assert "ferl-seed0 was made with other settings: another gait" in capsys.readouterr().err
