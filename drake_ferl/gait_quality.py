@@ -408,8 +408,9 @@ def _title(label: str, scenario, metrics: dict) -> str:
     kind = f"FERL w = {control.weight:g}" if control.reference else "plain RL"
     if label == "reference":
         kind = "reference alone (w = 0)"
-    fate = "walked" if metrics["survived"] else f"fell at {metrics['fall_time']:.2f} s"
-    return f"{label}: {kind}; {fate}"
+    if not metrics["survived"]:
+        return f"{label}: {kind}; fell at {metrics['fall_time']:.2f} s"
+    return f"{label}: {kind}; stayed up, {metrics['mean_vx']:.3f} m/s forward"
 
 
 def _line(label: str, m: dict) -> str:

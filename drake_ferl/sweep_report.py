@@ -6,6 +6,9 @@ Usage::
 
 Reads the run folders that ``python -m drake_ferl.sweep`` made for the grid and writes to DIR:
 
+Learning-efficiency numbers (steps to 95 %, final reward) come from runs that trained their
+whole budget; curves of runs still training are drawn as far as they go.
+
 - ``learning_curves.png`` (walking, Figure 6), ``learning_curves_push.png`` (walking trained
   with pushes, Figure 8) and ``learning_curves_stairs.png``: per entry, the mean
   training-episode reward over its seeds (line) and their range (band), against
@@ -102,13 +105,17 @@ def _mean_sd(values: list[float]) -> tuple[float, float]:
     return float(np.mean(finite)), float(np.std(finite, ddof=1)) if len(finite) > 1 else math.nan
 
 
-def entry_row(entry: SweepEntry, runs: list[RunResult]) -> dict:
-    """The entry's line of the efficiency table (means over its seeds, and per seed)."""
+def entry_row(entry: SweepEntry, runs: list[RunResult], budget: int) -> dict:
+    """The entry's line of the efficiency table (means over its seeds, and per seed). The
+    learning-efficiency numbers use only runs that trained their whole budget: a run still
+    training has not reached its maximum yet."""
     row: dict = {"entry": entry.name, "weight": entry.weight if entry.reference else None,
                  "plain_rl": not entry.reference, "trained": entry.train,
                  "seeds": [r.seed for r in runs], "env_steps": [r.env_steps for r in runs],
                  "finished": [r.finished for r in runs]}
-    curves = [r.curve for r in runs if r.curve is not None]
+    curves = [r.curve for r in runs
+              if r.curve is not None and r.finished and r.env_steps >= budget]
+    row["seeds_complete"] = len(curves)
     if curves:
         reach = [steps_to_fraction_of_max(c, 0.95, SMOOTHING) for c in curves]
         row["paper_steps_to_95pct_of_max"] = [at for at, _ in reach]
@@ -249,7 +256,7 @@ def _cell(value, fmt: str) -> str:
     return fmt.format(value)
 
 
-def markdown_table(rows: list[dict], budget: int) -> str:
+def markdown_table(rows: list[dict]) -> str:
     """The efficiency table; columns no entry has (stairs columns on flat ground, say) are
     left out."""
     table = [c for c in TABLE if c[0] in ("entry", "seeds_done") or any(
@@ -257,10 +264,8 @@ def markdown_table(rows: list[dict], budget: int) -> str:
     lines = ["| " + " | ".join(h for _, h, _ in table) + " |",
              "|" + "---|" * len(table)]
     for row in rows:
-        done = sum(1 for s, f in zip(row["env_steps"], row["finished"], strict=True)
-                   if f and s >= budget) if row["trained"] else None
-        row = {**row, "seeds_done": f"{done} / {len(row['seeds'])}" if row["trained"] else
-               "not trained"}
+        row = {**row, "seeds_done": f"{row['seeds_complete']} / {len(row['seeds'])}"
+               if row["trained"] else "not trained"}
         for key in ("paper_steps_to_95pct_mean", "paper_steps_to_95pct_sd"):
             if row.get(key) is not None:
                 row[key] = row[key] / 1e6
@@ -293,7 +298,7 @@ def _report(args: argparse.Namespace) -> int:
     for entry, seed in expand(config):
         by_entry[entry.name].append(read_run(args.runs, entry, seed))
     entries = [(e, by_entry[e.name]) for e in config.entries]
-    rows = [entry_row(e, runs) for e, runs in entries]
+    rows = [entry_row(e, runs, config.timesteps) for e, runs in entries]
     args.out.mkdir(parents=True, exist_ok=True)
     figures = []
     for (task, perturb), name in CURVE_FIGURES.items():
@@ -321,7 +326,7 @@ def _report(args: argparse.Namespace) -> int:
         strips.append((entry.name, gait_out / f"{entry.name}.png"))
     if strips:
         _save(plot_strips(strips), args.out / "gait_strips.png")
-    atomic_write_text(args.out / "efficiency.md", markdown_table(rows, config.timesteps))
+    atomic_write_text(args.out / "efficiency.md", markdown_table(rows))
     atomic_write_text(args.out / "efficiency.csv", csv_table(rows))
     write_json(args.out / "report.json", {
         "budget_env_steps": config.timesteps, "rows": rows,
@@ -330,7 +335,7 @@ def _report(args: argparse.Namespace) -> int:
                           "evaluation_push": r.evaluation_push and r.evaluation_push["mean"],
                           "gait": r.gait}
                  for runs in by_entry.values() for r in runs}})
-    print(markdown_table(rows, config.timesteps))
+    print(markdown_table(rows))
     print(f"wrote {args.out}/{{{','.join(figures + ['efficiency.md', 'efficiency.csv', 'report.json'])}}}"
           + (", gait_strips.png and gait/" if strips else ""))
     return 0
