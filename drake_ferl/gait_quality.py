@@ -30,14 +30,19 @@ fall). A run that falls before two cycles of that window has ``valid`` false.
 
 from __future__ import annotations
 
+import argparse
 import dataclasses
 import math
+import sys
 from pathlib import Path
 
 import numpy as np
 
-from drake_ferl.config import atomic_write_text
-from drake_ferl.diagram import FerlDiagram
+from drake_ferl.cli import UsageError, run_main, write_csv, write_json
+from drake_ferl.config import GaitConfig, Scenario, atomic_write_text, load_config, with_overrides
+from drake_ferl.diagram import FerlDiagram, build_diagram
+from drake_ferl.evaluate import run_env_config, scenario_for_task
+from drake_ferl.policy_io import load_policy
 from drake_ferl.robot import LEG_JOINTS, SIDES, joint_name
 from drake_ferl.rollout import Rollout, is_fallen, trunk_state
 from drake_ferl.systems.pusher import Push
@@ -300,9 +305,7 @@ def strip_times(rec: GaitRecording, period: float, frames: int) -> np.ndarray:
     return start + np.arange(frames) * period / frames
 
 
-def _parser():
-    import argparse
-
+def _parser() -> argparse.ArgumentParser:
     d = GaitQualityConfig()
     p = argparse.ArgumentParser(prog="python -m drake_ferl.gait_quality",
                                 description="gait-quality metrics, a snapshot strip and a Meshcat "
@@ -321,15 +324,8 @@ def _parser():
     return p
 
 
-def _policies(args) -> list[tuple[str, object]]:
+def _policies(args: argparse.Namespace) -> list[tuple[str, object]]:
     """(label, loader) pairs; a loader returns (scenario, policy or None, include_phase)."""
-    import dataclasses as dc
-
-    from drake_ferl.cli import UsageError
-    from drake_ferl.config import GaitConfig, Scenario, load_config, with_overrides
-    from drake_ferl.evaluate import run_env_config, scenario_for_task
-    from drake_ferl.policy_io import load_policy
-
     if not args.run_dirs and not args.reference_only:
         raise UsageError("give RUN_DIR(s), --reference-only, or both")
     if args.gait is not None and not args.reference_only:
@@ -338,7 +334,7 @@ def _policies(args) -> list[tuple[str, object]]:
     if args.reference_only:
         base = Scenario()
         gait = load_config(GaitConfig, args.gait) if args.gait else base.gait
-        scenario = scenario_for_task(dc.replace(
+        scenario = scenario_for_task(dataclasses.replace(
             base, gait=gait, control=with_overrides(base.control, weight=0.0)), args.task)
         policies.append(("reference", lambda s=scenario: (s, None, False)))
     labels = {"reference"} if args.reference_only else set()
@@ -353,11 +349,8 @@ def _policies(args) -> list[tuple[str, object]]:
     return policies
 
 
-def _gait_quality(args) -> int:
-    from drake_ferl.cli import UsageError, write_csv, write_json
-    from drake_ferl.config import with_overrides
-    from drake_ferl.diagram import build_diagram
-    from drake_ferl.snapshots import render_strip
+def _gait_quality(args: argparse.Namespace) -> int:
+    from drake_ferl.snapshots import render_strip  # VTK: only when pictures are made
 
     settings = with_overrides(GaitQualityConfig(), seconds=args.seconds, seed=args.seed,
                               frames=args.frames, html_seconds=args.html_seconds)
@@ -423,12 +416,8 @@ def _line(label: str, m: dict) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from drake_ferl.cli import run_main
-
     return run_main(_gait_quality, _parser(), argv)
 
 
 if __name__ == "__main__":
-    import sys
-
     sys.exit(main())

@@ -49,14 +49,11 @@ import threading
 import time
 from pathlib import Path
 
-import yaml
-
 from drake_ferl.cli import UsageError, run_main, write_json
 from drake_ferl.config import (
     ConfigError,
     GaitConfig,
     TrainConfig,
-    from_dict,
     load_config,
     with_overrides,
 )
@@ -459,18 +456,8 @@ def describe(result: dict) -> str:
 # --- the command ----------------------------------------------------------------------------
 
 def load_grid(path: Path | None) -> SweepConfig:
-    if path is None:
-        return SweepConfig()
-    if not path.is_file():
-        raise UsageError(f"grid file {path} does not exist")
-    try:
-        data = yaml.safe_load(path.read_text()) or {}
-    except yaml.YAMLError as error:
-        raise UsageError(f"grid file {path} is not valid YAML: {error}") from None
-    try:
-        return from_dict(SweepConfig, data)
-    except ConfigError as error:
-        raise UsageError(f"{path}: {error}") from None
+    """The grid of a YAML file (any subset of SweepConfig's fields), or the default grid."""
+    return SweepConfig() if path is None else load_config(SweepConfig, path)
 
 
 def _parser() -> argparse.ArgumentParser:
