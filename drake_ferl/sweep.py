@@ -448,8 +448,10 @@ def describe(result: dict) -> str:
         line += f" ({result['step']} exited {result['returncode']}; see {result['log']})"
     if "evaluation" in result:
         mean = result["evaluation"]
-        line += (f"; flat ground: survived {mean['survived_fraction']:.0%}, "
+        line += (f"; evaluation: survived {mean['survived_fraction']:.0%}, "
                  f"{mean['mean_vx']:.3f} m/s, drift {mean['lateral_drift']:.2f} m")
+        if "reached_top_fraction" in mean:
+            line += f", reached the top {mean['reached_top_fraction']:.0%}"
     return line
 
 
