@@ -24,10 +24,22 @@ CAMERA_HEIGHT = 0.20  # m above the ground
 LOOK_AT_HEIGHT = 0.13  # m
 
 
+def _load_triton_before_vtk() -> None:
+    """Load torch's compiler stack (and with it Triton's bundled LLVM) before VTK renders.
+
+    Drake's headless VTK brings its own LLVM (through Mesa). Once it has rendered, loading
+    Triton's LLVM segfaults the process, and torch loads Triton as soon as SB3 builds an Adam
+    optimiser (``PPO.load``). In the opposite order both work. So a process that renders a
+    strip of the reference alone and then loads a policy would crash; loading Triton first
+    here prevents it (about a second, once per process)."""
+    import torch._dynamo  # noqa: F401
+
+
 class SnapshotRenderer:
     """A plant with the robot and the terrain, and a VTK camera that can be placed anywhere."""
 
     def __init__(self, sim: SimConfig) -> None:
+        _load_triton_before_vtk()
         from pydrake.geometry import (
             ClippingRange,
             ColorRenderCamera,

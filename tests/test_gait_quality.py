@@ -142,3 +142,27 @@ def test_the_command_writes_metrics_strip_and_replay(tmp_path):
     summary = json.loads((out / "gait_quality.json").read_text())
     assert summary["policies"]["reference"] == metrics
     assert (out / "gait_quality.csv").read_text().startswith("policy_index,reference_correlation")
+
+
+def test_a_policy_loads_after_a_strip_was_rendered_in_the_same_process():
+    """Rendering (VTK's LLVM) and then loading a policy (Triton's LLVM, through torch) used to
+    segfault the process; run in a child so that a crash fails this test, not the suite."""
+    import subprocess
+    import sys
+
+    from drake_ferl.config import PACKAGE_ROOT
+
+    script = (
+        "from drake_ferl.config import Scenario\n"
+        "from drake_ferl.diagram import build_diagram\n"
+        "from drake_ferl.snapshots import SnapshotRenderer\n"
+        "from drake_ferl.policy_io import load_policy\n"
+        "ferl = build_diagram(Scenario(), action_source='zero', include_pusher=False)\n"
+        "image = SnapshotRenderer(Scenario().sim).render(\n"
+        "    ferl.plant.GetPositions(ferl.plant.CreateDefaultContext()))\n"
+        "assert image.shape[2] == 3 and image.std() > 0\n"
+        f"load_policy({str(PACKAGE_ROOT / 'analysis' / 'policies' / 'ferl_walk_w0.2')!r})\n"
+        "print('loaded')\n")
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                          timeout=300)
+    assert done.returncode == 0 and "loaded" in done.stdout, done.stderr[-2000:]
