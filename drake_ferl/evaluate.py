@@ -128,10 +128,7 @@ def _evaluate(args: argparse.Namespace) -> int:
         raise UsageError("give either RUN_DIR or --reference-only")
     policy, include_phase = None, False
     if args.reference_only:
-        scenario = Scenario()
-        gait = load_config(GaitConfig, args.gait) if args.gait else scenario.gait
-        scenario = dataclasses.replace(
-            scenario, gait=gait, control=with_overrides(scenario.control, weight=0.0))
+        scenario = reference_scenario(args.gait)
         env = with_overrides(EnvConfig(), task=args.task)
     elif args.checkpoints:
         return _evaluate_checkpoints(args, settings)
@@ -188,6 +185,18 @@ def sweep_checkpoints(run_dir: Path, env: EnvConfig, *, episodes: int, seed: int
                   f"{row['mean_vx']:>8.3f} {row['lateral_drift']:>9.3f} "
                   f"{row['max_lateral_drift']:>9.3f} {row['return']:>8.1f}", flush=True)
     return table
+
+
+def reference_scenario(gait: str | Path | None = None) -> Scenario:
+    """The default scenario with w = 0: the reference gait alone (``gait``: a GaitConfig YAML;
+    None: the default gait)."""
+    scenario = Scenario()
+    if gait is not None:
+        try:
+            scenario = dataclasses.replace(scenario, gait=load_config(GaitConfig, gait))
+        except ConfigError as error:
+            raise UsageError(f"--gait {gait}: {error}") from None
+    return dataclasses.replace(scenario, control=with_overrides(scenario.control, weight=0.0))
 
 
 def scenario_for_task(scenario: Scenario, task: str) -> Scenario:

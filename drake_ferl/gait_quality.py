@@ -39,9 +39,9 @@ from pathlib import Path
 import numpy as np
 
 from drake_ferl.cli import UsageError, run_main, write_csv, write_json
-from drake_ferl.config import GaitConfig, Scenario, atomic_write_text, load_config, with_overrides
+from drake_ferl.config import atomic_write_text, with_overrides
 from drake_ferl.diagram import FerlDiagram, build_diagram
-from drake_ferl.evaluate import run_env_config, scenario_for_task
+from drake_ferl.evaluate import reference_scenario, run_env_config, scenario_for_task
 from drake_ferl.policy_io import load_policy
 from drake_ferl.robot import LEG_JOINTS, SIDES, joint_name
 from drake_ferl.rollout import Rollout, is_fallen, trunk_state
@@ -332,10 +332,7 @@ def _policies(args: argparse.Namespace) -> list[tuple[str, object]]:
         raise UsageError("--gait needs --reference-only")
     policies = []
     if args.reference_only:
-        base = Scenario()
-        gait = load_config(GaitConfig, args.gait) if args.gait else base.gait
-        scenario = scenario_for_task(dataclasses.replace(
-            base, gait=gait, control=with_overrides(base.control, weight=0.0)), args.task)
+        scenario = scenario_for_task(reference_scenario(args.gait), args.task)
         policies.append(("reference", lambda s=scenario: (s, None, False)))
     labels = {"reference"} if args.reference_only else set()
     for run_dir in args.run_dirs:

@@ -308,24 +308,12 @@ class TrialSimulation:
 _SIMULATIONS: dict[PolicySpec, TrialSimulation] = {}  # per process: built once, reused per trial
 
 
-def reference_scenario(gait: str | None = None) -> Scenario:
-    """The default scenario with w = 0: the reference gait alone (``gait``: a GaitConfig YAML)."""
-    from drake_ferl.config import load_config
-
-    scenario = Scenario()
-    if gait is not None:
-        try:
-            scenario = dataclasses.replace(scenario, gait=load_config(GaitConfig, gait))
-        except ConfigError as error:
-            raise UsageError(f"--gait {gait}: {error}") from None
-    return dataclasses.replace(scenario, control=with_overrides(scenario.control, weight=0.0))
-
-
 def policy_scenario(policy: PolicySpec) -> Scenario:
     """The scenario a policy walks in (validates a run folder without loading its model)."""
+    from drake_ferl.evaluate import reference_scenario, run_env_config, scenario_for_task
+
     if policy.run_dir is None:
         return reference_scenario(policy.gait)
-    from drake_ferl.evaluate import run_env_config, scenario_for_task
     from drake_ferl.policy_io import CONFIG_FILE, read_run_config
 
     try:

@@ -33,14 +33,18 @@ from drake_ferl.cli import UsageError, run_main, write_json
 from drake_ferl.config import (
     ConfigError,
     EnvConfig,
-    GaitConfig,
     PerturbationConfig,
     Scenario,
     atomic_write_bytes,
-    load_config,
     with_overrides,
 )
-from drake_ferl.evaluate import EvaluateConfig, evaluate_episodes, run_env_config, scenario_for_task
+from drake_ferl.evaluate import (
+    EvaluateConfig,
+    evaluate_episodes,
+    reference_scenario,
+    run_env_config,
+    scenario_for_task,
+)
 from drake_ferl.montecarlo import wilson_interval
 
 DEFAULT_CEILINGS = (25.0, 50.0, 100.0, 150.0, 200.0, 300.0)
@@ -73,11 +77,7 @@ def _policies(args: argparse.Namespace) -> list[tuple[str, Scenario, EnvConfig, 
         raise UsageError("give RUN_DIR(s), --reference-only, or both")
     policies = []
     if args.reference_only:
-        base = Scenario()
-        gait = load_config(GaitConfig, args.gait) if args.gait else base.gait
-        scenario = dataclasses.replace(base, gait=gait,
-                                       control=with_overrides(base.control, weight=0.0))
-        policies.append(("reference", scenario, EnvConfig(), None))
+        policies.append(("reference", reference_scenario(args.gait), EnvConfig(), None))
     elif args.gait is not None:
         raise UsageError("--gait needs --reference-only")
     for run_dir in args.run_dirs:

@@ -59,7 +59,8 @@ from drake_ferl.config import (
 )
 from drake_ferl.evaluate import EvaluateConfig
 from drake_ferl.policy_io import CONFIG_FILE, MODEL_FILE
-from drake_ferl.runs import PROGRESS_FILE, read_state
+from drake_ferl.runs import read_state
+from drake_ferl.train import read_progress
 
 BACKENDS = ("local", "ray")
 TASKS = ("walk", "stairs")
@@ -407,17 +408,8 @@ class ProgressPoller:
 
     @staticmethod
     def _steps(job: Job) -> int:
-        path = Path(job.run_dir) / PROGRESS_FILE
-        if not path.is_file():
-            return 0
-        lines = path.read_text().strip().splitlines()
-        if len(lines) < 2:
-            return 0
-        header = lines[0].split(",")
-        try:
-            return int(float(lines[-1].split(",")[header.index("env_steps")]))
-        except (ValueError, IndexError):
-            return 0
+        rows = read_progress(Path(job.run_dir))
+        return int(rows[-1]["env_steps"]) if rows else 0
 
     def _loop(self) -> None:
         while not self._stop.wait(5.0):
