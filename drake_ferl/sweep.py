@@ -120,6 +120,9 @@ class SweepConfig:
     gait: str | None = None  # a gait YAML for every run (default: the default gait)
     evaluate_episodes: int = EvaluateConfig.episodes  # per evaluation, flat and pushed
     evaluate_seed: int = EvaluateConfig.seed
+    # A training killed by a signal that the sweep did not send (a segfault, an abort, the
+    # out-of-memory killer) is resumed from its last checkpoint up to this many times.
+    crash_retries: int = 2
     evaluate_pushes: bool = True  # also evaluate with the paper's pushes on
     gait_quality: bool = True  # gait metrics, snapshot strip and replay of every run
 
@@ -131,6 +134,8 @@ class SweepConfig:
         _require(self.timesteps > 0, f"timesteps must be > 0, got {self.timesteps}")
         _require(self.n_envs >= 1, f"n_envs must be >= 1, got {self.n_envs}")
         _require(self.parallel >= 1, f"parallel must be >= 1, got {self.parallel}")
+        _require(self.crash_retries >= 0,
+                 f"crash_retries must be >= 0, got {self.crash_retries}")
         _require(self.evaluate_episodes >= 1,
                  f"evaluate_episodes must be >= 1, got {self.evaluate_episodes}")
 
@@ -152,6 +157,7 @@ class Job:
     evaluations: tuple[tuple[str, tuple[str, ...]], ...]  # (JSON file name, command)
     steps_target: int  # env steps the run will have trained (0: untrained reference)
     log: str  # absolute path of the output log
+    crash_retries: int = 0  # resumes after a crash of the training (SweepConfig.crash_retries)
 
 
 def expand(config: SweepConfig) -> list[tuple[SweepEntry, int | None]]:
@@ -285,16 +291,21 @@ def plan(config: SweepConfig, out: Path, only: list[str] | None = None) -> list[
                 if run_dir.exists():  # a folder whose first checkpoint never came
                     command.append("--force")
             elif steps < config.timesteps or not read_state(run_dir).get("finished", False):
-                command = [PYTHON, "-m", "drake_ferl.train", "--resume", str(run_dir),
-                           "--timesteps", str(config.timesteps)]
+                command = resume_command(run_dir, config.timesteps)
         evaluations = tuple((name, tuple(cmd)) for name, cmd in
                             evaluation_commands(config, entry, run_dir)
                             if command is not None or _stale(run_dir / name, run_dir))
         jobs.append(Job(run_name(entry, seed), str(run_dir),
                         None if command is None else tuple(command), evaluations,
                         0 if seed is None else config.timesteps,
-                        str((out / LOG_DIR / f"{run_name(entry, seed)}.log").resolve())))
+                        str((out / LOG_DIR / f"{run_name(entry, seed)}.log").resolve()),
+                        config.crash_retries))
     return jobs
+
+
+def resume_command(run_dir: Path, timesteps: int) -> list[str]:
+    return [PYTHON, "-m", "drake_ferl.train", "--resume", str(run_dir), "--timesteps",
+            str(timesteps)]
 
 
 def job_state(job: Job) -> str:
@@ -316,7 +327,8 @@ def _run_logged(command: tuple[str, ...], log_path: Path) -> int:
     """Run ``command`` in its own session with output appended to ``log_path``. On Ctrl-C in
     this process (or Ray's cancel), the child gets SIGTERM and time to save a checkpoint."""
     argv = [sys.executable if part == PYTHON else part for part in command]
-    env = dict(os.environ, OMP_NUM_THREADS="1", PYTHONUNBUFFERED="1")
+    # PYTHONFAULTHANDLER: a crash in native code leaves the Python stack in the log.
+    env = dict(os.environ, OMP_NUM_THREADS="1", PYTHONUNBUFFERED="1", PYTHONFAULTHANDLER="1")
     if _stopping.is_set():
         return 130
     with open(log_path, "a") as log:
@@ -346,6 +358,31 @@ def stop_children() -> None:
                 child.send_signal(signal.SIGTERM)
 
 
+def crashed(returncode: int) -> bool:
+    """Killed by a signal that the sweep did not send: a segfault, an abort, the OOM killer."""
+    return (returncode < 0 and returncode not in (-signal.SIGTERM, -signal.SIGINT)
+            and not _stopping.is_set())
+
+
+def _train_with_retries(job: Job, log: Path) -> tuple[int, int]:
+    """Run the job's training; after a crash, resume it from its last checkpoint (or start it
+    again if it died before the first one). Returns (exit code, retries used)."""
+    code = _run_logged(job.train_command, log)
+    retries = 0
+    while crashed(code) and retries < job.crash_retries:
+        retries += 1
+        run_dir = Path(job.run_dir)
+        if trained_steps(run_dir) > 0:
+            command = tuple(resume_command(run_dir, job.steps_target))
+        else:
+            command = tuple(part for part in job.train_command if part != "--force") + ("--force",)
+        with open(log, "a") as stream:
+            stream.write(f"\n# sweep: the training died from signal {-code}; retry {retries} of "
+                         f"{job.crash_retries} from {trained_steps(run_dir):,} steps\n")
+        code = _run_logged(command, log)
+    return code, retries
+
+
 def execute(job: Job) -> dict:
     """Train (or resume) the run, then evaluate it. Returns what happened, for the status."""
     run_dir = Path(job.run_dir)
@@ -356,7 +393,12 @@ def execute(job: Job) -> dict:
     steps = [("train", job.train_command)] if job.train_command else []
     steps += [(f"evaluate {name}", command) for name, command in job.evaluations]
     for what, command in steps:
-        code = _run_logged(command, log)
+        if what == "train":
+            code, retries = _train_with_retries(job, log)
+            if retries:
+                result["crash_retries"] = retries
+        else:
+            code = _run_logged(command, log)
         if code != 0:
             result.update(status="interrupted" if code in (130, -signal.SIGTERM) else "failed",
                           step=what, returncode=code)
@@ -403,6 +445,8 @@ class ProgressPoller:
         total = sum(j.steps_target - self.start[j.name] for j in self.jobs)
         self.bar = tqdm(total=max(total, 0), unit="step", unit_scale=True, desc="sweep",
                         mininterval=2.0, smoothing=0.05)
+        # A log file (no terminal) gets a line a minute, not one per poll.
+        self.poll_seconds = 5.0 if sys.stderr.isatty() else 60.0
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._loop, daemon=True)
 
@@ -412,13 +456,14 @@ class ProgressPoller:
         return int(rows[-1]["env_steps"]) if rows else 0
 
     def _loop(self) -> None:
-        while not self._stop.wait(5.0):
+        while not self._stop.wait(self.poll_seconds):
             self.refresh()
 
     def refresh(self) -> None:
         done = sum(min(self._steps(j), j.steps_target) - self.start[j.name] for j in self.jobs)
-        self.bar.n = max(done, 0)
-        self.bar.refresh()
+        if max(done, 0) != self.bar.n:
+            self.bar.n = max(done, 0)
+            self.bar.refresh()
 
     def write(self, line: str) -> None:
         self.bar.write(line)
@@ -438,6 +483,8 @@ def describe(result: dict) -> str:
     line = f"{result['name']}: {result['status']} in {result['seconds'] / 60:.1f} min"
     if "step" in result:
         line += f" ({result['step']} exited {result['returncode']}; see {result['log']})"
+    if result.get("crash_retries"):
+        line += f" after {result['crash_retries']} resume(s) from a crash"
     if "evaluation" in result:
         mean = result["evaluation"]
         line += (f"; evaluation: survived {mean['survived_fraction']:.0%}, "

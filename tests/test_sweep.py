@@ -60,6 +60,7 @@ def _write_grid(path: Path, grid: dict) -> Path:
     ({"gait": "/nonexistent.yaml"}, [], "the grid's gait /nonexistent.yaml does not exist"),
     ({}, ["--timesteps", "0"], "timesteps must be > 0, got 0"),
     ({}, ["--parallel", "0"], "parallel must be >= 1, got 0"),
+    ({"crash_retries": -1}, [], "crash_retries must be >= 0, got -1"),
     ({}, ["--only", "ferl-w0.3"], "--only ferl-w0.3: no such entry"),
     ({}, ["--address", "127.0.0.1:1"], "--address needs --backend ray"),
     ({}, ["--backend", "ray", "--address", "127.0.0.1:1"], "127.0.0.1:1"),
@@ -70,6 +71,52 @@ def test_bad_input_is_named_with_exit_status_two(tmp_path, capsys, grid, args, m
     assert code == 2
     assert message in capsys.readouterr().err
     assert not (tmp_path / "out").exists()
+
+
+def _job(tmp_path: Path, train_command: tuple[str, ...], retries: int) -> sweep.Job:
+    return sweep.Job("a-seed0", str(tmp_path / "run"), train_command, (), 1000,
+                     str(tmp_path / "a.log"), retries)
+
+
+def test_a_crashed_training_is_resumed_from_its_checkpoint(tmp_path, monkeypatch):
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / "model.zip").write_bytes(b"")
+    (run / "state.json").write_text(json.dumps({"env_steps": 512, "finished": False}))
+    codes = iter([-signal.SIGSEGV, -signal.SIGABRT, 0])
+    commands = []
+
+    def fake_run(command, log_path):
+        commands.append(command)
+        return next(codes)
+
+    monkeypatch.setattr(sweep, "_run_logged", fake_run)
+    first = ("{python}", "-m", "drake_ferl.train", "--run-dir", str(run))
+    assert sweep._train_with_retries(_job(tmp_path, first, 2), tmp_path / "a.log") == (0, 2)
+    resume = tuple(sweep.resume_command(run, 1000))
+    assert commands == [first, resume, resume]
+    assert "died from signal 11; retry 1 of 2 from 512 steps" in (tmp_path / "a.log").read_text()
+
+
+def test_retries_end_and_our_own_sigterm_is_no_crash(tmp_path, monkeypatch):
+    codes = iter([-signal.SIGSEGV, -signal.SIGSEGV, -signal.SIGSEGV])
+    monkeypatch.setattr(sweep, "_run_logged", lambda command, log_path: next(codes))
+    first = ("{python}", "-m", "drake_ferl.train", "--run-dir", str(tmp_path / "run"))
+    assert sweep._train_with_retries(_job(tmp_path, first, 1), tmp_path / "a.log") == (
+        -signal.SIGSEGV, 1)
+    assert not sweep.crashed(-signal.SIGTERM) and not sweep.crashed(130)
+    assert not sweep.crashed(1)  # a Python error is not retried: it would fail the same way
+
+
+def test_a_real_segfault_is_seen_and_retried_with_force(tmp_path):
+    """A child that dies from SIGSEGV before any checkpoint: started again with --force."""
+    crash = ("{python}", "-c", "import faulthandler, os, signal, sys; "
+             "print(sys.argv[1:], flush=True); os.kill(os.getpid(), signal.SIGSEGV)")
+    result = sweep.execute(_job(tmp_path, crash, 1))
+    assert result["status"] == "failed" and result["returncode"] == -signal.SIGSEGV
+    assert result["crash_retries"] == 1
+    log = (tmp_path / "a.log").read_text()
+    assert "['--force']" in log and "Fatal Python error: Segmentation fault" in log
 
 
 def test_missing_grid_file(tmp_path, capsys):

@@ -82,9 +82,12 @@ def test_interrupt_saves_a_checkpoint_and_resume_continues(tmp_path, small_confi
     command = [sys.executable, "-m", "drake_ferl.train", "--timesteps", "100000", "--n-envs",
                "1", "--config", str(small_config), "--run-dir", str(run)]
     process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    deadline = time.time() + 120
+    deadline = time.time() + 300  # generous: under a loaded machine the imports alone take 30 s
     while not (run / "checkpoints" / "model_000000192.zip").exists():
-        assert time.time() < deadline and process.poll() is None
+        if process.poll() is not None or time.time() > deadline:
+            process.kill()
+            _, err = process.communicate()
+            pytest.fail(f"no checkpoint at 192 steps (exit {process.returncode}):\n{err[-3000:]}")
         time.sleep(0.2)
     process.send_signal(signal.SIGTERM)
     _, err = process.communicate(timeout=60)
