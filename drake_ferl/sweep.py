@@ -31,7 +31,10 @@ every node can reach under the same path (a shared file system), and drake_ferl 
 installed on every node.
 
 Ctrl-C or SIGTERM stops the running trainings, each with a checkpoint (they get SIGTERM
-once, from here), and exits 130; the same command then resumes.
+once, from here), and exits 130; the same command then resumes. A training that dies from a
+signal the sweep did not send (a segfault, an abort, the OOM killer) is resumed from its last
+checkpoint up to ``crash_retries`` times (a grid field, default 2); a Python error is not
+retried, since it would fail the same way.
 """
 
 from __future__ import annotations
