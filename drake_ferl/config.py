@@ -214,11 +214,24 @@ class EnvConfig:
     target_speed: float = 0.3  # m/s, the v_x target of Table III
     include_phase: bool = False  # append [sin, cos] of the gait phase to the observation
     perturbation: PerturbationConfig = dataclasses.field(default_factory=PerturbationConfig)
+    # Episode rules that the paper leaves unstated; they change no term of Table III.
+    # Stairs: the trunk at StairsConfig.success_x ends the episode (terminated, a success),
+    # so that the negative living reward asks to get there "as soon as possible".
+    end_at_top: bool = True
+    # A fall pays the living reward of the steps it cuts off when that reward is negative
+    # (the stairs' r_l = -2). Without it, falling at once is the best return on the stairs:
+    # with Table III literally (False), both stairs trainings learned to fall within 0.5 s.
+    # No effect on walking (r_l = +1: a fall already forgoes it).
+    charge_falls: bool = True
 
     def __post_init__(self) -> None:
         _require(self.task in TASKS, f"unknown task {self.task!r} (known: {', '.join(TASKS)})")
         _require(self.episode_seconds > 0,
                  f"env.episode_seconds must be > 0 s, got {self.episode_seconds}")
+
+    def goal_x(self, sim: SimConfig) -> float | None:
+        """World x of the trunk that ends an episode as a success (the stairs' top), or None."""
+        return sim.stairs.success_x if self.task == "stairs" and self.end_at_top else None
 
 
 @dataclasses.dataclass

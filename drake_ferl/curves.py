@@ -28,6 +28,7 @@ METRICS = {
     "episode_seconds": ("mean_episode_seconds", "mean training-episode length [s]"),
     "full_length": ("full_length_fraction", "training episodes lasting the whole 25 s"),
     "forward_speed": ("mean_forward_speed", "mean training-episode forward speed [m/s]"),
+    "reached_goal": ("reached_goal_fraction", "training episodes reaching the stairs' top"),
 }
 
 

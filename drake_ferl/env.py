@@ -11,8 +11,11 @@ by one control period, and reads the observation port. The diagram comes from th
 simulate the same system.
 
 Episodes end as ``terminated`` on a fall (``FallConfig``: trunk origin below 0.12 m above the
-ground under it, or tilted past 45 degrees) and as ``truncated`` at ``episode_seconds`` (25 s,
-the paper's 5000 steps of 5 ms) or when the simulator fails (``info["simulator_error"]``).
+ground under it, or tilted past 45 degrees) or, on the stairs, at the top
+(``EnvConfig.end_at_top``, ``info["reached_goal"]``), and as ``truncated`` at
+``episode_seconds`` (25 s, the paper's 5000 steps of 5 ms) or when the simulator fails
+(``info["simulator_error"]``). With ``EnvConfig.charge_falls`` a fall's step also carries the
+``fall`` term: the negative living reward of the steps it cut off (stairs only).
 """
 
 from __future__ import annotations
@@ -33,7 +36,7 @@ from drake_ferl.config import (
     with_overrides,
 )
 from drake_ferl.diagram import build_diagram
-from drake_ferl.rewards import reward_function
+from drake_ferl.rewards import fall_charge, reward_function
 from drake_ferl.rollout import Rollout, is_fallen, reward_state, trunk_state
 from drake_ferl.systems.observer import observation_bound
 from drake_ferl.systems.pusher import Push
@@ -134,6 +137,8 @@ class KHR3HVEnv(gym.Env):
                                                 np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (self.ferl.robot.num_joints,), np.float32)
         self.control_period = sim.control_period
+        self._episode_steps = int(round(config.episode_seconds / sim.control_period))
+        self._goal_x = config.goal_x(sim)
         self._steps = 0
         self._pushes: list[Push] = []
         self._last_obs = np.zeros(size, np.float32)
@@ -173,21 +178,27 @@ class KHR3HVEnv(gym.Env):
             # of every episode, so a missing key here would crash training after all.
             state = trunk_state(self.ferl, self._context)
             info.update(simulator_error=str(error), time=self._context.get_time(),
-                        reward_terms={}, fell=False, x=float(state.position[0]),
-                        y=float(state.position[1]), vx=float(state.velocity[0]),
-                        push_impulse=0.0)
+                        reward_terms={}, fell=False, reached_goal=False,
+                        x=float(state.position[0]), y=float(state.position[1]),
+                        vx=float(state.velocity[0]), push_impulse=0.0)
             return self._last_obs, 0.0, False, True, info
         self._steps += 1
         plant_state = self.ferl.plant.GetPositionsAndVelocities(self._plant_context)
         state = trunk_state(self.ferl, self._context, plant_state)
         terms = self._reward(reward_state(state, self.config.target_speed))
         fell = is_fallen(self.ferl, state)
-        truncated = (not fell) and t_next >= self.config.episode_seconds - 1e-9
+        if fell and self.config.charge_falls:
+            terms.update(fall_charge(terms, self._episode_steps - self._steps))
+        reached_goal = (not fell and self._goal_x is not None
+                        and float(state.position[0]) >= self._goal_x)
+        terminated = fell or reached_goal
+        truncated = (not terminated) and t_next >= self.config.episode_seconds - 1e-9
         self._last_obs = self._observe(plant_state)
-        info.update(time=t_next, reward_terms=terms, fell=fell, x=float(state.position[0]),
-                    y=float(state.position[1]), vx=float(state.velocity[0]),
+        info.update(time=t_next, reward_terms=terms, fell=fell, reached_goal=reached_goal,
+                    x=float(state.position[0]), y=float(state.position[1]),
+                    vx=float(state.velocity[0]),
                     push_impulse=self._impulse_between(t_start, t_next))
-        return self._last_obs, float(sum(terms.values())), fell, truncated, info
+        return self._last_obs, float(sum(terms.values())), terminated, truncated, info
 
     def render(self):
         return None  # "human": the MeshcatVisualizer publishes as the simulation runs

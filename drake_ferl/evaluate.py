@@ -65,7 +65,8 @@ def evaluate_episodes(scenario: Scenario, env: EnvConfig, *, policy=None,
         if meshcat is not None and i == 0:
             ferl.visualizer.StartRecording()
         result = rollout.run(env.episode_seconds, stop_on_fall=True, reward=reward,
-                             target_speed=env.target_speed)
+                             target_speed=env.target_speed, goal_x=env.goal_x(scenario.sim),
+                             charge_falls=env.charge_falls)
         if meshcat is not None and i == 0:
             ferl.visualizer.StopRecording()
             ferl.visualizer.PublishRecording()

@@ -11,6 +11,9 @@ Reading of Table III (Unity is y-up, Drake z-up):
 - r_a, stairs: exp(-|v_x - 0.3|) + p_y + p_x, where the paper's p_y is the height (our world
   z of the trunk origin) and p_x the forward position (our world x; the robot starts at 0).
 - r_l: +1 per step (walking) and -2 per step (stairs).
+
+Beside Table III, ``fall_charge`` gives the ``fall`` term of the episode rule
+``EnvConfig.charge_falls``: a fall pays the negative living reward of the steps it cuts off.
 """
 
 from __future__ import annotations
@@ -62,6 +65,17 @@ def straight_walk(s: RewardState) -> dict[str, float]:
 
 
 RewardFn = Callable[[RewardState], dict[str, float]]
+
+FALL_TERM = "fall"
+
+
+def fall_charge(terms: dict[str, float], steps_left: int) -> dict[str, float]:
+    """The term a fall adds under ``EnvConfig.charge_falls``: the step's living reward
+    (``alive``) for each of the ``steps_left`` steps the fall cuts off, when that reward is
+    negative (the stairs' r_l = -2), so that no fall ends a costly episode early. Empty for
+    walking, whose r_l = +1 a fall already forgoes."""
+    alive = terms.get("alive", 0.0)
+    return {FALL_TERM: alive * steps_left} if alive < 0 and steps_left > 0 else {}
 
 # variant name -> task -> reward function. "paper" is the default of every task.
 REWARDS: dict[str, dict[str, RewardFn]] = {

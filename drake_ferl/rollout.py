@@ -16,7 +16,7 @@ from pydrake.math import RotationMatrix
 from pydrake.systems.analysis import Simulator
 
 from drake_ferl.diagram import FerlDiagram, set_initial_state
-from drake_ferl.rewards import RewardFn, RewardState
+from drake_ferl.rewards import RewardFn, RewardState, fall_charge
 from drake_ferl.systems.pusher import Push
 from drake_ferl.terrain import ground_height
 
@@ -111,6 +111,7 @@ class RolloutResult:
     mean_vx: float
     final_height: float
     max_x: float = 0.0  # furthest trunk x up to the fall (or the end)
+    reached_goal: bool = False  # stopped at goal_x (the stairs' top) before any fall
     episode_return: float = 0.0  # sum of the step rewards (when a reward was given)
     reward_terms: dict[str, float] = dataclasses.field(default_factory=dict)  # sums per term
     trace: dict[str, np.ndarray] | None = None
@@ -140,9 +141,12 @@ class Rollout:
         self.simulator.Initialize()
 
     def run(self, seconds: float, *, record: bool = False, stop_on_fall: bool = False,
-            reward: RewardFn | None = None, target_speed: float = 0.0) -> RolloutResult:
+            reward: RewardFn | None = None, target_speed: float = 0.0,
+            goal_x: float | None = None, charge_falls: bool = False) -> RolloutResult:
         """Simulate from the current (reset) state for ``seconds``; with ``reward``, sum the
-        step rewards as the env would (up to and including the step that falls)."""
+        step rewards as the env would (up to and including the step that falls, with the
+        env's ``fall`` term when ``charge_falls``). With ``goal_x``, stop when the trunk gets
+        there before any fall, as the env's episode does (``EnvConfig.goal_x``)."""
         ferl = self.ferl
         period = ferl.scenario.sim.control_period
         steps = int(round(seconds / period))
@@ -155,20 +159,28 @@ class Rollout:
         if record:
             rows.append(self._row(state))
         terms: dict[str, float] = {}
+        reached_goal = False
         for k in range(1, steps + 1):
             self.simulator.AdvanceTo(k * period)
             state = trunk_state(ferl, self.context)
             if record:
                 rows.append(self._row(state))
+            falls_now = fall_time is None and is_fallen(ferl, state)
             if reward is not None and fall_time is None:
-                for name, value in reward(reward_state(state, target_speed)).items():
+                step_terms = reward(reward_state(state, target_speed))
+                if falls_now and charge_falls:
+                    step_terms.update(fall_charge(step_terms, steps - k))
+                for name, value in step_terms.items():
                     terms[name] = terms.get(name, 0.0) + value
-            if fall_time is None and is_fallen(ferl, state):
+            if falls_now:
                 fall_time, at_fall = k * period, state
                 if stop_on_fall:
                     break
             if fall_time is None:
                 max_x = max(max_x, float(state.position[0]))
+                if goal_x is not None and max_x >= goal_x:
+                    reached_goal = True
+                    break
         end = at_fall or state
         t_end = fall_time if fall_time is not None else self.context.get_time()
         distance = float(end.position[0] - start.position[0])
@@ -185,6 +197,7 @@ class Rollout:
             mean_vx=distance / t_end if t_end > 0 else 0.0,
             final_height=float(state.position[2]),
             max_x=max_x,
+            reached_goal=reached_goal,
             episode_return=float(sum(terms.values())),
             reward_terms=terms,
             trace=trace)

@@ -88,6 +88,7 @@ class SweepEntry:
     seeds: list[int] = dataclasses.field(default_factory=lambda: [0])
     task: str = "walk"
     perturb: bool = False  # train with the paper's pushes on
+    config: str | None = None  # a TrainConfig YAML for this entry, in place of base_config
 
     def __post_init__(self) -> None:
         where = f"entry {self.name!r}"
@@ -191,11 +192,23 @@ def train_command(config: SweepConfig, entry: SweepEntry, seed: int, run_dir: Pa
     command += ["--weight", f"{entry.weight:g}"] if entry.reference else ["--no-reference"]
     if entry.perturb:
         command.append("--perturb")
-    if config.base_config:
-        command += ["--config", _resolved(config.base_config)]
+    config_file = entry_config_file(config, entry)
+    if config_file:
+        command += ["--config", _resolved(config_file)]
     if config.gait:
         command += ["--gait", _resolved(config.gait)]
     return command
+
+
+def entry_config_file(config: SweepConfig, entry: SweepEntry) -> str | None:
+    """The TrainConfig YAML under the entry's runs: its own, else the grid's base_config."""
+    return entry.config or config.base_config
+
+
+def expected_train_config(config: SweepConfig, entry: SweepEntry) -> TrainConfig:
+    """What the entry's runs are trained with, before the grid's flags (task, weight, ...)."""
+    config_file = entry_config_file(config, entry)
+    return load_config(TrainConfig, config_file) if config_file else TrainConfig()
 
 
 def evaluation_commands(config: SweepConfig, entry: SweepEntry,
@@ -228,15 +241,13 @@ def trained_steps(run_dir: Path) -> int:
     return int(read_state(run_dir).get("env_steps", 0))
 
 
-def expected_gait(config: SweepConfig) -> GaitConfig:
-    """The reference gait the grid's runs train with: the grid's gait file, else the base
-    config's, else the default. A run folder with another gait (say, made before the default
-    changed) is refused rather than resumed with a different reference."""
+def expected_gait(config: SweepConfig, entry: SweepEntry) -> GaitConfig:
+    """The reference gait the entry's runs train with: the grid's gait file, else the entry's
+    (or base) config's, else the default. A run folder with another gait (say, made before the
+    default changed) is refused rather than resumed with a different reference."""
     if config.gait:
         return load_config(GaitConfig, config.gait)
-    if config.base_config:
-        return load_config(TrainConfig, config.base_config).scenario.gait
-    return GaitConfig()
+    return expected_train_config(config, entry).scenario.gait
 
 
 def check_run_folder(run_dir: Path, config: SweepConfig, entry: SweepEntry, seed: int) -> None:
@@ -257,7 +268,12 @@ def check_run_folder(run_dir: Path, config: SweepConfig, entry: SweepEntry, seed
              "perturb": made.env.perturbation.enabled, "seed": made.seed, "n_envs": made.n_envs}
     if entry.reference:
         wanted["weight"], found["weight"] = entry.weight, control.weight
-    wanted["gait"], found["gait"] = expected_gait(config), made.scenario.gait
+    expected = expected_train_config(config, entry)
+    for name in ("end_at_top", "charge_falls"):  # the episode rules
+        wanted[name], found[name] = getattr(expected.env, name), getattr(made.env, name)
+    wanted["normalize_rewards"] = expected.ppo.normalize_rewards
+    found["normalize_rewards"] = made.ppo.normalize_rewards
+    wanted["gait"], found["gait"] = expected_gait(config, entry), made.scenario.gait
     differ = [k for k in wanted if wanted[k] != found[k]]
     if differ:
         detail = ", ".join(f"{k} {found[k]!r} (the grid: {wanted[k]!r})" for k in differ
@@ -527,8 +543,10 @@ def _sweep(args: argparse.Namespace) -> int:
     for name, path in (("base_config", config.base_config), ("gait", config.gait)):
         if path is not None and not Path(path).is_file():
             raise UsageError(f"the grid's {name} {path} does not exist")
-    if config.base_config:
-        load_config(TrainConfig, config.base_config)
+    for entry in config.entries:
+        if entry.config is not None and not Path(entry.config).is_file():
+            raise UsageError(f"entry {entry.name!r}: config {entry.config} does not exist")
+        expected_train_config(config, entry)  # a bad file is named now, not in a run's log
     if config.gait:
         load_config(GaitConfig, config.gait)
     if args.backend == "ray":

@@ -37,7 +37,7 @@ from drake_ferl.runs import (
 
 PROGRESS_COLUMNS = ("env_steps", "simulated_seconds", "paper_steps", "wall_seconds", "episodes",
                     "mean_episode_reward", "mean_episode_seconds", "mean_forward_speed",
-                    "full_length_fraction", "push_force_max")
+                    "full_length_fraction", "push_force_max", "reached_goal_fraction")
 
 
 def make_env(config: TrainConfig, in_subprocess: bool):
@@ -53,7 +53,7 @@ def make_env(config: TrainConfig, in_subprocess: bool):
         from drake_ferl.env import KHR3HVEnv
 
         env = KHR3HVEnv(scenario=config.scenario, env_config=config.env)
-        return Monitor(env, info_keywords=("x",))
+        return Monitor(env, info_keywords=("x", "reached_goal"))
 
     return _init
 
@@ -160,7 +160,8 @@ class TrainingMonitor(BaseCallback):
         elif pushes.enabled:
             self.push_force_max = pushes.force_max
         self.period = config.scenario.sim.control_period
-        self.episodes: list[tuple[float, float, float]] = []
+        self.has_goal = config.env.goal_x(config.scenario.sim) is not None
+        self.episodes: list[tuple[float, float, float, bool]] = []
         self.recent: list[float] = []
         self.next_checkpoint = 0
         self.bar = None
@@ -200,7 +201,8 @@ class TrainingMonitor(BaseCallback):
             episode = info.get("episode")
             if episode is not None:
                 seconds = episode["l"] * self.period
-                self.episodes.append((episode["r"], seconds, info["x"] / seconds))
+                self.episodes.append((episode["r"], seconds, info["x"] / seconds,
+                                      info["reached_goal"]))
                 self.recent = (self.recent + [episode["r"]])[-20:]
         n = self.training_env.num_envs
         self.bar.update(n)
@@ -224,16 +226,19 @@ class TrainingMonitor(BaseCallback):
         steps = self.num_timesteps
         sim_s = steps * self.period
         full = self.config.env.episode_seconds - 1e-6
+        goal = math.nan
         if self.episodes:
-            rewards, seconds, speeds = (np.array(c) for c in zip(*self.episodes,
-                                                                   strict=True))
+            rewards, seconds, speeds, reached = (np.array(c) for c in zip(*self.episodes,
+                                                                            strict=True))
             row_stats = (len(rewards), rewards.mean(), seconds.mean(), speeds.mean(),
                          float(np.mean(seconds >= full)))
+            if self.has_goal:
+                goal = float(np.mean(reached))
         else:
             row_stats = (0, math.nan, math.nan, math.nan, math.nan)
         self.rows.append(dict(zip(PROGRESS_COLUMNS, (
             steps, sim_s, sim_s / PAPER_TIME_STEP, self.wall(), *row_stats,
-            self.push_force_max), strict=True)))
+            self.push_force_max, goal), strict=True)))
         self.episodes = []
         self._advance_curriculum(row_stats[4])
         write_progress(self.run_dir, self.rows)

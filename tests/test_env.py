@@ -118,6 +118,43 @@ def test_a_fall_terminates():
             break
     assert terminated and not truncated and info["fell"]
     assert info["time"] < 4.0
+    assert "fall" not in info["reward_terms"]  # walking: r_l = +1, a fall already forgoes it
+
+
+def _fall_on_stairs(**env_options):
+    env = KHR3HVEnv(task="stairs", weight=1.0, **env_options)
+    env.reset(seed=0)
+    action = np.tile([1.0, -1.0, 1.0, 1.0, 1.0], 2)
+    for step in range(1, 201):
+        _, reward, terminated, truncated, info = env.step(action)
+        if terminated or truncated:
+            return step, reward, terminated, info
+    raise AssertionError("no fall in 4 s")
+
+
+def test_a_fall_on_the_stairs_pays_the_living_cost_it_cuts_off():
+    step, reward, terminated, info = _fall_on_stairs()
+    assert terminated and info["fell"] and not info["reached_goal"]
+    left = round(25.0 / 0.02) - step  # steps of the 25 s episode the fall cut off
+    assert info["reward_terms"]["fall"] == pytest.approx(-2.0 * left)
+    assert reward == pytest.approx(sum(info["reward_terms"].values()))
+
+
+def test_table_three_literally_charges_no_fall():
+    from drake_ferl.config import EnvConfig
+
+    step, reward, _, info = _fall_on_stairs(
+        env_config=EnvConfig(task="stairs", charge_falls=False))
+    assert info["fell"] and "fall" not in info["reward_terms"]
+    assert reward == pytest.approx(sum(info["reward_terms"].values())) and reward > -5.0
+
+
+def test_fall_charge_by_hand():
+    from drake_ferl.rewards import fall_charge
+
+    assert fall_charge({"alive": -2.0, "height": 0.2}, 100) == {"fall": -200.0}
+    assert fall_charge({"alive": 1.0}, 100) == {}  # walking
+    assert fall_charge({"alive": -2.0}, 0) == {}  # the fall was the episode's last step
 
 
 def test_time_limit_truncates_not_terminates():

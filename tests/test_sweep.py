@@ -61,6 +61,8 @@ def _write_grid(path: Path, grid: dict) -> Path:
     ({}, ["--timesteps", "0"], "timesteps must be > 0, got 0"),
     ({}, ["--parallel", "0"], "parallel must be >= 1, got 0"),
     ({"crash_retries": -1}, [], "crash_retries must be >= 0, got -1"),
+    ({"entries": [{"name": "a", "config": "/nonexistent.yaml"}]}, [],
+     "entry 'a': config /nonexistent.yaml does not exist"),
     ({}, ["--only", "ferl-w0.3"], "--only ferl-w0.3: no such entry"),
     ({}, ["--address", "127.0.0.1:1"], "--address needs --backend ray"),
     ({}, ["--backend", "ray", "--address", "127.0.0.1:1"], "127.0.0.1:1"),
@@ -327,3 +329,24 @@ def test_a_folder_trained_with_another_gait_is_refused(tiny_sweep, tmp_path, cap
     other = _write_grid(tmp_path / "other_gait.yaml", grid)
     assert sweep.main(["--grid", str(other), "--out", str(out), "--status"]) == 2
     assert "ferl-seed0 was made with other settings: another gait" in capsys.readouterr().err
+
+
+def test_an_entry_config_is_used_and_a_folder_of_other_rules_refused(tiny_sweep, tmp_path,
+                                                                    capsys):
+    """An entry's own config replaces base_config in its training command, and a folder
+    trained under other episode rules or reward normalisation is refused."""
+    _, out = tiny_sweep
+    rules = tmp_path / "rules.yaml"
+    rules.write_text(yaml.safe_dump({**SMALL_PPO, "env": {"charge_falls": False},
+                                     "ppo": {**SMALL_PPO["ppo"], "normalize_rewards": True}}))
+    grid = yaml.safe_load(_tiny_grid(tmp_path).read_text())
+    grid["entries"][1]["config"] = str(rules)
+    config = sweep.load_grid(_write_grid(tmp_path / "rules_grid.yaml", grid))
+    entry = config.entries[1]
+    command = sweep.train_command(config, entry, 0, tmp_path / "run")
+    assert command[command.index("--config") + 1] == str(rules.resolve())
+    assert sweep.main(["--grid", str(tmp_path / "rules_grid.yaml"), "--out", str(out),
+                       "--status"]) == 2
+    error = capsys.readouterr().err
+    assert ("ferl-seed0 was made with other settings: charge_falls True (the grid: False), "
+            "normalize_rewards False (the grid: True)") in error

@@ -48,6 +48,21 @@ def test_smoke_run_writes_a_complete_run_folder(tmp_path, small_config):
     assert float(rows["paper_steps"]) == pytest.approx(64 * 0.02 / 0.005)
     assert "--seed 3" in (run / "command.txt").read_text()
     assert json.loads((run / "state.json").read_text())["finished"] is True
+    assert np.isnan(float(rows["reached_goal_fraction"]))  # walking has no goal
+
+
+def test_progress_counts_the_training_episodes_that_reach_the_top(tmp_path):
+    """Stairs whose success line lies behind the start: every episode is a success at its
+    first step, so the fraction is exactly 1; walking has no goal (nan)."""
+    config = tmp_path / "behind.yaml"
+    config.write_text(yaml.safe_dump({**SMALL, "scenario": {"sim": {"stairs": {
+        "start_x": -1.0, "run": 0.05, "count": 1, "rise": 0.002}}}}))
+    run = tmp_path / "run"
+    assert train.main(["--task", "stairs", "--timesteps", "64", "--n-envs", "1", "--config",
+                       str(config), "--run-dir", str(run)]) == 0
+    row = train.read_progress(run)[-1]
+    assert row["episodes"] == 64 and row["reached_goal_fraction"] == 1.0
+    assert row["mean_episode_seconds"] == pytest.approx(0.02)
 
 
 def test_table_one_defaults():
@@ -281,3 +296,20 @@ def test_stairs_success_is_the_trunk_over_the_landing(start_x, reached):
     assert episode["reached_top"] is reached
     assert episode["steps_climbed"] == (1 if reached else 0)
     assert summary["mean"]["reached_top_fraction"] == float(reached)
+    if not reached:
+        return
+    # The top ends the episode (EnvConfig.end_at_top), in the env as in the evaluation: the
+    # env, stepped with any action at w = 0, stops at the same step with the same return.
+    from drake_ferl.env import KHR3HVEnv
+
+    assert episode["survival_time"] < 10.0
+    env = KHR3HVEnv(scenario=scenario, env_config=EnvConfig(task="stairs"))
+    env.reset(seed=0)
+    total, steps, terminated, truncated = 0.0, 0, False, False
+    while not (terminated or truncated):
+        _, reward, terminated, truncated, info = env.step(np.ones(10))
+        total, steps = total + reward, steps + 1
+    assert terminated and info["reached_goal"] and not info["fell"]
+    assert info["x"] >= stairs.success_x
+    assert steps * 0.02 == pytest.approx(episode["survival_time"])
+    assert total == pytest.approx(episode["return"], rel=1e-6)

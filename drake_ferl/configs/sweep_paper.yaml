@@ -8,6 +8,9 @@
 # - III-D, stairs: w = 0.2 and plain RL on the stairs task (StairsConfig: 5 steps of 15 mm
 #   rise, 0.14 m run, first riser at x = 0.25 m) with the walking gait as the reference; the
 #   evaluation counts the episodes that reach the top (the trunk half a run over the landing).
+#   The top ends an episode, a fall pays the living reward it cuts off (EnvConfig.end_at_top,
+#   charge_falls: with Table III literally both trainings learned to fall at once), and
+#   configs/stairs.yaml normalises the rewards for those large fall charges.
 # Every run is evaluated with and without pushes (on the stairs too).
 #   python -m drake_ferl.sweep --grid drake_ferl/configs/sweep_paper.yaml --out runs/sweep
 entries:
@@ -17,8 +20,8 @@ entries:
   - {name: ferl-w0.2-push, weight: 0.2, perturb: true, seeds: [0]}
   - {name: plain-push, reference: false, perturb: true, seeds: [0]}
   - {name: reference-stairs, weight: 0.0, train: false, task: stairs}
-  - {name: ferl-w0.2-stairs, weight: 0.2, task: stairs, seeds: [0]}
-  - {name: plain-stairs, reference: false, task: stairs, seeds: [0]}
+  - {name: ferl-w0.2-stairs, weight: 0.2, task: stairs, seeds: [0], config: drake_ferl/configs/stairs.yaml}
+  - {name: plain-stairs, reference: false, task: stairs, seeds: [0], config: drake_ferl/configs/stairs.yaml}
   - {name: ferl-w0.4, weight: 0.4}
   - {name: ferl-w0.6, weight: 0.6}
   - {name: ferl-w0.8, weight: 0.8}
