@@ -14,7 +14,8 @@ whole budget; curves of runs still training are drawn as far as they go.
   training-episode reward over its seeds (line) and their range (band), against
   paper-equivalent steps and against wall-clock; the reference alone's evaluation return on
   the same task (pushed for the push figure) is a dashed line. Each figure holds one task's
-  reward only: Table III's two tasks score differently;
+  reward only: Table III's two tasks score differently; ``learning_curves_stairs_top.png``
+  shows the fraction of the stairs' training episodes that reached the top;
 - ``efficiency.csv`` / ``efficiency.md``: per entry, the seeds trained and their budget, paper
   steps to 95 % of each seed's maximum smoothed reward (mean, sd, per seed), the final and
   maximum rewards, wall-clock minutes, the flat and pushed evaluations, and the gait metrics;
@@ -41,7 +42,7 @@ import numpy as np
 
 from drake_ferl.cli import UsageError, run_main, write_json
 from drake_ferl.config import atomic_write_bytes, atomic_write_text
-from drake_ferl.curves import load_curve, smooth, steps_to_fraction_of_max
+from drake_ferl.curves import METRICS, load_curve, smooth, steps_to_fraction_of_max
 from drake_ferl.gait_quality import SUMMARY_FILE as GAIT_SUMMARY
 from drake_ferl.runs import PROGRESS_FILE, read_state
 from drake_ferl.sweep import (
@@ -67,7 +68,8 @@ class RunResult:
     seed: int | None
     env_steps: int
     finished: bool
-    curve: object | None  # curves.Curve
+    curve: object | None  # curves.Curve of the mean episode reward
+    goal_curve: object | None  # stairs: curves.Curve of the training episodes reaching the top
     evaluation: dict | None
     evaluation_push: dict | None
     gait: dict | None
@@ -81,17 +83,19 @@ def _read_json(path: Path) -> dict | None:
 def read_run(out: Path, entry: SweepEntry, seed: int | None) -> RunResult:
     name = run_name(entry, seed)
     run_dir = out / name
-    curve = None
+    curve = goal_curve = None
     if seed is not None and (run_dir / PROGRESS_FILE).is_file():
         try:
             curve = load_curve(run_dir, name)
+            if entry.task == "stairs":
+                goal_curve = load_curve(run_dir, name, metric="reached_goal")
         except UsageError:
-            curve = None  # a progress.csv with no update yet
+            pass  # a progress.csv with no update yet (or from before reached_goal_fraction)
     state = read_state(run_dir)
     gait = _read_json(run_dir / GAIT_DIR / GAIT_SUMMARY)
     return RunResult(
         name=name, seed=seed, env_steps=int(state.get("env_steps", 0)),
-        finished=bool(state.get("finished", seed is None)), curve=curve,
+        finished=bool(state.get("finished", seed is None)), curve=curve, goal_curve=goal_curve,
         evaluation=_read_json(run_dir / EVALUATION_FILE),
         evaluation_push=_read_json(run_dir / PUSH_EVALUATION_FILE),
         gait=None if gait is None else gait["policies"][name if seed is not None else "reference"],
@@ -153,10 +157,13 @@ def entry_row(entry: SweepEntry, runs: list[RunResult], budget: int) -> dict:
 CURVE_FIGURES = {("walk", False): "learning_curves.png", ("walk", True): "learning_curves_push.png",
                  ("stairs", False): "learning_curves_stairs.png",
                  ("stairs", True): "learning_curves_stairs_push.png"}
+GOAL_FIGURE_SUFFIX = "_top.png"  # learning_curves_stairs_top.png: the episodes reaching the top
+REWARD_LABEL = "mean training-episode reward (Table III)"
 
 
 def plot_learning_curves(entries: list[tuple[SweepEntry, list[RunResult]]],
-                         reference_return: float | None, title: str):
+                         reference_return: float | None, title: str,
+                         curve_of=lambda run: run.curve, ylabel: str = REWARD_LABEL):
     import matplotlib
 
     matplotlib.use("Agg")
@@ -164,7 +171,7 @@ def plot_learning_curves(entries: list[tuple[SweepEntry, list[RunResult]]],
 
     fig, (ax_steps, ax_wall) = plt.subplots(1, 2, figsize=(13, 4.8))
     for entry, runs in entries:
-        curves = [r.curve for r in runs if r.curve is not None]
+        curves = [curve_of(r) for r in runs if curve_of(r) is not None]
         if not curves:
             continue
         length = min(len(c.reward) for c in curves)
@@ -178,8 +185,8 @@ def plot_learning_curves(entries: list[tuple[SweepEntry, list[RunResult]]],
             for ax, x in ((ax_steps, steps), (ax_wall, wall)):
                 ax.fill_between(x, rewards.min(axis=0), rewards.max(axis=0),
                                 color=line.get_color(), alpha=0.15, linewidth=0)
-    top = max(float(np.nanmax(smooth(r.curve.reward, SMOOTHING))) for _, runs in entries
-              for r in runs if r.curve is not None)
+    top = max(float(np.nanmax(smooth(curve_of(r).reward, SMOOTHING))) for _, runs in entries
+              for r in runs if curve_of(r) is not None)
     for ax in (ax_steps, ax_wall):
         if reference_return is not None and reference_return <= 1.5 * top:
             ax.axhline(reference_return, color="grey", linestyle="--", linewidth=1,
@@ -188,7 +195,7 @@ def plot_learning_curves(entries: list[tuple[SweepEntry, list[RunResult]]],
             ax.text(0.01, 0.98, f"reference alone, evaluation return: {reference_return:.0f} "
                     "(off the scale)", transform=ax.transAxes, va="top", fontsize=8,
                     color="grey")
-        ax.set_ylabel("mean training-episode reward (Table III)")
+        ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3)
     ax_steps.set_xlabel("paper-equivalent steps (simulated s / 5 ms) [M]")
     ax_wall.set_xlabel("wall-clock per run on this machine [min] (mean over seeds)")
@@ -312,6 +319,11 @@ def _report(args: argparse.Namespace) -> int:
         _save(plot_learning_curves(group, evaluation["mean"]["return"] if evaluation else None,
                                    title), args.out / name)
         figures.append(name)
+        if any(r.goal_curve is not None for _, runs in group for r in runs):
+            goal_name = name.removesuffix(".png") + GOAL_FIGURE_SUFFIX
+            _save(plot_learning_curves(group, None, title, curve_of=lambda run: run.goal_curve,
+                                       ylabel=METRICS["reached_goal"][1]), args.out / goal_name)
+            figures.append(goal_name)
     strips = []
     for entry, runs in entries:
         first = next((r for r in runs if r.gait_folder and (r.gait_folder / "strip.png").is_file()),

@@ -257,14 +257,18 @@ def test_ray_backend_writes_the_same_runs(tiny_sweep, tmp_path):
         assert remote == local, name
 
 
-def _fake_run(run_dir: Path, rewards: list[float], survived: float, finished: bool = True):
+def _fake_run(run_dir: Path, rewards: list[float], survived: float, finished: bool = True,
+              goal: list[float] | None = None):
     """A run folder with a hand-written learning curve (updates of 81,920 paper steps) and
-    evaluation means, as train and evaluate would write them."""
+    evaluation means, as train and evaluate would write them; ``goal``: the stairs' column
+    of training episodes reaching the top."""
     run_dir.mkdir(parents=True)
     lines = ["env_steps,simulated_seconds,paper_steps,wall_seconds,episodes,"
-             "mean_episode_reward,mean_episode_seconds,mean_forward_speed,full_length_fraction"]
+             "mean_episode_reward,mean_episode_seconds,mean_forward_speed,full_length_fraction"
+             + (",reached_goal_fraction" if goal else "")]
     for k, reward in enumerate(rewards, start=1):
-        lines.append(f"{20480 * k},{409.6 * k},{81920 * k},{60.0 * k},10,{reward},20,0.1,0.5")
+        lines.append(f"{20480 * k},{409.6 * k},{81920 * k},{60.0 * k},10,{reward},20,0.1,0.5"
+                     + (f",{goal[k - 1]}" if goal else ""))
     (run_dir / "progress.csv").write_text("\n".join(lines) + "\n")
     (run_dir / "state.json").write_text(json.dumps(
         {"env_steps": 20480 * len(rewards), "finished": finished}))
@@ -294,6 +298,23 @@ def test_the_report_aggregates_seeds_by_hand(tmp_path):
     assert "| ferl | 2 / 2 | 0.25 | 0.12 | 150 | 75% |" in table
     assert (out / "learning_curves.png").stat().st_size > 10_000
     assert "ferl,0 1,245760," in (out / "efficiency.csv").read_text()
+
+
+def test_the_report_plots_the_stairs_episodes_reaching_the_top(tmp_path):
+    from drake_ferl import sweep_report
+
+    grid = _write_grid(tmp_path / "grid.yaml", {"entries": [
+        {"name": "walker", "weight": 0.2},
+        {"name": "climber", "weight": 0.2, "task": "stairs"}], "timesteps": 81920})
+    runs = tmp_path / "runs"
+    _fake_run(runs / "walker-seed0", [0, 100, 200], survived=1.0)
+    _fake_run(runs / "climber-seed0", [-900, -500, -100], survived=1.0, goal=[0.0, 0.2, 0.6])
+    out = tmp_path / "report"
+    assert sweep_report.main(["--grid", str(grid), "--runs", str(runs), "--out", str(out)]) == 0
+    assert (out / "learning_curves_stairs_top.png").stat().st_size > 10_000
+    assert not (out / "learning_curves_top.png").exists()  # walking has no top
+    run = sweep_report.read_run(runs, sweep.SweepEntry("climber", task="stairs"), 0)
+    assert list(run.goal_curve.reward) == [0.0, 0.2, 0.6]
 
 
 def test_the_report_needs_the_runs_folder(tmp_path, capsys):
