@@ -99,7 +99,7 @@ def build_diagram(scenario: Scenario, *, action_source: str = "port",
         builder)
     plant.set_name("plant")
     model = add_robot(plant, sim.sdf)
-    add_terrain(plant, sim)
+    add_terrain(plant, sim, scene_graph, plant.GetBodyByName(TRUNK_BODY, model))
     plant.Finalize()
     if not plant.GetBodyByName(TRUNK_BODY, model).is_floating_base_body():
         # rollout.trunk_state reads the trunk's pose and velocity from its floating-base state.

@@ -54,13 +54,30 @@ def stairs_sdf(stairs: StairsConfig) -> str:
 """
 
 
-def add_terrain(plant, sim: SimConfig) -> None:
-    """Add the ground (and for ``terrain: stairs`` the stairs) to ``plant``."""
+def add_terrain(plant, sim: SimConfig, scene_graph=None, robot_body=None) -> None:
+    """Add the ground (and for ``terrain: stairs`` the stairs) to ``plant``.
+
+    With ``scene_graph`` and ``robot_body`` (the trunk), that body does not collide with the
+    stairs; it still rests on the ground. The trunk's collision box against a step box is
+    box-box point contact, which Drake computes with FCL/libccd's EPA, and that segfaulted
+    three times in 350 k steps of stairs training (inside ``AdvanceTo``). The trunk cannot
+    reach a step before the robot counts as fallen: its box ends 10 mm below the trunk origin
+    and tilts at most 45 degrees, while a fall is declared at 120 mm above the step below
+    (``FallConfig``), so no motion before a fall changes.
+    """
+    from pydrake.geometry import CollisionFilterDeclaration
     from pydrake.multibody.parsing import Parser
 
     Parser(plant).AddModels(str(GROUND_SDF))
-    if sim.terrain == "stairs":
-        Parser(plant).AddModelsFromString(stairs_sdf(sim.stairs), "sdf")
+    if sim.terrain != "stairs":
+        return
+    (stairs,) = Parser(plant).AddModelsFromString(stairs_sdf(sim.stairs), "sdf")
+    if scene_graph is None or robot_body is None:
+        return
+    steps = plant.CollectRegisteredGeometries(
+        [plant.get_body(i) for i in plant.GetBodyIndices(stairs)])
+    scene_graph.collision_filter_manager().Apply(CollisionFilterDeclaration().ExcludeBetween(
+        plant.CollectRegisteredGeometries([robot_body]), steps))
 
 
 def ground_height(x: float | np.ndarray, sim: SimConfig) -> float | np.ndarray:

@@ -91,3 +91,29 @@ def test_stairs_are_solid_in_drake():
     simulator.AdvanceTo(1.0)
     z = plant.EvalBodyPoseInWorld(context, ball).translation()[2]
     assert z == pytest.approx(0.04 + 0.01, abs=2e-3)
+
+
+def test_the_trunk_passes_through_the_stairs_but_rests_on_the_ground():
+    """terrain.add_terrain: the trunk's box has no contact with the step boxes (box-box point
+    contact crashed libccd), but it still has with the ground, and the soles with the steps."""
+    import numpy as np
+    from pydrake.math import RigidTransform, RollPitchYaw
+
+    from drake_ferl.diagram import build_diagram
+
+    ferl = build_diagram(Scenario(sim=SimConfig(terrain="stairs")), action_source="zero")
+    plant = ferl.plant
+    context = plant.GetMyMutableContextFromRoot(ferl.diagram.CreateDefaultContext())
+    # The robot lying on its back across the first steps, trunk and soles in the boxes.
+    plant.SetFreeBodyPose(context, plant.GetBodyByName("trunk"),
+                          RigidTransform(RollPitchYaw(0.0, -np.pi / 2, 0.0), [0.30, 0.0, 0.012]))
+    query = plant.get_geometry_query_input_port().Eval(context)
+    inspector = query.inspector()
+
+    def body(geometry_id):
+        return plant.GetBodyFromFrameId(inspector.GetFrameId(geometry_id)).name()
+
+    pairs = {frozenset((body(p.id_A), body(p.id_B))) for p in query.ComputePointPairPenetration()}
+    trunk_pairs = {pair for pair in pairs if "trunk" in pair}
+    assert trunk_pairs and all("stairs" not in pair for pair in trunk_pairs)
+    assert any("stairs" in pair and "trunk" not in pair for pair in pairs)  # the soles
