@@ -288,6 +288,28 @@ class PushCurriculum:
 
 
 @dataclasses.dataclass
+class StairsCurriculum:
+    """Training only: start on low steps and raise them as the policy climbs.
+
+    Episodes first climb steps of ``start_rise``; after every PPO update in which at least
+    ``promote_at`` of the finished training episodes reached the top, the rise grows by
+    ``step`` up to ``scenario.sim.stairs.rise`` (the task's own stairs, which evaluation uses).
+    The reference gait alone reaches the top of 5 mm steps but not of 10 or 15 mm ones."""
+
+    enabled: bool = False
+    start_rise: float = 0.005  # m
+    step: float = 0.0025  # m
+    promote_at: float = 0.5  # fraction of an update's finished episodes that reach the top
+
+    def __post_init__(self) -> None:
+        _require(self.start_rise > 0,
+                 f"stairs_curriculum.start_rise must be > 0 m, got {self.start_rise}")
+        _require(self.step > 0, f"stairs_curriculum.step must be > 0 m, got {self.step}")
+        _require(0 < self.promote_at <= 1,
+                 f"stairs_curriculum.promote_at must be in (0, 1], got {self.promote_at}")
+
+
+@dataclasses.dataclass
 class TrainConfig:
     """One training run: the scenario, the task, PPO, and the budget."""
 
@@ -299,6 +321,7 @@ class TrainConfig:
     seed: int = 0
     checkpoint_every: int = 40_960  # env steps between checkpoints (two default updates)
     push_curriculum: PushCurriculum = dataclasses.field(default_factory=PushCurriculum)
+    stairs_curriculum: StairsCurriculum = dataclasses.field(default_factory=StairsCurriculum)
     init_from: str | None = None  # warm start: a run folder (or model .zip) whose weights and
     # observation statistics start this run, e.g. a flat-ground walker fine-tuned with pushes
 
@@ -313,6 +336,12 @@ class TrainConfig:
                  or self.env.perturbation.force_min <= self.push_curriculum.start_force_max,
                  f"push_curriculum.start_force_max ({self.push_curriculum.start_force_max} N) "
                  f"must be >= env.perturbation.force_min ({self.env.perturbation.force_min} N)")
+        stairs = self.stairs_curriculum
+        _require(not stairs.enabled or (self.env.task == "stairs" and self.env.end_at_top),
+                 "stairs_curriculum.enabled needs env.task: stairs and env.end_at_top")
+        _require(not stairs.enabled or stairs.start_rise <= self.scenario.sim.stairs.rise,
+                 f"stairs_curriculum.start_rise ({stairs.start_rise} m) must be <= "
+                 f"scenario.sim.stairs.rise ({self.scenario.sim.stairs.rise} m)")
         _require(self.ppo.buffer_size % self.n_envs == 0,
                  f"ppo.buffer_size ({self.ppo.buffer_size}) must be a multiple of n_envs "
                  f"({self.n_envs})")

@@ -32,6 +32,7 @@ from drake_ferl.config import (
     GaitConfig,
     PerturbationConfig,
     Scenario,
+    StairsConfig,
     from_dict,
     with_overrides,
 )
@@ -119,18 +120,13 @@ class KHR3HVEnv(gym.Env):
         self.scenario = dataclasses.replace(base, sim=sim, control=control, gait=gait)
         self.config = config
         self._reward = reward_function(config.reward, config.task)
-        meshcat = None
+        self._meshcat = None
         if render_mode == "human":
             from pydrake.geometry import Meshcat
 
-            meshcat = Meshcat()
-        self.ferl = build_diagram(self.scenario, action_source="port",
-                                  include_phase=config.include_phase,
-                                  include_pusher=config.perturbation.enabled, meshcat=meshcat)
-        self._rollout = Rollout(self.ferl)
-        self._context = self._rollout.context
-        self._simulator = self._rollout.simulator
-        self._plant_context = self.ferl.plant.GetMyContextFromRoot(self._context)
+            self._meshcat = Meshcat()
+        self._pending_stairs: StairsConfig | None = None  # set_stairs_rise, for the next reset
+        self._build()
         size = self.ferl.observer.size
         self._obs_bound = observation_bound(config.include_phase).astype(np.float32)
         self.observation_space = gym.spaces.Box(-self._obs_bound, self._obs_bound, (size,),
@@ -151,9 +147,35 @@ class KHR3HVEnv(gym.Env):
         perturbation = with_overrides(self.config.perturbation, force_max=float(force_max))
         self.config = dataclasses.replace(self.config, perturbation=perturbation)
 
+    def set_stairs_rise(self, rise: float) -> None:
+        """Rebuild the diagram with stairs of step height ``rise`` (m) for the episodes from
+        the next reset on (the training's riser curriculum). Needs the stairs task."""
+        if self.config.task != "stairs":
+            raise ConfigError("set_stairs_rise needs the stairs task")
+        # Validated now (a bad rise fails here, not at some later reset); built at the next
+        # reset, because the vector env calls this between updates, in mid-episode.
+        self._pending_stairs = with_overrides(self.scenario.sim.stairs, rise=float(rise))
+
+    def _build(self) -> None:
+        """Build the diagram and its simulator for ``self.scenario``."""
+        self.ferl = build_diagram(self.scenario, action_source="port",
+                                  include_phase=self.config.include_phase,
+                                  include_pusher=self.config.perturbation.enabled,
+                                  meshcat=self._meshcat)
+        self._rollout = Rollout(self.ferl)
+        self._context = self._rollout.context
+        self._simulator = self._rollout.simulator
+        self._plant_context = self.ferl.plant.GetMyContextFromRoot(self._context)
+
     # --- Gymnasium API ----------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
+        if self._pending_stairs is not None:
+            if self._pending_stairs != self.scenario.sim.stairs:
+                sim = dataclasses.replace(self.scenario.sim, stairs=self._pending_stairs)
+                self.scenario = dataclasses.replace(self.scenario, sim=sim)
+                self._build()
+            self._pending_stairs = None
         c = self.config
         self._pushes = episode_pushes(self.np_random, c, self.scenario.gait.period)
         self._rollout.reset(self.np_random, self._pushes)

@@ -37,7 +37,8 @@ from drake_ferl.runs import (
 
 PROGRESS_COLUMNS = ("env_steps", "simulated_seconds", "paper_steps", "wall_seconds", "episodes",
                     "mean_episode_reward", "mean_episode_seconds", "mean_forward_speed",
-                    "full_length_fraction", "push_force_max", "reached_goal_fraction")
+                    "full_length_fraction", "push_force_max", "reached_goal_fraction",
+                    "stairs_rise")
 
 
 def make_env(config: TrainConfig, in_subprocess: bool):
@@ -159,6 +160,12 @@ class TrainingMonitor(BaseCallback):
             self.push_force_max = float(state.get("push_force_max", curriculum.start_force_max))
         elif pushes.enabled:
             self.push_force_max = pushes.force_max
+        stairs = config.stairs_curriculum
+        self.stairs_rise = math.nan  # the step height now trained on (nan: flat ground)
+        if stairs.enabled:
+            self.stairs_rise = float(state.get("stairs_rise", stairs.start_rise))
+        elif config.env.task == "stairs":
+            self.stairs_rise = config.scenario.sim.stairs.rise
         self.period = config.scenario.sim.control_period
         self.has_goal = config.env.goal_x(config.scenario.sim) is not None
         self.episodes: list[tuple[float, float, float, bool]] = []
@@ -175,6 +182,8 @@ class TrainingMonitor(BaseCallback):
         self.start_wall = time.perf_counter()
         if self.config.push_curriculum.enabled:
             self.venv.env_method("set_push_force_max", self.push_force_max)
+        if self.config.stairs_curriculum.enabled:
+            self.venv.env_method("set_stairs_rise", self.stairs_rise)
         every = self.config.checkpoint_every
         self.next_checkpoint = (self.num_timesteps // every + 1) * every
         self.bar = tqdm(total=self.config.timesteps, initial=self.num_timesteps,
@@ -210,11 +219,13 @@ class TrainingMonitor(BaseCallback):
             rate = (self.num_timesteps - self.start_steps) / max(
                 time.perf_counter() - self.start_wall, 1e-9)
             reward = np.mean(self.recent) if self.recent else float("nan")
-            pushes = (f", pushes <= {self.push_force_max:.0f} N"
-                      if self.config.push_curriculum.enabled else "")
+            curriculum = (f", pushes <= {self.push_force_max:.0f} N"
+                          if self.config.push_curriculum.enabled else "")
+            if self.config.stairs_curriculum.enabled:
+                curriculum += f", rise {1000 * self.stairs_rise:.1f} mm"
             self.bar.set_postfix_str(
                 f"sim {self.num_timesteps * self.period:,.0f} s, ep reward {reward:.0f}, "
-                f"{rate:,.0f} steps/s{pushes}", refresh=False)
+                f"{rate:,.0f} steps/s{curriculum}", refresh=False)
         # Not at the last step: train() saves that checkpoint after the last update, and one
         # name must not hold two different models (one before that update, one after).
         if self.next_checkpoint <= self.num_timesteps < self.config.timesteps:
@@ -238,9 +249,10 @@ class TrainingMonitor(BaseCallback):
             row_stats = (0, math.nan, math.nan, math.nan, math.nan)
         self.rows.append(dict(zip(PROGRESS_COLUMNS, (
             steps, sim_s, sim_s / PAPER_TIME_STEP, self.wall(), *row_stats,
-            self.push_force_max, goal), strict=True)))
+            self.push_force_max, goal, self.stairs_rise), strict=True)))
         self.episodes = []
         self._advance_curriculum(row_stats[4])
+        self._advance_stairs(goal)
         write_progress(self.run_dir, self.rows)
         self.checkpoint(numbered=False)
         self._on_rollout_end_threads()
@@ -254,11 +266,22 @@ class TrainingMonitor(BaseCallback):
             self.push_force_max = min(self.push_force_max + curriculum.step, ceiling)
             self.venv.env_method("set_push_force_max", self.push_force_max)
 
+    def _advance_stairs(self, reached_goal_fraction: float) -> None:
+        """Raise the steps by one increment after an update in which enough episodes climbed."""
+        curriculum = self.config.stairs_curriculum
+        ceiling = self.config.scenario.sim.stairs.rise
+        if (curriculum.enabled and reached_goal_fraction >= curriculum.promote_at
+                and self.stairs_rise < ceiling):
+            self.stairs_rise = min(self.stairs_rise + curriculum.step, ceiling)
+            self.venv.env_method("set_stairs_rise", self.stairs_rise)
+
     def state(self, finished: bool) -> dict:
         state = {"env_steps": self.num_timesteps, "wall_seconds": self.wall(),
                  "finished": finished}
         if self.config.push_curriculum.enabled:
             state["push_force_max"] = self.push_force_max
+        if self.config.stairs_curriculum.enabled:
+            state["stairs_rise"] = self.stairs_rise
         return state
 
     def checkpoint(self, numbered: bool) -> Path:

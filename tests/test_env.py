@@ -231,6 +231,43 @@ def test_push_ceiling_changes_from_the_next_reset():
         KHR3HVEnv(weight=0.2).set_push_force_max(40.0)
 
 
+def _top_of_the_stairs(env: KHR3HVEnv) -> float:
+    """Height of the highest step in the env's SceneGraph (Drake's geometry, not our SDF)."""
+    from pydrake.geometry import Role
+
+    plant = env.ferl.plant
+    inspector = env.ferl.scene_graph.model_inspector()
+    model = plant.GetModelInstanceByName("stairs")
+    tops = []
+    for body in plant.GetBodyIndices(model):
+        frame = plant.GetBodyFrameIdOrThrow(body)
+        for geometry in inspector.GetGeometries(frame, Role.kProximity):
+            z = inspector.GetPoseInFrame(geometry).translation()[2]
+            tops.append(z + inspector.GetShape(geometry).height() / 2)
+    return max(tops)
+
+
+def test_stairs_rise_changes_from_the_next_reset():
+    from drake_ferl.config import ConfigError
+
+    env = KHR3HVEnv(task="stairs", weight=0.2)
+    env.reset(seed=0)
+    assert _top_of_the_stairs(env) == pytest.approx(5 * 0.015)
+    env.step(np.zeros(10))
+    env.set_stairs_rise(0.005)
+    _, _, _, _, info = env.step(np.zeros(10))  # the running episode keeps its stairs
+    assert info["time"] == pytest.approx(0.04) and _top_of_the_stairs(env) == pytest.approx(0.075)
+    env.reset(seed=0)
+    assert _top_of_the_stairs(env) == pytest.approx(5 * 0.005)
+    assert env.scenario.sim.stairs.rise == 0.005
+    _, _, _, _, info = env.step(np.zeros(10))
+    assert info["time"] == pytest.approx(0.02)
+    with pytest.raises(ConfigError, match="stairs.rise must be > 0 m, got -0.01"):
+        env.set_stairs_rise(-0.01)
+    with pytest.raises(ConfigError, match="needs the stairs task"):
+        KHR3HVEnv(weight=0.2).set_stairs_rise(0.005)
+
+
 def test_plain_rl_and_phase_options():
     from drake_ferl.config import ConfigError
 

@@ -271,6 +271,41 @@ def test_push_curriculum_raises_the_ceiling_and_resumes(tmp_path):
     assert list(rows["push_force_max"]) == [50.0, 75.0, 100.0]
 
 
+def test_stairs_curriculum_raises_the_steps_and_resumes(tmp_path):
+    """Stairs whose success line lies behind the start: every episode reaches the top, so
+    every update promotes, 2 mm -> 3 mm -> 4 mm, capped at the task's own 4 mm steps."""
+    config = tmp_path / "curriculum.yaml"
+    config.write_text(yaml.safe_dump({
+        **SMALL, "env": {"task": "stairs"},
+        "scenario": {"sim": {"stairs": {"start_x": -1.0, "run": 0.05, "count": 1,
+                                        "rise": 0.004}}},
+        "stairs_curriculum": {"enabled": True, "start_rise": 0.002, "step": 0.001}}))
+    run = tmp_path / "run"
+    assert train.main(["--timesteps", "128", "--n-envs", "1", "--config", str(config),
+                       "--run-dir", str(run)]) == 0
+    rows = train.read_progress(run)
+    assert [r["stairs_rise"] for r in rows] == pytest.approx([0.002, 0.003])
+    assert json.loads((run / "state.json").read_text())["stairs_rise"] == pytest.approx(0.004)
+    assert train.main(["--resume", str(run), "--timesteps", "256"]) == 0
+    rows = train.read_progress(run)
+    assert [r["stairs_rise"] for r in rows] == pytest.approx([0.002, 0.003, 0.004, 0.004])
+    # evaluation climbs the task's own stairs, not the curriculum's
+    assert load_config(TrainConfig, run / "config.yaml").scenario.sim.stairs.rise == 0.004
+
+
+@pytest.mark.parametrize(("settings", "message"), [
+    ({"stairs_curriculum": {"enabled": True}}, "needs env.task: stairs"),
+    ({"env": {"task": "stairs"}, "stairs_curriculum": {"enabled": True, "start_rise": 0.05}},
+     "start_rise (0.05 m) must be <= scenario.sim.stairs.rise (0.015 m)"),
+    ({"stairs_curriculum": {"step": 0.0}}, "stairs_curriculum.step must be > 0 m, got 0.0"),
+])
+def test_bad_stairs_curriculum_is_named(tmp_path, capsys, settings, message):
+    config = tmp_path / "bad.yaml"
+    config.write_text(yaml.safe_dump(settings))
+    assert train.main(["--config", str(config)]) == 2
+    assert message in capsys.readouterr().err
+
+
 def test_push_curriculum_needs_pushes(tmp_path, capsys):
     config = tmp_path / "bad.yaml"
     config.write_text(yaml.safe_dump({"push_curriculum": {"enabled": True}}))
