@@ -273,6 +273,8 @@ def check_run_folder(run_dir: Path, config: SweepConfig, entry: SweepEntry, seed
         wanted[name], found[name] = getattr(expected.env, name), getattr(made.env, name)
     wanted["normalize_rewards"] = expected.ppo.normalize_rewards
     found["normalize_rewards"] = made.ppo.normalize_rewards
+    wanted["stairs_curriculum"] = expected.stairs_curriculum
+    found["stairs_curriculum"] = made.stairs_curriculum
     wanted["gait"], found["gait"] = expected_gait(config, entry), made.scenario.gait
     differ = [k for k in wanted if wanted[k] != found[k]]
     if differ:

@@ -335,7 +335,12 @@ def test_the_paper_grid_holds_the_weight_sweep_and_every_experiment():
     assert {("walk", True, True), ("walk", True, False), ("stairs", False, True),
             ("stairs", False, False)} <= kinds
     assert [e.weight for e in paper.entries if e.train and (e.perturb or e.task == "stairs")
-            and e.reference] == [0.2, 0.2]
+            and e.reference] == [0.2, 0.2, 0.2]
+    curriculum = [e for e in paper.entries if e.name.endswith("stairs-curriculum")]
+    assert {e.reference for e in curriculum} == {True, False}
+    for entry in curriculum:  # the same task and PPO as the plain stairs entries, plus the risers
+        trained = sweep.expected_train_config(paper, entry)
+        assert trained.stairs_curriculum.enabled and trained.ppo.normalize_rewards
     assert paper.timesteps == sweep.PAPER_BUDGET_ENV_STEPS
     first_round = [sweep.run_name(e, s) for e, s in sweep.expand(paper)][:8]
     assert first_round[:3] == ["reference", "ferl-w0.2-seed0", "plain-seed0"]
@@ -371,3 +376,20 @@ def test_an_entry_config_is_used_and_a_folder_of_other_rules_refused(tiny_sweep,
     error = capsys.readouterr().err
     assert ("ferl-seed0 was made with other settings: charge_falls True (the grid: False), "
             "normalize_rewards False (the grid: True)") in error
+
+
+def test_a_stairs_folder_trained_without_the_curriculum_is_refused(tmp_path):
+    """The curriculum entry must not adopt the plain stairs run's folder, or the reverse."""
+    from drake_ferl.cli import UsageError
+    from drake_ferl.config import PACKAGE_ROOT, EnvConfig, save_yaml
+
+    paper = sweep.load_grid(PACKAGE_ROOT / "drake_ferl" / "configs" / "sweep_paper.yaml")
+    entries = {e.name: e for e in paper.entries}
+    made = sweep.expected_train_config(paper, entries["ferl-w0.2-stairs"])
+    made.env, made.n_envs = EnvConfig(task="stairs"), paper.n_envs
+    run = tmp_path / "run"
+    run.mkdir()
+    save_yaml(run / "config.yaml", made)
+    sweep.check_run_folder(run, paper, entries["ferl-w0.2-stairs"], 0)  # its own entry: fine
+    with pytest.raises(UsageError, match="stairs_curriculum StairsCurriculum.enabled=False"):
+        sweep.check_run_folder(run, paper, entries["ferl-w0.2-stairs-curriculum"], 0)

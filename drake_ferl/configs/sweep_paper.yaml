@@ -10,7 +10,10 @@
 #   evaluation counts the episodes that reach the top (the trunk half a run over the landing).
 #   The top ends an episode, a fall pays the living reward it cuts off (EnvConfig.end_at_top,
 #   charge_falls: with Table III literally both trainings learned to fall at once), and
-#   configs/stairs.yaml normalises the rewards for those large fall charges.
+#   configs/stairs.yaml normalises the rewards for those large fall charges. Both are trained
+#   a second time with a riser curriculum (configs/stairs_curriculum.yaml: steps 5 mm high at
+#   first, raised by 2.5 mm whenever half the training episodes reach the top, up to 15 mm),
+#   because on the 15 mm steps from the start FERL learned to stand on the first step.
 # Every run is evaluated with and without pushes (on the stairs too).
 #   python -m drake_ferl.sweep --grid drake_ferl/configs/sweep_paper.yaml --out runs/sweep
 entries:
@@ -26,3 +29,5 @@ entries:
   - {name: ferl-w0.6, weight: 0.6}
   - {name: ferl-w0.8, weight: 0.8}
   - {name: ferl-w1.0, weight: 1.0}
+  - {name: ferl-w0.2-stairs-curriculum, weight: 0.2, task: stairs, seeds: [0], config: drake_ferl/configs/stairs_curriculum.yaml}
+  - {name: plain-stairs-curriculum, reference: false, task: stairs, seeds: [0], config: drake_ferl/configs/stairs_curriculum.yaml}
