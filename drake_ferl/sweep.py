@@ -558,8 +558,9 @@ def _sweep(args: argparse.Namespace) -> int:
     elif args.address is not None:
         raise UsageError("--address needs --backend ray")
     jobs = plan(config, args.out, args.only)
+    width = max((len(job.name) for job in jobs), default=0) + 2
     for job in jobs:
-        print(f"{job.name:<24} {job_state(job)}")
+        print(f"{job.name:<{width}}{job_state(job)}")
     if args.status:
         return 0
     todo = [j for j in jobs if job_state(j) != "complete"]
