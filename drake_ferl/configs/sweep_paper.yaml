@@ -11,9 +11,10 @@
 #   The top ends an episode, a fall pays the living reward it cuts off (EnvConfig.end_at_top,
 #   charge_falls: with Table III literally both trainings learned to fall at once), and
 #   configs/stairs.yaml normalises the rewards for those large fall charges. Both are trained
-#   a second time with a riser curriculum and std 0.05 exploration (configs/stairs_curriculum.yaml: steps 5 mm high at
-#   first, raised by 2.5 mm whenever half the training episodes reach the top, up to 15 mm),
-#   because on the 15 mm steps from the start FERL learned to stand on the first step.
+#   a second time with a riser curriculum and std 0.05 exploration
+#   (configs/stairs_curriculum.yaml: steps 5 mm high at first, raised by 2.5 mm whenever half
+#   the training episodes reach the top, up to 15 mm), because on the 15 mm steps from the
+#   start FERL learned to stand on the first step.
 # Every run is evaluated with and without pushes (on the stairs too).
 #   python -m drake_ferl.sweep --grid drake_ferl/configs/sweep_paper.yaml --out runs/sweep
 entries:
