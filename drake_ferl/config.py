@@ -294,11 +294,12 @@ class StairsCurriculum:
     Episodes first climb steps of ``start_rise``; after every PPO update in which at least
     ``promote_at`` of the finished training episodes reached the top, the rise grows by
     ``step`` up to ``scenario.sim.stairs.rise`` (the task's own stairs, which evaluation uses).
-    The reference gait alone reaches the top of 5 mm steps but not of 10 or 15 mm ones."""
+    The reference gait alone reaches the top of 2 mm steps every time, of 5 mm ones once in
+    three, and of 10 or 15 mm ones never."""
 
     enabled: bool = False
-    start_rise: float = 0.005  # m
-    step: float = 0.0025  # m
+    start_rise: float = 0.002  # m
+    step: float = 0.001  # m
     promote_at: float = 0.5  # fraction of an update's finished episodes that reach the top
 
     def __post_init__(self) -> None:
