@@ -29,6 +29,7 @@ METRICS = {
     "full_length": ("full_length_fraction", "training episodes lasting the whole 25 s"),
     "forward_speed": ("mean_forward_speed", "mean training-episode forward speed [m/s]"),
     "reached_goal": ("reached_goal_fraction", "training episodes reaching the stairs' top"),
+    "stairs_rise": ("stairs_rise", "step height trained on [m] (the riser curriculum)"),
 }
 
 

@@ -289,6 +289,10 @@ def test_stairs_curriculum_raises_the_steps_and_resumes(tmp_path):
     assert train.main(["--resume", str(run), "--timesteps", "256"]) == 0
     rows = train.read_progress(run)
     assert [r["stairs_rise"] for r in rows] == pytest.approx([0.002, 0.003, 0.004, 0.004])
+    from drake_ferl.curves import load_curve
+
+    curve = load_curve(run, metric="stairs_rise")  # curves --metric stairs_rise plots them
+    assert list(curve.reward) == pytest.approx([0.002, 0.003, 0.004, 0.004])
     # evaluation climbs the task's own stairs, not the curriculum's
     assert load_config(TrainConfig, run / "config.yaml").scenario.sim.stairs.rise == 0.004
 
