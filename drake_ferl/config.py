@@ -292,7 +292,8 @@ class StairsCurriculum:
     """Training only: start on low steps and raise them as the policy climbs.
 
     Episodes first climb steps of ``start_rise``; after every PPO update in which at least
-    ``promote_at`` of the finished training episodes reached the top, the rise grows by
+    ``promote_at`` of the finished training episodes reached the top (exploration noise trips
+    the robot: at 2 mm, 22-47 % of a w = 0.2 training's episodes did), the rise grows by
     ``step`` up to ``scenario.sim.stairs.rise`` (the task's own stairs, which evaluation uses).
     The reference gait alone reaches the top of 2 mm steps every time, of 5 mm ones once in
     three, and of 10 or 15 mm ones never."""
@@ -300,7 +301,7 @@ class StairsCurriculum:
     enabled: bool = False
     start_rise: float = 0.002  # m
     step: float = 0.001  # m
-    promote_at: float = 0.5  # fraction of an update's finished episodes that reach the top
+    promote_at: float = 0.3  # fraction of an update's finished episodes that reach the top
 
     def __post_init__(self) -> None:
         _require(self.start_rise > 0,

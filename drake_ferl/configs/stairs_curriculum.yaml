@@ -1,11 +1,12 @@
 # III-D with two levers that the paper's Table I and Table III leave open, both aimed at
 # exploration:
 # - a riser curriculum: training steps start 2 mm high and grow by 1 mm after every PPO update
-#   in which half of the finished training episodes reached the top, up to the task's 15 mm
+#   in which 30 % of the finished training episodes reached the top, up to the task's 15 mm
 #   (StairsConfig.rise), on which the run is evaluated. The reference gait alone reaches the
 #   top of 2 mm steps in 3 of 3 episodes, of 3 mm ones in 2 of 3, of 5 mm ones in 1 of 3, and
-#   climbs 0.3 of the 15 mm ones. Starting at 5 mm, 200 k env steps never got past 9 % of the
-#   training episodes to the top;
+#   climbs 0.3 of the 15 mm ones. Tried first: starting at 5 mm, 200 k env steps never got
+#   past 9 % of the training episodes to the top; at 2 mm with promotion at 50 %, 184 k steps
+#   stayed between 22 % and 47 % (the exploration noise trips the robot), so never promoted;
 # - a small initial exploration noise, ppo.log_std_init -3 (std 0.05), as the default walker
 #   of configs/ferl_walk.yaml uses: with Table I's std 0.37 the stairs trainings' episodes
 #   lasted 0.7 s at first and 1.4 s after 1 M paper steps, too short to reach any top.
@@ -17,4 +18,4 @@ ppo:
   log_std_init: -3.0
 env:
   task: stairs
-stairs_curriculum: {enabled: true, start_rise: 0.002, step: 0.001, promote_at: 0.5}
+stairs_curriculum: {enabled: true, start_rise: 0.002, step: 0.001, promote_at: 0.3}

@@ -12,8 +12,8 @@
 #   charge_falls: with Table III literally both trainings learned to fall at once), and
 #   configs/stairs.yaml normalises the rewards for those large fall charges. Both are trained
 #   a second time with a riser curriculum and std 0.05 exploration
-#   (configs/stairs_curriculum.yaml: steps 2 mm high at first, raised by 1 mm whenever half
-#   the training episodes reach the top, up to 15 mm), because on the 15 mm steps from the
+#   (configs/stairs_curriculum.yaml: steps 2 mm high at first, raised by 1 mm whenever 30 %
+#   of the training episodes reach the top, up to 15 mm), because on the 15 mm steps from the
 #   start FERL learned to stand on the first step.
 # Every run is evaluated with and without pushes (on the stairs too).
 #   python -m drake_ferl.sweep --grid drake_ferl/configs/sweep_paper.yaml --out runs/sweep
