@@ -161,6 +161,16 @@ GOAL_FIGURE_SUFFIX = "_top.png"  # learning_curves_stairs_top.png: the episodes 
 REWARD_LABEL = "mean training-episode reward (Table III)"
 
 
+def plotted_curves(runs: list[RunResult], curve_of) -> tuple[list, bool]:
+    """The curves an entry's line averages: those of its finished runs, so that a seed still
+    training does not cut the mean short; an entry with none finished shows its runs so far
+    (the bool says so)."""
+    finished = [curve_of(r) for r in runs if r.finished and curve_of(r) is not None]
+    if finished:
+        return finished, False
+    return [curve_of(r) for r in runs if curve_of(r) is not None], True
+
+
 def plot_learning_curves(entries: list[tuple[SweepEntry, list[RunResult]]],
                          reference_return: float | None, title: str,
                          curve_of=lambda run: run.curve, ylabel: str = REWARD_LABEL):
@@ -171,14 +181,15 @@ def plot_learning_curves(entries: list[tuple[SweepEntry, list[RunResult]]],
 
     fig, (ax_steps, ax_wall) = plt.subplots(1, 2, figsize=(13, 4.8))
     for entry, runs in entries:
-        curves = [curve_of(r) for r in runs if curve_of(r) is not None]
+        curves, training = plotted_curves(runs, curve_of)
         if not curves:
             continue
         length = min(len(c.reward) for c in curves)
         rewards = np.array([smooth(c.reward, SMOOTHING)[:length] for c in curves])
         steps = curves[0].paper_steps[:length] / 1e6
         wall = np.mean([c.wall_seconds[:length] for c in curves], axis=0) / 60
-        label = f"{entry.name} ({len(curves)} seed{'s' if len(curves) > 1 else ''})"
+        label = (f"{entry.name} ({len(curves)} seed{'s' if len(curves) > 1 else ''}"
+                 f"{', in training' if training else ''})")
         (line,) = ax_steps.plot(steps, rewards.mean(axis=0), label=label)
         ax_wall.plot(wall, rewards.mean(axis=0), color=line.get_color(), label=label)
         if len(curves) > 1:

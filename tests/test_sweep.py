@@ -300,6 +300,22 @@ def test_the_report_aggregates_seeds_by_hand(tmp_path):
     assert "ferl,0 1,245760," in (out / "efficiency.csv").read_text()
 
 
+def test_a_seed_still_training_does_not_cut_the_mean_curve_short(tmp_path):
+    from drake_ferl import sweep_report
+
+    runs = tmp_path / "runs"
+    _fake_run(runs / "ferl-seed0", [0, 100, 200, 300], survived=1.0)
+    _fake_run(runs / "ferl-seed1", [0, 900], survived=1.0, finished=False)
+    entry = sweep.SweepEntry("ferl", weight=0.2, seeds=[0, 1])
+    done, training = (sweep_report.read_run(runs, entry, s) for s in (0, 1))
+    fig = sweep_report.plot_learning_curves([(entry, [done, training])], None, "t")
+    (line,) = fig.axes[0].get_lines()
+    assert list(line.get_xdata()) == pytest.approx([0.08192, 0.16384, 0.24576, 0.32768])
+    assert fig.axes[0].get_legend_handles_labels()[1] == ["ferl (1 seed)"]
+    fig = sweep_report.plot_learning_curves([(entry, [training])], None, "t")
+    assert fig.axes[0].get_legend_handles_labels()[1] == ["ferl (1 seed, in training)"]
+
+
 def test_the_report_plots_the_stairs_episodes_reaching_the_top(tmp_path):
     from drake_ferl import sweep_report
 
