@@ -223,11 +223,17 @@ class EnvConfig:
     # with Table III literally (False), both stairs trainings learned to fall within 0.5 s.
     # No effect on walking (r_l = +1: a fall already forgoes it).
     charge_falls: bool = True
+    # At most this many steps are charged (None: all the steps the fall cuts off). About
+    # 1 / (1 - gamma) steps make a fall cost more than standing still for PPO's discounted
+    # return, without the fall dominating the return as a whole episode's charge does.
+    fall_charge_cap: int | None = None
 
     def __post_init__(self) -> None:
         _require(self.task in TASKS, f"unknown task {self.task!r} (known: {', '.join(TASKS)})")
         _require(self.episode_seconds > 0,
                  f"env.episode_seconds must be > 0 s, got {self.episode_seconds}")
+        _require(self.fall_charge_cap is None or self.fall_charge_cap >= 1,
+                 f"env.fall_charge_cap must be >= 1 step or null, got {self.fall_charge_cap}")
 
     def goal_x(self, sim: SimConfig) -> float | None:
         """World x of the trunk that ends an episode as a success (the stairs' top), or None."""

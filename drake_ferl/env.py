@@ -210,7 +210,8 @@ class KHR3HVEnv(gym.Env):
         terms = self._reward(reward_state(state, self.config.target_speed))
         fell = is_fallen(self.ferl, state)
         if fell and self.config.charge_falls:
-            terms.update(fall_charge(terms, self._episode_steps - self._steps))
+            terms.update(fall_charge(terms, self._episode_steps - self._steps,
+                                     self.config.fall_charge_cap))
         reached_goal = (not fell and self._goal_x is not None
                         and float(state.position[0]) >= self._goal_x)
         terminated = fell or reached_goal

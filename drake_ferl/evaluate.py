@@ -66,7 +66,8 @@ def evaluate_episodes(scenario: Scenario, env: EnvConfig, *, policy=None,
             ferl.visualizer.StartRecording()
         result = rollout.run(env.episode_seconds, stop_on_fall=True, reward=reward,
                              target_speed=env.target_speed, goal_x=env.goal_x(scenario.sim),
-                             charge_falls=env.charge_falls)
+                             charge_falls=env.charge_falls,
+                             fall_charge_cap=env.fall_charge_cap)
         if meshcat is not None and i == 0:
             ferl.visualizer.StopRecording()
             ferl.visualizer.PublishRecording()

@@ -69,13 +69,16 @@ RewardFn = Callable[[RewardState], dict[str, float]]
 FALL_TERM = "fall"
 
 
-def fall_charge(terms: dict[str, float], steps_left: int) -> dict[str, float]:
+def fall_charge(terms: dict[str, float], steps_left: int,
+                cap: int | None = None) -> dict[str, float]:
     """The term a fall adds under ``EnvConfig.charge_falls``: the step's living reward
-    (``alive``) for each of the ``steps_left`` steps the fall cuts off, when that reward is
-    negative (the stairs' r_l = -2), so that no fall ends a costly episode early. Empty for
-    walking, whose r_l = +1 a fall already forgoes."""
+    (``alive``) for each of the ``steps_left`` steps the fall cuts off (at most ``cap`` of
+    them, ``EnvConfig.fall_charge_cap``), when that reward is negative (the stairs' r_l = -2),
+    so that no fall ends a costly episode early. Empty for walking, whose r_l = +1 a fall
+    already forgoes."""
     alive = terms.get("alive", 0.0)
-    return {FALL_TERM: alive * steps_left} if alive < 0 and steps_left > 0 else {}
+    charged = steps_left if cap is None else min(steps_left, cap)
+    return {FALL_TERM: alive * charged} if alive < 0 and charged > 0 else {}
 
 # variant name -> task -> reward function. "paper" is the default of every task.
 REWARDS: dict[str, dict[str, RewardFn]] = {

@@ -142,10 +142,11 @@ class Rollout:
 
     def run(self, seconds: float, *, record: bool = False, stop_on_fall: bool = False,
             reward: RewardFn | None = None, target_speed: float = 0.0,
-            goal_x: float | None = None, charge_falls: bool = False) -> RolloutResult:
+            goal_x: float | None = None, charge_falls: bool = False,
+            fall_charge_cap: int | None = None) -> RolloutResult:
         """Simulate from the current (reset) state for ``seconds``; with ``reward``, sum the
         step rewards as the env would (up to and including the step that falls, with the
-        env's ``fall`` term when ``charge_falls``). With ``goal_x``, stop when the trunk gets
+        env's ``fall`` term when ``charge_falls``, at most ``fall_charge_cap`` steps). With ``goal_x``, stop when the trunk gets
         there before any fall, as the env's episode does (``EnvConfig.goal_x``)."""
         ferl = self.ferl
         period = ferl.scenario.sim.control_period
@@ -169,7 +170,7 @@ class Rollout:
             if reward is not None and fall_time is None:
                 step_terms = reward(reward_state(state, target_speed))
                 if falls_now and charge_falls:
-                    step_terms.update(fall_charge(step_terms, steps - k))
+                    step_terms.update(fall_charge(step_terms, steps - k, fall_charge_cap))
                 for name, value in step_terms.items():
                     terms[name] = terms.get(name, 0.0) + value
             if falls_now:

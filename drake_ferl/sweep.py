@@ -269,7 +269,7 @@ def check_run_folder(run_dir: Path, config: SweepConfig, entry: SweepEntry, seed
     if entry.reference:
         wanted["weight"], found["weight"] = entry.weight, control.weight
     expected = expected_train_config(config, entry)
-    for name in ("end_at_top", "charge_falls"):  # the episode rules
+    for name in ("end_at_top", "charge_falls", "fall_charge_cap"):  # the episode rules
         wanted[name], found[name] = getattr(expected.env, name), getattr(made.env, name)
     wanted["normalize_rewards"] = expected.ppo.normalize_rewards
     found["normalize_rewards"] = made.ppo.normalize_rewards

@@ -155,6 +155,32 @@ def test_fall_charge_by_hand():
     assert fall_charge({"alive": -2.0, "height": 0.2}, 100) == {"fall": -200.0}
     assert fall_charge({"alive": 1.0}, 100) == {}  # walking
     assert fall_charge({"alive": -2.0}, 0) == {}  # the fall was the episode's last step
+    assert fall_charge({"alive": -2.0}, 300, cap=100) == {"fall": -200.0}
+    assert fall_charge({"alive": -2.0}, 30, cap=100) == {"fall": -60.0}
+
+
+def test_a_capped_fall_charge_in_the_env_and_the_evaluation():
+    """The reference alone falls on the 15 mm stairs within 4 s: the env (any action at
+    w = 0) and evaluate's rollout charge the same capped fall and sum the same return."""
+    from drake_ferl.config import ConfigError, EnvConfig
+    from drake_ferl.evaluate import evaluate_episodes, reference_scenario, scenario_for_task
+
+    config = EnvConfig(task="stairs", fall_charge_cap=100)
+    scenario = scenario_for_task(reference_scenario(), "stairs")
+    env = KHR3HVEnv(scenario=scenario, env_config=config)
+    env.reset(seed=0)
+    total, terminated, steps = 0.0, False, 0
+    while not terminated:
+        _, reward, terminated, truncated, info = env.step(np.ones(10))
+        total, steps = total + reward, steps + 1
+        assert not truncated
+    assert info["fell"] and round(25.0 / 0.02) - steps > 100  # more cut off than the cap
+    assert info["reward_terms"]["fall"] == pytest.approx(-200.0)
+    (episode,) = evaluate_episodes(scenario, config, episodes=1, seed=0)["episodes"]
+    assert episode["reward_terms"]["fall"] == pytest.approx(-200.0)
+    assert episode["return"] == pytest.approx(total, rel=1e-6)
+    with pytest.raises(ConfigError, match="fall_charge_cap must be >= 1 step or null, got 0"):
+        EnvConfig(fall_charge_cap=0)
 
 
 def test_time_limit_truncates_not_terminates():
