@@ -146,8 +146,9 @@ class Rollout:
             fall_charge_cap: int | None = None) -> RolloutResult:
         """Simulate from the current (reset) state for ``seconds``; with ``reward``, sum the
         step rewards as the env would (up to and including the step that falls, with the
-        env's ``fall`` term when ``charge_falls``, at most ``fall_charge_cap`` steps). With ``goal_x``, stop when the trunk gets
-        there before any fall, as the env's episode does (``EnvConfig.goal_x``)."""
+        env's ``fall`` term when ``charge_falls``, of at most ``fall_charge_cap`` steps). With
+        ``goal_x``, stop when the trunk gets there before any fall, as the env's episode does
+        (``EnvConfig.goal_x``)."""
         ferl = self.ferl
         period = ferl.scenario.sim.control_period
         steps = int(round(seconds / period))
