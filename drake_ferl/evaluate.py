@@ -21,6 +21,7 @@ from drake_ferl.config import (
     EnvConfig,
     GaitConfig,
     Scenario,
+    StairsConfig,
     TrainConfig,
     atomic_write_text,
     from_dict,
@@ -98,7 +99,9 @@ def evaluate_episodes(scenario: Scenario, env: EnvConfig, *, policy=None,
             "settings": {"episodes": episodes, "seed": seed, "episode_seconds": env.episode_seconds,
                          "perturbation": dataclasses.asdict(env.perturbation),
                          "weight": scenario.control.weight, "reference": scenario.control.reference,
-                         "task": env.task, "reward": env.reward}}
+                         "task": env.task, "reward": env.reward,
+                         **({"stairs_rise": scenario.sim.stairs.rise} if env.task == "stairs"
+                            else {})}}
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -117,6 +120,9 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--force-range", type=float, nargs=2, metavar=("MIN", "MAX"),
                    help="push forces [N] (implies --perturb; default the paper's 10 300)")
     p.add_argument("--task", choices=("walk", "stairs"), help="with --reference-only (default walk)")
+    p.add_argument("--rise", type=float, metavar="M",
+                   help="on the stairs task: the steps' height [m] (default the task's, "
+                        f"{StairsConfig().rise})")
     p.add_argument("--html", type=Path, help="Meshcat replay of the first episode")
     p.add_argument("--json", type=Path, help="write the per-episode records and their means")
     return p
@@ -133,6 +139,8 @@ def _evaluate(args: argparse.Namespace) -> int:
         scenario = reference_scenario(args.gait)
         env = with_overrides(EnvConfig(), task=args.task)
     elif args.checkpoints:
+        if args.rise is not None:
+            raise UsageError("--rise does not go with --checkpoints")
         return _evaluate_checkpoints(args, settings)
     else:
         from drake_ferl.policy_io import load_policy
@@ -141,6 +149,8 @@ def _evaluate(args: argparse.Namespace) -> int:
         policy, include_phase, scenario = loaded.act, loaded.include_phase, loaded.scenario
         env = run_env_config(args.run_dir, perturb=False)
     scenario = scenario_for_task(scenario, env.task)
+    if args.rise is not None:
+        scenario = with_stairs_rise(scenario, env.task, args.rise)
     env = with_pushes(env, args.perturb, args.force_range)
     summary = evaluate_episodes(scenario, env, policy=policy, include_phase=include_phase,
                                 episodes=settings.episodes, seed=settings.seed, html=args.html)
@@ -206,6 +216,17 @@ def scenario_for_task(scenario: Scenario, task: str) -> Scenario:
     if task != "stairs":
         return scenario
     return dataclasses.replace(scenario, sim=with_overrides(scenario.sim, terrain="stairs"))
+
+
+def with_stairs_rise(scenario: Scenario, task: str, rise: float) -> Scenario:
+    """``scenario`` with stairs of step height ``rise`` [m] (``--rise``; the stairs task only)."""
+    if task != "stairs":
+        raise UsageError(f"--rise {rise} needs the stairs task (this evaluation is on {task})")
+    try:
+        stairs = with_overrides(scenario.sim.stairs, rise=rise)
+    except ConfigError as error:
+        raise UsageError(f"--rise: {error}") from None
+    return dataclasses.replace(scenario, sim=dataclasses.replace(scenario.sim, stairs=stairs))
 
 
 def run_env_config(run_dir: Path, perturb: bool | None,

@@ -171,6 +171,22 @@ def test_evaluate_reference_only(tmp_path):
     assert json.loads(out.read_text())["settings"]["weight"] == 0.0
 
 
+def test_evaluate_on_lower_stairs(tmp_path, capsys):
+    """The reference alone climbs all five steps of 2 mm (it falls on the first of 15 mm)."""
+    out = tmp_path / "low.json"
+    assert evaluate.main(["--reference-only", "--task", "stairs", "--rise", "0.002",
+                          "--episodes", "1", "--json", str(out)]) == 0
+    data = json.loads(out.read_text())
+    assert data["settings"]["stairs_rise"] == 0.002
+    (episode,) = data["episodes"]
+    assert episode["reached_top"] and episode["steps_climbed"] == 5 and not episode["fell"]
+    assert evaluate.main(["--reference-only", "--rise", "0.002"]) == 2
+    assert "--rise 0.002 needs the stairs task (this evaluation is on walk)" in (
+        capsys.readouterr().err)
+    assert evaluate.main(["--reference-only", "--task", "stairs", "--rise", "-1"]) == 2
+    assert "--rise: stairs.rise must be > 0 m, got -1.0" in capsys.readouterr().err
+
+
 def test_evaluate_force_range(tmp_path, capsys):
     out = tmp_path / "ref.json"
     assert evaluate.main(["--reference-only", "--episodes", "1", "--force-range", "20", "40",

@@ -1,5 +1,4 @@
-# III-D with two levers that the paper's Table I and Table III leave open, both aimed at
-# exploration:
+# III-D with three levers that the paper's Table I and Table III leave open:
 # - a riser curriculum: training steps start 2 mm high and grow by 1 mm after every PPO update
 #   in which 30 % of the finished training episodes reached the top, up to the task's 15 mm
 #   (StairsConfig.rise), on which the run is evaluated. The reference gait alone reaches the
@@ -10,6 +9,12 @@
 # - a small initial exploration noise, ppo.log_std_init -3 (std 0.05), as the default walker
 #   of configs/ferl_walk.yaml uses: with Table I's std 0.37 the stairs trainings' episodes
 #   lasted 0.7 s at first and 1.4 s after 1 M paper steps, too short to reach any top.
+# - a fall charged at most 100 steps of the living cost (env.fall_charge_cap, about
+#   1 / (1 - gamma)), not the whole rest of the episode: with the whole charge (up to -2400)
+#   a fall dwarfed all else: with the first two levers alone (promotion at 30 %) the run
+#   reached 3 mm steps after one update, then slid from 25 % to 10-14 % of its episodes
+#   reaching the top over 100 k steps while it learned not to fall.
+# The tries' learning curves: analysis/sweep/stairs_curriculum_tries/.
 # Otherwise the stairs entries' settings (configs/stairs.yaml: normalised rewards).
 # Why at all: after 4 M paper steps on the 15 mm steps from the start, the FERL policy had
 # learned to stand on the first step rather than to climb (analysis/REPORT.md, III-D).
@@ -18,4 +23,5 @@ ppo:
   log_std_init: -3.0
 env:
   task: stairs
+  fall_charge_cap: 100
 stairs_curriculum: {enabled: true, start_rise: 0.002, step: 0.001, promote_at: 0.3}
