@@ -301,8 +301,8 @@ class StairsCurriculum:
     ``promote_at`` of the finished training episodes reached the top (exploration noise trips
     the robot: at 2 mm, 22-47 % of a w = 0.2 training's episodes did), the rise grows by
     ``step`` up to ``scenario.sim.stairs.rise`` (the task's own stairs, which evaluation uses).
-    The reference gait alone reaches the top of 2 mm steps every time, of 5 mm ones once in
-    three, and of 10 or 15 mm ones never."""
+    The reference gait alone reaches the top of 2 mm steps in 5 of 5 episodes, of 5 mm ones in
+    2 of 5, and of 10 or 15 mm ones never (``evaluate --reference-only --task stairs --rise``)."""
 
     enabled: bool = False
     start_rise: float = 0.002  # m

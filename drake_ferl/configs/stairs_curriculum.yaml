@@ -2,8 +2,9 @@
 # - a riser curriculum: training steps start 2 mm high and grow by 1 mm after every PPO update
 #   in which 30 % of the finished training episodes reached the top, up to the task's 15 mm
 #   (StairsConfig.rise), on which the run is evaluated. The reference gait alone reaches the
-#   top of 2 mm steps in 3 of 3 episodes, of 3 mm ones in 2 of 3, of 5 mm ones in 1 of 3, and
-#   climbs 0.3 of the 15 mm ones. Tried first: starting at 5 mm, 200 k env steps never got
+#   top of 2 mm steps in 5 of 5 episodes, of 3 mm ones in 4 of 5, of 5 mm ones in 2 of 5, and
+#   climbs 2.0 of the 10 mm and 0.2 of the 15 mm ones (python -m drake_ferl.evaluate
+#   --reference-only --task stairs --rise R --episodes 5). Tried first: starting at 5 mm, 200 k env steps never got
 #   past 9 % of the training episodes to the top; at 2 mm with promotion at 50 %, 184 k steps
 #   stayed between 22 % and 47 % (the exploration noise trips the robot), so never promoted;
 # - a small initial exploration noise, ppo.log_std_init -3 (std 0.05), as the default walker
