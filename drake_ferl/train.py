@@ -180,15 +180,19 @@ class TrainingMonitor(BaseCallback):
 
         self.start_steps = self.num_timesteps
         self.start_wall = time.perf_counter()
-        if self.config.push_curriculum.enabled:
-            self.venv.env_method("set_push_force_max", self.push_force_max)
-        if self.config.stairs_curriculum.enabled:
-            self.venv.env_method("set_stairs_rise", self.stairs_rise)
         every = self.config.checkpoint_every
         self.next_checkpoint = (self.num_timesteps // every + 1) * every
         self.bar = tqdm(total=self.config.timesteps, initial=self.num_timesteps,
                         unit="step", dynamic_ncols=True,
                         mininterval=0.5 if sys.stderr.isatty() else 30.0)
+
+    def apply_curricula(self) -> None:
+        """Give the envs the curricula's current push ceiling and step height. Called before
+        ``learn``, whose first reset then starts the first episode with them."""
+        if self.config.push_curriculum.enabled:
+            self.venv.env_method("set_push_force_max", self.push_force_max)
+        if self.config.stairs_curriculum.enabled:
+            self.venv.env_method("set_stairs_rise", self.stairs_rise)
 
     def _on_rollout_start(self) -> None:
         # One torch thread while the workers step (policy inference is tiny), all of them for
@@ -409,6 +413,7 @@ def train(config: TrainConfig, run_dir: Path, resume: bool = False) -> int:
         venv.close()
         return 0
     monitor = TrainingMonitor(run_dir, config, venv, rows, state)
+    monitor.apply_curricula()
     previous = signal.signal(signal.SIGTERM, _raise_keyboard_interrupt)
     interrupted = False
     try:

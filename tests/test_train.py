@@ -313,6 +313,21 @@ def test_stairs_curriculum_raises_the_steps_and_resumes(tmp_path):
     assert load_config(TrainConfig, run / "config.yaml").scenario.sim.stairs.rise == 0.004
 
 
+def test_the_first_episode_already_climbs_the_curriculum_steps(tmp_path):
+    """The curricula reach the envs before learn's first reset, so the first episode of a run
+    (and of a resumed run) is on the curriculum's steps, not on the task's."""
+    from drake_ferl.config import from_dict
+
+    config = from_dict(TrainConfig, {**SMALL, "n_envs": 1, "env": {"task": "stairs"},
+                                     "stairs_curriculum": {"enabled": True}})
+    venv = train.build_vec_env(config)
+    monitor = train.TrainingMonitor(tmp_path, config, venv, [], {"stairs_rise": 0.006})
+    monitor.apply_curricula()
+    venv.reset()
+    assert venv.get_attr("scenario")[0].sim.stairs.rise == 0.006
+    venv.close()
+
+
 @pytest.mark.parametrize(("settings", "message"), [
     ({"stairs_curriculum": {"enabled": True}}, "needs env.task: stairs"),
     ({"env": {"task": "stairs"}, "stairs_curriculum": {"enabled": True, "start_rise": 0.05}},
