@@ -7,7 +7,8 @@ Usage::
 Reads the run folders that ``python -m drake_ferl.sweep`` made for the grid and writes to DIR:
 
 Learning-efficiency numbers (steps to 95 %, final reward) come from runs that trained their
-whole budget; curves of runs still training are drawn as far as they go.
+whole budget; an entry's curves average its finished seeds, and an entry with none
+finished yet shows its runs so far, marked "in training".
 
 - ``learning_curves.png`` (walking, Figure 6), ``learning_curves_push.png`` (walking trained
   with pushes, Figure 8) and ``learning_curves_stairs.png``: per entry, the mean
@@ -15,7 +16,8 @@ whole budget; curves of runs still training are drawn as far as they go.
   paper-equivalent steps and against wall-clock; the reference alone's evaluation return on
   the same task (pushed for the push figure) is a dashed line. Each figure holds one task's
   reward only: Table III's two tasks score differently; ``learning_curves_stairs_top.png``
-  shows the fraction of the stairs' training episodes that reached the top;
+  shows the fraction of the stairs' training episodes that reached the top and
+  ``learning_curves_stairs_rise.png`` the step height they trained on (the riser curriculum);
 - ``efficiency.csv`` / ``efficiency.md``: per entry, the seeds trained and their budget, paper
   steps to 95 % of each seed's maximum smoothed reward (mean, sd, per seed), the final and
   maximum rewards, wall-clock minutes, the flat and pushed evaluations, and the gait metrics;
@@ -70,6 +72,7 @@ class RunResult:
     finished: bool
     curve: object | None  # curves.Curve of the mean episode reward
     goal_curve: object | None  # stairs: curves.Curve of the training episodes reaching the top
+    rise_curve: object | None  # stairs: curves.Curve of the step height trained on (curriculum)
     evaluation: dict | None
     evaluation_push: dict | None
     gait: dict | None
@@ -83,19 +86,23 @@ def _read_json(path: Path) -> dict | None:
 def read_run(out: Path, entry: SweepEntry, seed: int | None) -> RunResult:
     name = run_name(entry, seed)
     run_dir = out / name
-    curve = goal_curve = None
+    curve = goal_curve = rise_curve = None
     if seed is not None and (run_dir / PROGRESS_FILE).is_file():
         try:
             curve = load_curve(run_dir, name)
             if entry.task == "stairs":
                 goal_curve = load_curve(run_dir, name, metric="reached_goal")
+                rise_curve = load_curve(run_dir, name, metric="stairs_rise")
         except UsageError:
             pass  # a progress.csv with no update yet (or from before reached_goal_fraction)
+        if rise_curve is not None and not np.isfinite(rise_curve.reward).any():
+            rise_curve = None  # trained before progress.csv had the column
     state = read_state(run_dir)
     gait = _read_json(run_dir / GAIT_DIR / GAIT_SUMMARY)
     return RunResult(
         name=name, seed=seed, env_steps=int(state.get("env_steps", 0)),
         finished=bool(state.get("finished", seed is None)), curve=curve, goal_curve=goal_curve,
+        rise_curve=rise_curve,
         evaluation=_read_json(run_dir / EVALUATION_FILE),
         evaluation_push=_read_json(run_dir / PUSH_EVALUATION_FILE),
         gait=None if gait is None else gait["policies"][name if seed is not None else "reference"],
@@ -158,6 +165,7 @@ CURVE_FIGURES = {("walk", False): "learning_curves.png", ("walk", True): "learni
                  ("stairs", False): "learning_curves_stairs.png",
                  ("stairs", True): "learning_curves_stairs_push.png"}
 GOAL_FIGURE_SUFFIX = "_top.png"  # learning_curves_stairs_top.png: the episodes reaching the top
+RISE_FIGURE_SUFFIX = "_rise.png"  # learning_curves_stairs_rise.png: the riser curriculum
 REWARD_LABEL = "mean training-episode reward (Table III)"
 
 
@@ -335,6 +343,11 @@ def _report(args: argparse.Namespace) -> int:
             _save(plot_learning_curves(group, None, title, curve_of=lambda run: run.goal_curve,
                                        ylabel=METRICS["reached_goal"][1]), args.out / goal_name)
             figures.append(goal_name)
+        if any(r.rise_curve is not None for _, runs in group for r in runs):
+            rise_name = name.removesuffix(".png") + RISE_FIGURE_SUFFIX
+            _save(plot_learning_curves(group, None, title, curve_of=lambda run: run.rise_curve,
+                                       ylabel=METRICS["stairs_rise"][1]), args.out / rise_name)
+            figures.append(rise_name)
     strips = []
     for entry, runs in entries:
         first = next((r for r in runs if r.gait_folder and (r.gait_folder / "strip.png").is_file()),

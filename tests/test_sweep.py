@@ -258,17 +258,17 @@ def test_ray_backend_writes_the_same_runs(tiny_sweep, tmp_path):
 
 
 def _fake_run(run_dir: Path, rewards: list[float], survived: float, finished: bool = True,
-              goal: list[float] | None = None):
+              goal: list[float] | None = None, rise: list[float] | None = None):
     """A run folder with a hand-written learning curve (updates of 81,920 paper steps) and
     evaluation means, as train and evaluate would write them; ``goal``: the stairs' column
-    of training episodes reaching the top."""
+    of training episodes reaching the top; ``rise``: the step height each update trained on."""
     run_dir.mkdir(parents=True)
     lines = ["env_steps,simulated_seconds,paper_steps,wall_seconds,episodes,"
              "mean_episode_reward,mean_episode_seconds,mean_forward_speed,full_length_fraction"
-             + (",reached_goal_fraction" if goal else "")]
+             + (",reached_goal_fraction" if goal else "") + (",stairs_rise" if rise else "")]
     for k, reward in enumerate(rewards, start=1):
         lines.append(f"{20480 * k},{409.6 * k},{81920 * k},{60.0 * k},10,{reward},20,0.1,0.5"
-                     + (f",{goal[k - 1]}" if goal else ""))
+                     + (f",{goal[k - 1]}" if goal else "") + (f",{rise[k - 1]}" if rise else ""))
     (run_dir / "progress.csv").write_text("\n".join(lines) + "\n")
     (run_dir / "state.json").write_text(json.dumps(
         {"env_steps": 20480 * len(rewards), "finished": finished}))
@@ -328,6 +328,16 @@ def test_the_report_plots_the_stairs_episodes_reaching_the_top(tmp_path):
     out = tmp_path / "report"
     assert sweep_report.main(["--grid", str(grid), "--runs", str(runs), "--out", str(out)]) == 0
     assert (out / "learning_curves_stairs_top.png").stat().st_size > 10_000
+    assert not (out / "learning_curves_stairs_rise.png").exists()  # no stairs_rise column
+    _fake_run(runs / "curriculum-seed0", [-900, -500], survived=1.0, goal=[0.4, 0.1],
+              rise=[0.002, 0.003])
+    grid = _write_grid(tmp_path / "grid.yaml", {"entries": [
+        {"name": "climber", "weight": 0.2, "task": "stairs"},
+        {"name": "curriculum", "weight": 0.2, "task": "stairs"}], "timesteps": 81920})
+    assert sweep_report.main(["--grid", str(grid), "--runs", str(runs), "--out", str(out)]) == 0
+    assert (out / "learning_curves_stairs_rise.png").stat().st_size > 10_000
+    curriculum = sweep_report.read_run(runs, sweep.SweepEntry("curriculum", task="stairs"), 0)
+    assert list(curriculum.rise_curve.reward) == [0.002, 0.003]
     assert not (out / "learning_curves_top.png").exists()  # walking has no top
     run = sweep_report.read_run(runs, sweep.SweepEntry("climber", task="stairs"), 0)
     assert list(run.goal_curve.reward) == [0.0, 0.2, 0.6]
