@@ -417,5 +417,5 @@ def test_a_stairs_folder_trained_without_the_curriculum_is_refused(tmp_path):
     run.mkdir()
     save_yaml(run / "config.yaml", made)
     sweep.check_run_folder(run, paper, entries["ferl-w0.2-stairs"], 0)  # its own entry: fine
-    with pytest.raises(UsageError, match="stairs_curriculum StairsCurriculum.enabled=False"):
+    with pytest.raises(UsageError, match=r"stairs_curriculum StairsCurriculum\(enabled=False"):
         sweep.check_run_folder(run, paper, entries["ferl-w0.2-stairs-curriculum"], 0)
