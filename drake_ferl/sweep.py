@@ -58,12 +58,13 @@ from drake_ferl.config import (
     GaitConfig,
     TrainConfig,
     load_config,
+    to_dict,
     with_overrides,
 )
 from drake_ferl.evaluate import EvaluateConfig
 from drake_ferl.policy_io import CONFIG_FILE, MODEL_FILE
 from drake_ferl.runs import read_state
-from drake_ferl.train import read_progress
+from drake_ferl.train import config_from_command, read_progress
 
 BACKENDS = ("local", "ray")
 TASKS = ("walk", "stairs")
@@ -241,17 +242,54 @@ def trained_steps(run_dir: Path) -> int:
     return int(read_state(run_dir).get("env_steps", 0))
 
 
-def expected_gait(config: SweepConfig, entry: SweepEntry) -> GaitConfig:
-    """The reference gait the entry's runs train with: the grid's gait file, else the entry's
-    (or base) config's, else the default. A run folder with another gait (say, made before the
-    default changed) is refused rather than resumed with a different reference."""
-    if config.gait:
-        return load_config(GaitConfig, config.gait)
-    return expected_train_config(config, entry).scenario.gait
+# A run folder may differ from its grid entry in these fields only: a finished run is
+# extended when the grid's budget grows.
+EXTENSIBLE_FIELDS = frozenset({"timesteps"})
+SHOWN_DIFFERENCES = 6  # a refusal names at most this many fields
+
+
+def _flatten(settings: dict, prefix: str = "") -> dict[str, object]:
+    flat: dict[str, object] = {}
+    for key, value in settings.items():
+        if isinstance(value, dict):
+            flat.update(_flatten(value, f"{prefix}{key}."))
+        else:
+            flat[f"{prefix}{key}"] = value
+    return flat
+
+
+def _same_setting(name: str, made: object, wanted: object) -> bool:
+    if made == wanted:
+        return True
+    if name == "scenario.sim.sdf":  # the package's absolute path, which moves with its clone
+        try:
+            return Path(str(made)).read_bytes() == Path(str(wanted)).read_bytes()
+        except OSError:
+            return False
+    return False
+
+
+def differing_settings(made: TrainConfig, wanted: TrainConfig) -> list[tuple[str, object, object]]:
+    """(field, made, wanted) for every TrainConfig field in which a run folder's config differs
+    from the one its grid entry would train with, apart from EXTENSIBLE_FIELDS."""
+    made_flat, wanted_flat = _flatten(to_dict(made)), _flatten(to_dict(wanted))
+    return [(name, made_flat.get(name), wanted_flat.get(name))
+            for name in sorted(made_flat.keys() | wanted_flat.keys())
+            if name not in EXTENSIBLE_FIELDS
+            and not _same_setting(name, made_flat.get(name), wanted_flat.get(name))]
+
+
+def entry_train_config(config: SweepConfig, entry: SweepEntry, seed: int,
+                       run_dir: Path) -> TrainConfig:
+    """The TrainConfig that the entry's training command gives: train's own parser and
+    resolution applied to that command, so the two cannot drift apart."""
+    command = train_command(config, entry, seed, run_dir)
+    return config_from_command(command[3:])  # the arguments after python -m drake_ferl.train
 
 
 def check_run_folder(run_dir: Path, config: SweepConfig, entry: SweepEntry, seed: int) -> None:
-    """Refuse a run folder that another grid made: the sweep never overwrites one."""
+    """Refuse a run folder that another grid made: the sweep never overwrites one, and never
+    resumes or adopts a run trained with any other setting (PPO, rewards, gait, ...)."""
     if not (run_dir / CONFIG_FILE).is_file():
         if run_dir.exists() and any(run_dir.iterdir()):
             raise UsageError(f"{run_dir} exists but is not a run folder (no {CONFIG_FILE}); "
@@ -261,25 +299,12 @@ def check_run_folder(run_dir: Path, config: SweepConfig, entry: SweepEntry, seed
         made = load_config(TrainConfig, run_dir / CONFIG_FILE)
     except ConfigError as error:
         raise UsageError(f"{run_dir} has an unreadable {CONFIG_FILE}: {error}") from None
-    control = made.scenario.control
-    wanted = {"reference": entry.reference, "task": entry.task, "perturb": entry.perturb,
-              "seed": seed, "n_envs": config.n_envs}
-    found = {"reference": control.reference, "task": made.env.task,
-             "perturb": made.env.perturbation.enabled, "seed": made.seed, "n_envs": made.n_envs}
-    if entry.reference:
-        wanted["weight"], found["weight"] = entry.weight, control.weight
-    expected = expected_train_config(config, entry)
-    for name in ("end_at_top", "charge_falls", "fall_charge_cap"):  # the episode rules
-        wanted[name], found[name] = getattr(expected.env, name), getattr(made.env, name)
-    wanted["normalize_rewards"] = expected.ppo.normalize_rewards
-    found["normalize_rewards"] = made.ppo.normalize_rewards
-    wanted["stairs_curriculum"] = expected.stairs_curriculum
-    found["stairs_curriculum"] = made.stairs_curriculum
-    wanted["gait"], found["gait"] = expected_gait(config, entry), made.scenario.gait
-    differ = [k for k in wanted if wanted[k] != found[k]]
+    differ = differing_settings(made, entry_train_config(config, entry, seed, run_dir))
     if differ:
-        detail = ", ".join(f"{k} {found[k]!r} (the grid: {wanted[k]!r})" for k in differ
-                           if k != "gait") or "another gait"
+        detail = ", ".join(f"{name} {found!r} (the grid: {wanted!r})"
+                           for name, found, wanted in differ[:SHOWN_DIFFERENCES])
+        if len(differ) > SHOWN_DIFFERENCES:
+            detail += f" and {len(differ) - SHOWN_DIFFERENCES} more"
         raise UsageError(f"{run_dir} was made with other settings: {detail}; move it away or "
                          "choose another --out")
 

@@ -354,6 +354,11 @@ def resolve_config(args: argparse.Namespace) -> TrainConfig:
         timesteps=args.timesteps, n_envs=args.n_envs, seed=args.seed, init_from=args.init_from)
 
 
+def config_from_command(argv: list[str]) -> TrainConfig:
+    """The TrainConfig that ``python -m drake_ferl.train ARGV`` (not --resume) trains with."""
+    return resolve_config(_parser().parse_args(argv))
+
+
 def default_run_dir(config: TrainConfig) -> Path:
     control = config.scenario.control
     variant = f"ferl-w{control.weight:g}" if control.reference else "plain"

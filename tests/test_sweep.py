@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import signal
 import subprocess
 import sys
@@ -190,7 +191,8 @@ def test_a_folder_of_other_settings_is_refused(tiny_sweep, tmp_path, capsys):
     other = _tiny_grid(tmp_path, weight=0.4)
     assert sweep.main(["--grid", str(other), "--out", str(out), "--status"]) == 2
     error = capsys.readouterr().err
-    assert "ferl-seed0 was made with other settings: weight 0.2 (the grid: 0.4)" in error
+    assert ("ferl-seed0 was made with other settings: scenario.control.weight 0.2 "
+            "(the grid: 0.4)") in error
 
 
 def test_more_timesteps_continue_the_runs_and_redo_their_evaluations(tmp_path):
@@ -380,7 +382,8 @@ def test_a_folder_trained_with_another_gait_is_refused(tiny_sweep, tmp_path, cap
     grid["gait"] = str(gait)
     other = _write_grid(tmp_path / "other_gait.yaml", grid)
     assert sweep.main(["--grid", str(other), "--out", str(out), "--status"]) == 2
-    assert "ferl-seed0 was made with other settings: another gait" in capsys.readouterr().err
+    assert re.search(r"ferl-seed0 was made with other settings: scenario\.gait\.period [\d.]+ "
+                     r"\(the grid: 0\.8\);", capsys.readouterr().err)
 
 
 def test_an_entry_config_is_used_and_a_folder_of_other_rules_refused(tiny_sweep, tmp_path,
@@ -400,22 +403,52 @@ def test_an_entry_config_is_used_and_a_folder_of_other_rules_refused(tiny_sweep,
     assert sweep.main(["--grid", str(tmp_path / "rules_grid.yaml"), "--out", str(out),
                        "--status"]) == 2
     error = capsys.readouterr().err
-    assert ("ferl-seed0 was made with other settings: charge_falls True (the grid: False), "
-            "normalize_rewards False (the grid: True)") in error
+    assert ("ferl-seed0 was made with other settings: env.charge_falls True (the grid: False), "
+            "ppo.normalize_rewards False (the grid: True);") in error
+
+
+def _paper_grid_folder(tmp_path: Path, entry_name: str, **changes):
+    """A run folder whose config.yaml is what the paper grid's entry trains with, changed by
+    ``changes`` (dotted TrainConfig field: value); no training."""
+    from drake_ferl.config import PACKAGE_ROOT, save_yaml
+
+    paper = sweep.load_grid(PACKAGE_ROOT / "drake_ferl" / "configs" / "sweep_paper.yaml")
+    entries = {e.name: e for e in paper.entries}
+    run = tmp_path / entry_name
+    run.mkdir(parents=True)
+    made = sweep.entry_train_config(paper, entries[entry_name], 0, run)
+    for dotted, value in changes.items():
+        *parents, field = dotted.split(".")
+        owner = made
+        for parent in parents:
+            owner = getattr(owner, parent)
+        setattr(owner, field, value)
+    save_yaml(run / "config.yaml", made)
+    return paper, entries, run
 
 
 def test_a_stairs_folder_trained_without_the_curriculum_is_refused(tmp_path):
     """The curriculum entry must not adopt the plain stairs run's folder, or the reverse."""
     from drake_ferl.cli import UsageError
-    from drake_ferl.config import PACKAGE_ROOT, EnvConfig, save_yaml
+    from drake_ferl.config import TrainConfig, load_config
 
-    paper = sweep.load_grid(PACKAGE_ROOT / "drake_ferl" / "configs" / "sweep_paper.yaml")
-    entries = {e.name: e for e in paper.entries}
-    made = sweep.expected_train_config(paper, entries["ferl-w0.2-stairs"])
-    made.env, made.n_envs = EnvConfig(task="stairs"), paper.n_envs
-    run = tmp_path / "run"
-    run.mkdir()
-    save_yaml(run / "config.yaml", made)
+    paper, entries, run = _paper_grid_folder(tmp_path, "ferl-w0.2-stairs")
     sweep.check_run_folder(run, paper, entries["ferl-w0.2-stairs"], 0)  # its own entry: fine
-    with pytest.raises(UsageError, match=r"stairs_curriculum StairsCurriculum\(enabled=False"):
+    made = load_config(TrainConfig, run / "config.yaml")
+    wanted = sweep.entry_train_config(paper, entries["ferl-w0.2-stairs-curriculum"], 0, run)
+    assert ("stairs_curriculum.enabled", False, True) in sweep.differing_settings(made, wanted)
+    with pytest.raises(UsageError, match="was made with other settings"):
         sweep.check_run_folder(run, paper, entries["ferl-w0.2-stairs-curriculum"], 0)
+
+
+def test_any_other_training_setting_is_refused_but_a_longer_budget_is_not(tmp_path):
+    """Every TrainConfig field counts, not a chosen few: a folder trained with another PPO
+    exploration noise is refused, while one with a smaller budget is extended."""
+    from drake_ferl.cli import UsageError
+
+    paper, entries, run = _paper_grid_folder(tmp_path / "a", "ferl-w0.2",
+                                             **{"ppo.log_std_init": -2.0})
+    with pytest.raises(UsageError, match=r"ppo\.log_std_init -2\.0 \(the grid: -?[\d.]+\)"):
+        sweep.check_run_folder(run, paper, entries["ferl-w0.2"], 0)
+    paper, entries, run = _paper_grid_folder(tmp_path / "b", "ferl-w0.2", timesteps=1000)
+    sweep.check_run_folder(run, paper, entries["ferl-w0.2"], 0)
