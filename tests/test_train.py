@@ -328,6 +328,34 @@ def test_the_first_episode_already_climbs_the_curriculum_steps(tmp_path):
     venv.close()
 
 
+def test_train_gives_the_envs_the_curriculum_before_learning(tmp_path, monkeypatch):
+    """train() itself, not only the monitor, hands the curriculum's steps to the envs before
+    ``learn`` resets them: a stand-in ``learn`` resets the envs, reads the steps' rise and
+    stops the run."""
+    from stable_baselines3 import PPO
+
+    from drake_ferl.config import from_dict
+
+    class Looked(Exception):
+        pass
+
+    seen = []
+
+    def reset_and_look(self, total_timesteps, **kwargs):
+        self.env.reset()
+        seen.append(self.env.get_attr("scenario")[0].sim.stairs.rise)
+        self.env.close()
+        raise Looked
+
+    monkeypatch.setattr(PPO, "learn", reset_and_look)
+    config = from_dict(TrainConfig, {**SMALL, "n_envs": 1, "timesteps": 64,
+                                     "env": {"task": "stairs"},
+                                     "stairs_curriculum": {"enabled": True, "start_rise": 0.004}})
+    with pytest.raises(Looked):
+        train.train(config, tmp_path / "run")
+    assert seen == [0.004]  # the task's own steps are 15 mm
+
+
 @pytest.mark.parametrize(("settings", "message"), [
     ({"stairs_curriculum": {"enabled": True}}, "needs env.task: stairs"),
     ({"env": {"task": "stairs"}, "stairs_curriculum": {"enabled": True, "start_rise": 0.05}},
