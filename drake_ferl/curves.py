@@ -97,6 +97,15 @@ def steps_to_fraction_of_final(curve: Curve, fraction: float = 0.95, window: int
     return float(curve.paper_steps[first]), final
 
 
+def steps_to_reward(curve: Curve, threshold: float, window: int = 3) -> float | None:
+    """Paper steps at which the smoothed reward first reaches ``threshold`` (None: never).
+    With one threshold for every configuration, say plain RL's best, runs whose curves have
+    not flattened still compare, where "95 % of its own maximum" does not."""
+    smoothed = np.nan_to_num(smooth(curve.reward, window), nan=-np.inf)
+    reached = np.flatnonzero(smoothed >= threshold)
+    return float(curve.paper_steps[reached[0]]) if reached.size else None
+
+
 def plot(curves: list[Curve], window: int = 3, ylabel: str = METRICS["reward"][1]):
     import matplotlib
 

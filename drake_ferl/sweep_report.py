@@ -19,8 +19,10 @@ finished yet shows its runs so far, marked "in training".
   shows the fraction of the stairs' training episodes that reached the top and
   ``learning_curves_stairs_rise.png`` the step height they trained on (the riser curriculum);
 - ``efficiency.csv`` / ``efficiency.md``: per entry, the seeds trained and their budget, paper
-  steps to 95 % of each seed's maximum smoothed reward (mean, sd, per seed), the final and
-  maximum rewards, wall-clock minutes, the flat and pushed evaluations, and the gait metrics;
+  steps to 95 % of each seed's maximum smoothed reward (mean, sd, per seed), paper steps to
+  plain RL's best (the mean of its seeds' maximum smoothed rewards on the same task, pushes
+  and config: one level for every configuration, which still compares curves that have not
+  flattened) and how many seeds reached it, the final and maximum rewards, wall-clock minutes, the flat and pushed evaluations, and the gait metrics;
 - ``gait/<entry>.png`` and ``gait/<entry>.html``: the snapshot strip and Meshcat replay of
   the entry's first seed, and ``gait_strips.png``: every entry's strip in one figure
   (Figure 5);
@@ -44,7 +46,13 @@ import numpy as np
 
 from drake_ferl.cli import UsageError, run_main, write_json
 from drake_ferl.config import atomic_write_bytes, atomic_write_text
-from drake_ferl.curves import METRICS, load_curve, smooth, steps_to_fraction_of_max
+from drake_ferl.curves import (
+    METRICS,
+    load_curve,
+    smooth,
+    steps_to_fraction_of_max,
+    steps_to_reward,
+)
 from drake_ferl.gait_quality import SUMMARY_FILE as GAIT_SUMMARY
 from drake_ferl.runs import PROGRESS_FILE, read_state
 from drake_ferl.sweep import (
@@ -116,16 +124,38 @@ def _mean_sd(values: list[float]) -> tuple[float, float]:
     return float(np.mean(finite)), float(np.std(finite, ddof=1)) if len(finite) > 1 else math.nan
 
 
-def entry_row(entry: SweepEntry, runs: list[RunResult], budget: int) -> dict:
+def finished_curves(runs: list[RunResult], budget: int) -> list:
+    """The reward curves of the runs that trained their whole budget."""
+    return [r.curve for r in runs if r.curve is not None and r.finished and r.env_steps >= budget]
+
+
+def baseline_reward(entries: list[tuple[SweepEntry, list[RunResult]]], entry: SweepEntry,
+                    budget: int) -> float | None:
+    """Plain RL's best training reward for ``entry``'s comparison: the mean over the finished
+    seeds of the plain-RL entry with the same task, pushes and config file (so the same
+    Table III reward and episode rules) of each seed's maximum smoothed reward. None when
+    the grid has no such entry, or none of its seeds has finished."""
+    for other, runs in entries:
+        if (other.train and not other.reference and other.task == entry.task
+                and other.perturb == entry.perturb and other.config == entry.config):
+            bests = [steps_to_fraction_of_max(c, 0.95, SMOOTHING)[1]
+                     for c in finished_curves(runs, budget)]
+            bests = [b for b in bests if math.isfinite(b)]
+            return float(np.mean(bests)) if bests else None
+    return None
+
+
+def entry_row(entry: SweepEntry, runs: list[RunResult], budget: int,
+              baseline: float | None = None) -> dict:
     """The entry's line of the efficiency table (means over its seeds, and per seed). The
     learning-efficiency numbers use only runs that trained their whole budget: a run still
-    training has not reached its maximum yet."""
+    training has not reached its maximum yet. ``baseline``: plain RL's best reward on the
+    same task (``baseline_reward``), the common level every configuration is timed to."""
     row: dict = {"entry": entry.name, "weight": entry.weight if entry.reference else None,
                  "plain_rl": not entry.reference, "trained": entry.train,
                  "seeds": [r.seed for r in runs], "env_steps": [r.env_steps for r in runs],
                  "finished": [r.finished for r in runs]}
-    curves = [r.curve for r in runs
-              if r.curve is not None and r.finished and r.env_steps >= budget]
+    curves = finished_curves(runs, budget)
     row["seeds_complete"] = len(curves)
     if curves:
         reach = [steps_to_fraction_of_max(c, 0.95, SMOOTHING) for c in curves]
@@ -138,6 +168,12 @@ def entry_row(entry: SweepEntry, runs: list[RunResult], budget: int) -> dict:
         row["final_reward_mean"], row["final_reward_sd"] = _mean_sd(finals)
         row["wall_minutes"] = [float(c.wall_seconds[-1] / 60) for c in curves]
         row["paper_steps_trained"] = [float(c.paper_steps[-1]) for c in curves]
+        if baseline is not None and entry.train:
+            reached = [steps_to_reward(c, baseline, SMOOTHING) for c in curves]
+            row["baseline_reward"] = baseline
+            row["paper_steps_to_baseline"] = reached
+            row["paper_steps_to_baseline_mean"], _ = _mean_sd(reached)
+            row["baseline_reached"] = sum(at is not None for at in reached)
     for key, attr in (("eval", "evaluation"), ("pushed", "evaluation_push")):
         evaluations = [getattr(r, attr) for r in runs if getattr(r, attr) is not None]
         if evaluations:
@@ -259,6 +295,8 @@ TABLE = (  # (column, header, format); paper steps are shown in millions
     ("seeds_done", "seeds (trained / budget)", "{}"),
     ("paper_steps_to_95pct_mean", "paper steps to 95 % of max [M]", "{:.2f}"),
     ("paper_steps_to_95pct_sd", "sd [M]", "{:.2f}"),
+    ("paper_steps_to_baseline_cell", "paper steps to plain RL's best [M] (seeds reaching it)",
+     "{}"),
     ("final_reward_mean", "final reward", "{:.0f}"),
     ("eval_survived", "survived 25 s", "{:.0%}"),
     ("eval_reached_top", "reached the top", "{:.0%}"),
@@ -282,27 +320,40 @@ def _cell(value, fmt: str) -> str:
     return fmt.format(value)
 
 
+def _shown(row: dict) -> dict:
+    """The row as the table shows it: seeds done, paper steps in millions, and the steps to
+    plain RL's best with how many seeds got there."""
+    row = {**row, "seeds_done": f"{row['seeds_complete']} / {len(row['seeds'])}"
+           if row["trained"] else "not trained"}
+    for key in ("paper_steps_to_95pct_mean", "paper_steps_to_95pct_sd"):
+        if row.get(key) is not None:
+            row[key] = row[key] / 1e6
+    if row.get("paper_steps_to_baseline") is not None:
+        at = row["paper_steps_to_baseline_mean"]
+        row["paper_steps_to_baseline_cell"] = (
+            f"{f'{at / 1e6:.2f}' if math.isfinite(at) else 'not reached'} "
+            f"({row['baseline_reached']}/{row['seeds_complete']})")
+    return row
+
+
 def markdown_table(rows: list[dict]) -> str:
     """The efficiency table; columns no entry has (stairs columns on flat ground, say) are
     left out."""
+    shown = [_shown(row) for row in rows]
     table = [c for c in TABLE if c[0] in ("entry", "seeds_done") or any(
-        _cell(r.get(c[0]), c[2]) != "–" for r in rows)]
+        _cell(r.get(c[0]), c[2]) != "–" for r in shown)]
     lines = ["| " + " | ".join(h for _, h, _ in table) + " |",
              "|" + "---|" * len(table)]
-    for row in rows:
-        row = {**row, "seeds_done": f"{row['seeds_complete']} / {len(row['seeds'])}"
-               if row["trained"] else "not trained"}
-        for key in ("paper_steps_to_95pct_mean", "paper_steps_to_95pct_sd"):
-            if row.get(key) is not None:
-                row[key] = row[key] / 1e6
+    for row in shown:
         lines.append("| " + " | ".join(_cell(row.get(k), f) for k, _, f in table) + " |")
     return "\n".join(lines) + "\n"
 
 
 def csv_table(rows: list[dict]) -> str:
-    columns = [k for k, _, _ in TABLE if k != "seeds_done"] + [
-        "eval_episodes", "pushed_episodes", "gait_valid_runs",
-        *(f"gait_{c}" for c in GAIT_COLUMNS if f"gait_{c}" not in {k for k, _, _ in TABLE})]
+    columns = [k for k, _, _ in TABLE if k not in ("seeds_done", "paper_steps_to_baseline_cell")]
+    columns += ["paper_steps_to_baseline_mean", "baseline_reached", "baseline_reward",
+                "eval_episodes", "pushed_episodes", "gait_valid_runs",
+                *(f"gait_{c}" for c in GAIT_COLUMNS if f"gait_{c}" not in {k for k, _, _ in TABLE})]
     out = [",".join(["entry", "seeds", *columns[1:]])]
     for row in rows:
         cells = [row["entry"], " ".join(str(s) for s in row["seeds"])]
@@ -324,7 +375,8 @@ def _report(args: argparse.Namespace) -> int:
     for entry, seed in expand(config):
         by_entry[entry.name].append(read_run(args.runs, entry, seed))
     entries = [(e, by_entry[e.name]) for e in config.entries]
-    rows = [entry_row(e, runs, config.timesteps) for e, runs in entries]
+    rows = [entry_row(e, runs, config.timesteps, baseline_reward(entries, e, config.timesteps))
+            for e, runs in entries]
     args.out.mkdir(parents=True, exist_ok=True)
     figures = []
     for (task, perturb), name in CURVE_FIGURES.items():

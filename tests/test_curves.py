@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from drake_ferl import curves
-from drake_ferl.curves import Curve, steps_to_fraction_of_max
+from drake_ferl.curves import Curve, steps_to_fraction_of_max, steps_to_reward
 
 
 def _curve(rewards):
@@ -32,6 +32,14 @@ def test_smoothing_delays_the_point_and_skips_nans():
 
 def test_a_curve_that_never_rises_has_no_point():
     assert steps_to_fraction_of_max(_curve([-5, -3, -4]))[0] is None
+
+
+def test_steps_to_a_fixed_reward():
+    curve = _curve([10, 60, 40, 90])
+    assert steps_to_reward(curve, 55, window=1) == 2 * 81920.0
+    assert steps_to_reward(curve, 55, window=2) == 4 * 81920.0  # smoothed: 10 35 50 65
+    assert steps_to_reward(curve, 100, window=1) is None
+    assert steps_to_reward(_curve([np.nan, 70]), 50, window=1) == 2 * 81920.0
 
 
 def test_cli_on_a_progress_file(tmp_path):

@@ -302,6 +302,28 @@ def test_the_report_aggregates_seeds_by_hand(tmp_path):
     assert "ferl,0 1,245760," in (out / "efficiency.csv").read_text()
 
 
+def test_every_configuration_is_timed_to_plain_rls_best_reward(tmp_path):
+    """One level for all: the mean over plain RL's seeds of their best smoothed reward."""
+    from drake_ferl import sweep_report
+
+    grid = _write_grid(tmp_path / "grid.yaml", {"entries": [
+        {"name": "ferl", "weight": 0.2, "seeds": [0, 1]},
+        {"name": "plain", "reference": False, "seeds": [0, 1]}], "timesteps": 81920})
+    runs = tmp_path / "runs"
+    _fake_run(runs / "ferl-seed0", [0, 100, 200, 150], survived=1.0)  # smoothed 0 50 100 150
+    _fake_run(runs / "ferl-seed1", [0, 30, 30, 30], survived=1.0)  # 0 15 20 30
+    _fake_run(runs / "plain-seed0", [0, 40, 80, 120], survived=1.0)  # 0 20 40 80: best 80
+    _fake_run(runs / "plain-seed1", [0, 60, 60, 60], survived=1.0)  # 0 30 40 60: best 60
+    out = tmp_path / "report"
+    assert sweep_report.main(["--grid", str(grid), "--runs", str(runs), "--out", str(out)]) == 0
+    ferl, plain = json.loads((out / "report.json").read_text())["rows"]
+    assert ferl["baseline_reward"] == pytest.approx(70) == plain["baseline_reward"]
+    assert ferl["paper_steps_to_baseline"] == [3 * 81920, None]
+    assert plain["paper_steps_to_baseline"] == [4 * 81920, None]
+    table = (out / "efficiency.md").read_text()
+    assert "| 0.25 (1/2) |" in table and "| 0.33 (1/2) |" in table
+
+
 def test_a_seed_still_training_does_not_cut_the_mean_curve_short(tmp_path):
     from drake_ferl import sweep_report
 
