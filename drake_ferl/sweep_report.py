@@ -22,7 +22,9 @@ finished yet shows its runs so far, marked "in training".
   steps to 95 % of each seed's maximum smoothed reward (mean, sd, per seed), paper steps to
   plain RL's best (the mean of its seeds' maximum smoothed rewards on the same task, pushes
   and config: one level for every configuration, which still compares curves that have not
-  flattened) and how many seeds reached it, the final and maximum rewards, wall-clock minutes, the flat and pushed evaluations, and the gait metrics;
+  flattened) and how many seeds reached it, the final and maximum rewards, wall-clock
+  minutes, the flat and pushed evaluations, and the gait metrics; the learning-curve figures
+  draw plain RL's best as a dotted line;
 - ``gait/<entry>.png`` and ``gait/<entry>.html``: the snapshot strip and Meshcat replay of
   the entry's first seed, and ``gait_strips.png``: every entry's strip in one figure
   (Figure 5);
@@ -217,7 +219,10 @@ def plotted_curves(runs: list[RunResult], curve_of) -> tuple[list, bool]:
 
 def plot_learning_curves(entries: list[tuple[SweepEntry, list[RunResult]]],
                          reference_return: float | None, title: str,
-                         curve_of=lambda run: run.curve, ylabel: str = REWARD_LABEL):
+                         curve_of=lambda run: run.curve, ylabel: str = REWARD_LABEL,
+                         baseline: float | None = None):
+    """Per entry the mean curve over its seeds and their range; ``reference_return`` (dashed)
+    and ``baseline``, plain RL's best reward (dotted), as levels to read the curves against."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -250,6 +255,9 @@ def plot_learning_curves(entries: list[tuple[SweepEntry, list[RunResult]]],
             ax.text(0.01, 0.98, f"reference alone, evaluation return: {reference_return:.0f} "
                     "(off the scale)", transform=ax.transAxes, va="top", fontsize=8,
                     color="grey")
+        if baseline is not None:
+            ax.axhline(baseline, color="black", linestyle=":", linewidth=1,
+                       label=f"plain RL's best ({baseline:.0f})")
         ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3)
     ax_steps.set_xlabel("paper-equivalent steps (simulated s / 5 ms) [M]")
@@ -387,8 +395,11 @@ def _report(args: argparse.Namespace) -> int:
         reference = next((runs[0] for e, runs in entries if not e.train and e.task == task), None)
         evaluation = reference and (reference.evaluation_push if perturb else reference.evaluation)
         title = f"Learning curves, {task}" + (", trained with the paper's pushes" if perturb else "")
+        baselines = {row.get("baseline_reward") for row in rows
+                     if row["entry"] in {e.name for e, _ in group}}
         _save(plot_learning_curves(group, evaluation["mean"]["return"] if evaluation else None,
-                                   title), args.out / name)
+                                   title, baseline=baselines.pop() if len(baselines) == 1
+                                   else None), args.out / name)
         figures.append(name)
         if any(r.goal_curve is not None for _, runs in group for r in runs):
             goal_name = name.removesuffix(".png") + GOAL_FIGURE_SUFFIX

@@ -322,6 +322,12 @@ def test_every_configuration_is_timed_to_plain_rls_best_reward(tmp_path):
     assert plain["paper_steps_to_baseline"] == [4 * 81920, None]
     table = (out / "efficiency.md").read_text()
     assert "| 0.25 (1/2) |" in table and "| 0.33 (1/2) |" in table
+    entry = sweep.SweepEntry("ferl", weight=0.2, seeds=[0, 1])
+    fig = sweep_report.plot_learning_curves(
+        [(entry, [sweep_report.read_run(runs, entry, s) for s in (0, 1)])], None, "t",
+        baseline=70.0)
+    level = [ln for ln in fig.axes[0].get_lines() if ln.get_label() == "plain RL's best (70)"]
+    assert len(level) == 1 and list(level[0].get_ydata()) == [70.0, 70.0]
 
 
 def test_a_seed_still_training_does_not_cut_the_mean_curve_short(tmp_path):
