@@ -1,0 +1,10 @@
+period: 0.60521
+step_length: 0.018423
+step_height: 0.022944
+stance_width: 0.013482
+stance_height: 0.20109
+stance_x: 0.010787
+sway_amplitude: 0.018728
+double_support_ratio: 0.24525
+sway_phase: 0.40145
+ramp_time: 0.60521

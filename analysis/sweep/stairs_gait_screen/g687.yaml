@@ -1,0 +1,10 @@
+period: 0.68852
+step_length: 0.024139
+step_height: 0.022302
+stance_width: 0.013253
+stance_height: 0.20621
+stance_x: 0.0017611
+sway_amplitude: 0.019646
+double_support_ratio: 0.33986
+sway_phase: 0.46369
+ramp_time: 0.68852
