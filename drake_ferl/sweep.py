@@ -362,6 +362,13 @@ def job_state(job: Job) -> str:
     return "resume" if "--resume" in job.train_command else "train"
 
 
+def job_progress(job: Job) -> str:
+    """How far the job's training is, for the status list ('' for the untrained reference)."""
+    if not job.steps_target:
+        return ""
+    return f"{trained_steps(Path(job.run_dir)):>9,} / {job.steps_target:,} env steps"
+
+
 # --- running one job ------------------------------------------------------------------------
 
 _children: set[subprocess.Popen] = set()
@@ -585,7 +592,7 @@ def _sweep(args: argparse.Namespace) -> int:
     jobs = plan(config, args.out, args.only)
     width = max((len(job.name) for job in jobs), default=0) + 2
     for job in jobs:
-        print(f"{job.name:<{width}}{job_state(job)}")
+        print(f"{job.name:<{width}}{job_state(job):<10}{job_progress(job)}".rstrip())
     if args.status:
         return 0
     todo = [j for j in jobs if job_state(j) != "complete"]

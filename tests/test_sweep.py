@@ -181,6 +181,8 @@ def test_a_complete_sweep_runs_nothing_again(tiny_sweep, capsys):
     assert sweep.main(["--grid", str(grid), "--out", str(out)]) == 0
     printed = capsys.readouterr().out
     assert printed.count("complete") >= 3
+    assert re.search(r"^ferl-seed0 +complete +64 / 64 env steps$", printed, re.MULTILINE)
+    assert re.search(r"^reference +complete$", printed, re.MULTILINE)  # not trained
     after = {p: p.stat().st_mtime_ns for p in before}
     changed = [p.name for p in before if after[p] != before[p] and p.name != "sweep.json"]
     assert changed == []
