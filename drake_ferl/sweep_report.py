@@ -197,6 +197,16 @@ def entry_row(entry: SweepEntry, runs: list[RunResult], budget: int,
     return row
 
 
+def figure_baseline(rows: list[dict], group: list[tuple[SweepEntry, list[RunResult]]]
+                    ) -> float | None:
+    """Plain RL's best for one figure: the level its entries' rows share (rows still in
+    training have none yet), or None when they have none or several."""
+    names = {entry.name for entry, _ in group}
+    levels = {row["baseline_reward"] for row in rows
+              if row["entry"] in names and row.get("baseline_reward") is not None}
+    return levels.pop() if len(levels) == 1 else None
+
+
 # --- figures --------------------------------------------------------------------------------
 
 CURVE_FIGURES = {("walk", False): "learning_curves.png", ("walk", True): "learning_curves_push.png",
@@ -395,11 +405,8 @@ def _report(args: argparse.Namespace) -> int:
         reference = next((runs[0] for e, runs in entries if not e.train and e.task == task), None)
         evaluation = reference and (reference.evaluation_push if perturb else reference.evaluation)
         title = f"Learning curves, {task}" + (", trained with the paper's pushes" if perturb else "")
-        baselines = {row.get("baseline_reward") for row in rows
-                     if row["entry"] in {e.name for e, _ in group}}
         _save(plot_learning_curves(group, evaluation["mean"]["return"] if evaluation else None,
-                                   title, baseline=baselines.pop() if len(baselines) == 1
-                                   else None), args.out / name)
+                                   title, baseline=figure_baseline(rows, group)), args.out / name)
         figures.append(name)
         if any(r.goal_curve is not None for _, runs in group for r in runs):
             goal_name = name.removesuffix(".png") + GOAL_FIGURE_SUFFIX

@@ -330,6 +330,11 @@ def test_every_configuration_is_timed_to_plain_rls_best_reward(tmp_path):
         baseline=70.0)
     level = [ln for ln in fig.axes[0].get_lines() if ln.get_label() == "plain RL's best (70)"]
     assert len(level) == 1 and list(level[0].get_ydata()) == [70.0, 70.0]
+    group = [(sweep.SweepEntry("ferl"), []), (sweep.SweepEntry("new"), [])]
+    in_training = {"entry": "new"}  # no finished seed yet: no level of its own
+    assert sweep_report.figure_baseline([ferl, in_training], group) == pytest.approx(70)
+    assert sweep_report.figure_baseline([{**ferl, "baseline_reward": 50.0}, ferl], [
+        (sweep.SweepEntry("ferl"), [])]) is None  # two levels: draw none
 
 
 def test_a_seed_still_training_does_not_cut_the_mean_curve_short(tmp_path):
