@@ -325,7 +325,9 @@ class TrainConfig:
     env: EnvConfig = dataclasses.field(default_factory=EnvConfig)
     ppo: PPOConfig = dataclasses.field(default_factory=PPOConfig)
     timesteps: int = 400_000  # env steps (control periods) in all, over every env
-    n_envs: int = 2  # SubprocVecEnv workers (1: in process)
+    n_envs: int = 4  # envs that collect each update's samples together (actions batched per worker)
+    workers: int = 2  # processes the envs are dealt to (at most n_envs; 1: this process),
+    # each stepping its envs with its own copy of the policy (drake_ferl.rollout_workers)
     seed: int = 0
     checkpoint_every: int = 40_960  # env steps between checkpoints (two default updates)
     push_curriculum: PushCurriculum = dataclasses.field(default_factory=PushCurriculum)
@@ -336,6 +338,7 @@ class TrainConfig:
     def __post_init__(self) -> None:
         _require(self.timesteps >= 1, f"timesteps must be >= 1, got {self.timesteps}")
         _require(self.n_envs >= 1, f"n_envs must be >= 1, got {self.n_envs}")
+        _require(self.workers >= 1, f"workers must be >= 1, got {self.workers}")
         _require(self.checkpoint_every >= 1,
                  f"checkpoint_every must be >= 1, got {self.checkpoint_every}")
         _require(not self.push_curriculum.enabled or self.env.perturbation.enabled,

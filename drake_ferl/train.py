@@ -11,7 +11,6 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import math
-import os
 import shutil
 import signal
 import sys
@@ -41,36 +40,14 @@ PROGRESS_COLUMNS = ("env_steps", "simulated_seconds", "paper_steps", "wall_secon
                     "stairs_rise")
 
 
-def make_env(config: TrainConfig, in_subprocess: bool):
-    """An env factory for SB3's vector envs. It builds the Drake diagram when called, so in a
-    SubprocVecEnv the diagram is made inside the worker (Drake objects do not pickle)."""
-
-    def _init():
-        if in_subprocess:
-            # Ctrl-C reaches the whole process group; only the main process handles it.
-            signal.signal(signal.SIGINT, signal.SIG_IGN)
-        from stable_baselines3.common.monitor import Monitor
-
-        from drake_ferl.env import KHR3HVEnv
-
-        env = KHR3HVEnv(scenario=config.scenario, env_config=config.env)
-        return Monitor(env, info_keywords=("x", "reached_goal"))
-
-    return _init
-
-
 def build_vec_env(config: TrainConfig, stats_path: Path | None = None):
-    """The (normalised) vector env of a run; ``stats_path`` resumes its statistics."""
-    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
+    """The (normalised) vector env of a run: ``config.n_envs`` envs in ``config.workers``
+    rollout processes (``rollout_workers``); ``stats_path`` resumes its statistics."""
+    from stable_baselines3.common.vec_env import VecNormalize
 
-    if config.n_envs == 1:
-        venv = DummyVecEnv([make_env(config, in_subprocess=False)])
-    else:
-        # Workers inherit this: OpenMP threads in them compete for the few cores and halved
-        # the throughput of 2 workers on this 2-core machine (600 against 1100 steps/s).
-        os.environ["OMP_NUM_THREADS"] = "1"
-        venv = SubprocVecEnv([make_env(config, in_subprocess=True) for _ in range(config.n_envs)],
-                             start_method="forkserver")
+    from drake_ferl.rollout_workers import WorkerVecEnv
+
+    venv = WorkerVecEnv(config, config.workers)
     if stats_path is not None:
         return VecNormalize.load(str(stats_path), venv)
     ppo = config.ppo
@@ -79,11 +56,11 @@ def build_vec_env(config: TrainConfig, stats_path: Path | None = None):
 
 
 def build_model(config: TrainConfig, venv, run_dir: Path):
-    from stable_baselines3 import PPO
+    from drake_ferl.ppo import RolloutPPO
 
     ppo = config.ppo
     layers = [ppo.hidden_units] * ppo.hidden_layers
-    return PPO("MlpPolicy", venv, n_steps=config.n_steps, batch_size=ppo.batch_size,
+    return RolloutPPO("MlpPolicy", venv, n_steps=config.n_steps, batch_size=ppo.batch_size,
                learning_rate=ppo.learning_rate, ent_coef=ppo.ent_coef,
                clip_range=ppo.clip_range, gae_lambda=ppo.gae_lambda, n_epochs=ppo.n_epochs,
                gamma=ppo.gamma, target_kl=ppo.target_kl, seed=config.seed, device="cpu",
@@ -171,6 +148,7 @@ class TrainingMonitor(BaseCallback):
         self.episodes: list[tuple[float, float, float, bool]] = []
         self.recent: list[float] = []
         self.next_checkpoint = 0
+        self.trained_steps = 0  # env steps of the updates done (set after each update)
         self.bar = None
         self.start_steps = 0
         self.start_wall = 0.0
@@ -178,7 +156,7 @@ class TrainingMonitor(BaseCallback):
     def _on_training_start(self) -> None:
         from tqdm import tqdm
 
-        self.start_steps = self.num_timesteps
+        self.start_steps = self.trained_steps = self.num_timesteps = self.model.num_timesteps
         self.start_wall = time.perf_counter()
         every = self.config.checkpoint_every
         self.next_checkpoint = (self.num_timesteps // every + 1) * every
@@ -195,50 +173,47 @@ class TrainingMonitor(BaseCallback):
             self.venv.env_method("set_stairs_rise", self.stairs_rise)
 
     def _on_rollout_start(self) -> None:
-        # One torch thread while the workers step (policy inference is tiny), all of them for
+        # One torch thread while the envs step (policy inference is tiny), all of them for
         # the PPO update: two threads halve Table I's update time here.
         import torch
 
         torch.set_num_threads(1)
 
-    def _on_rollout_end_threads(self) -> None:
-        import torch
-
-        torch.set_num_threads(self.config.ppo.torch_threads)
-
     def wall(self) -> float:
         return self.wall_offset + time.perf_counter() - self.start_wall
 
     def _on_step(self) -> bool:
-        for info in self.locals["infos"]:
-            episode = info.get("episode")
-            if episode is not None:
-                seconds = episode["l"] * self.period
-                self.episodes.append((episode["r"], seconds, info["x"] / seconds,
-                                      info["reached_goal"]))
-                self.recent = (self.recent + [episode["r"]])[-20:]
-        n = self.training_env.num_envs
-        self.bar.update(n)
-        if self.num_timesteps % (50 * n) < n:
-            rate = (self.num_timesteps - self.start_steps) / max(
-                time.perf_counter() - self.start_wall, 1e-9)
-            reward = np.mean(self.recent) if self.recent else float("nan")
-            curriculum = (f", pushes <= {self.push_force_max:.0f} N"
-                          if self.config.push_curriculum.enabled else "")
-            if self.config.stairs_curriculum.enabled:
-                curriculum += f", rise {1000 * self.stairs_rise:.1f} mm"
-            self.bar.set_postfix_str(
-                f"sim {self.num_timesteps * self.period:,.0f} s, ep reward {reward:.0f}, "
-                f"{rate:,.0f} steps/s{curriculum}", refresh=False)
-        # Not at the last step: train() saves that checkpoint after the last update, and one
-        # name must not hold two different models (one before that update, one after).
-        if self.next_checkpoint <= self.num_timesteps < self.config.timesteps:
-            self.checkpoint(numbered=True)
-            self.next_checkpoint += self.config.checkpoint_every
-        return True
+        return True  # RolloutPPO reports once per rollout, in _on_rollout_end
 
     def _on_rollout_end(self) -> None:
-        steps = self.num_timesteps
+        """Take in the rollout's finished episodes and move the bar; then the update."""
+        import torch
+
+        rollout = self.locals["rollout"]
+        for episode in rollout.episodes:
+            seconds = episode["l"] * self.period
+            self.episodes.append((episode["r"], seconds, episode["x"] / seconds,
+                                  episode["reached_goal"]))
+            self.recent = (self.recent + [episode["r"]])[-20:]
+        steps = self.model.num_timesteps
+        self.bar.update(steps - self.bar.n)
+        rate = (steps - self.start_steps) / max(
+            time.perf_counter() - self.start_wall, 1e-9)
+        reward = np.mean(self.recent) if self.recent else float("nan")
+        curriculum = (f", pushes <= {self.push_force_max:.0f} N"
+                      if self.config.push_curriculum.enabled else "")
+        if self.config.stairs_curriculum.enabled:
+            curriculum += f", rise {1000 * self.stairs_rise:.1f} mm"
+        self.bar.set_postfix_str(
+            f"sim {steps * self.period:,.0f} s, ep reward {reward:.0f}, "
+            f"{rate:,.0f} steps/s{curriculum}")
+        torch.set_num_threads(self.config.ppo.torch_threads)
+
+    def on_update_end(self) -> None:
+        """After each PPO update (``RolloutPPO.update_listeners``): the learning-curve row of
+        the rollout it trained on, the curricula, and the checkpoints, all counting the steps
+        trained on so far."""
+        steps = self.num_timesteps = self.trained_steps = self.model.num_timesteps
         sim_s = steps * self.period
         full = self.config.env.episode_seconds - 1e-6
         goal = math.nan
@@ -258,8 +233,12 @@ class TrainingMonitor(BaseCallback):
         self._advance_curriculum(row_stats[4])
         self._advance_stairs(goal)
         write_progress(self.run_dir, self.rows)
-        self.checkpoint(numbered=False)
-        self._on_rollout_end_threads()
+        # Numbered, but not at the budget's end: train() saves that checkpoint after learn.
+        numbered = self.next_checkpoint <= steps < self.config.timesteps
+        if numbered:
+            while self.next_checkpoint <= steps:
+                self.next_checkpoint += self.config.checkpoint_every
+        self.checkpoint(numbered=numbered)
 
     def _advance_curriculum(self, full_length_fraction: float) -> None:
         """Raise the push ceiling by one step after an update the policy coped with."""
@@ -397,14 +376,15 @@ def _train(args: argparse.Namespace) -> int:
 def train(config: TrainConfig, run_dir: Path, resume: bool = False) -> int:
     """Train (or continue training) into ``run_dir``. Returns 0, or 130 when interrupted."""
     import torch
-    from stable_baselines3 import PPO
+
+    from drake_ferl.ppo import RolloutPPO
 
     torch.set_num_threads(config.ppo.torch_threads)
     state = read_state(run_dir) if resume else {}
     rows = read_progress(run_dir) if resume else []
     if resume:
         venv = build_vec_env(config, run_dir / NORMALIZATION_FILE)
-        model = PPO.load(run_dir / MODEL_FILE, env=venv, device="cpu",
+        model = RolloutPPO.load(run_dir / MODEL_FILE, env=venv, device="cpu",
                          tensorboard_log=str(run_dir / TENSORBOARD_DIR))
     elif config.init_from:
         venv, model = warm_start(config, run_dir)
@@ -418,6 +398,8 @@ def train(config: TrainConfig, run_dir: Path, resume: bool = False) -> int:
         venv.close()
         return 0
     monitor = TrainingMonitor(run_dir, config, venv, rows, state)
+    model.update_listeners.append(monitor.on_update_end)
+    trained_before = model.num_timesteps
     monitor.apply_curricula()
     previous = signal.signal(signal.SIGTERM, _raise_keyboard_interrupt)
     interrupted = False
@@ -430,6 +412,8 @@ def train(config: TrainConfig, run_dir: Path, resume: bool = False) -> int:
         signal.signal(signal.SIGTERM, previous)
         if monitor.bar is not None:
             monitor.bar.close()
+    # A rollout cut off by the interrupt was never trained on: count only the updates' steps.
+    model.num_timesteps = monitor.num_timesteps = max(monitor.trained_steps, trained_before)
     path = monitor.checkpoint(numbered=True)
     write_state(run_dir, monitor.state(finished=not interrupted))
     venv.close()
