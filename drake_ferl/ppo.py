@@ -83,8 +83,10 @@ class RolloutPPO(PPO):
                                   first=not getattr(self, "_workers_have_policy", False))
         self._workers_have_policy = True
         # The run's statistics take in the rollout at the update, with it or not at all.
+        # float64: np.mean over a float32 batch would also sum in float32
         self._pending_observations = (rollout.new_observations.reshape(
-            -1, rollout.new_observations.shape[-1]) if normalization.update else None)
+            -1, rollout.new_observations.shape[-1]).astype(np.float64)
+            if normalization.update else None)
         n_steps, n_envs = rollout.rewards.shape
         values, last_values, terminal_values = np.split(self._values(np.concatenate([
             rollout.observations.reshape(n_steps * n_envs, -1), rollout.last_observations,

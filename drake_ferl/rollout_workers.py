@@ -276,6 +276,7 @@ class WorkerVecEnv(VecEnv):
         self.order = np.argsort(np.concatenate(self.indices), kind="stable")
         self._local: RolloutWorker | None = None
         self._connections, self._processes = [], []
+        self._busy = False
         if workers == 1:
             self._local = RolloutWorker(config, self.indices[0])
             spaces = self._local.spaces
@@ -291,26 +292,41 @@ class WorkerVecEnv(VecEnv):
                 child.close()
                 self._connections.append(parent)
                 self._processes.append(process)
-            spaces = [self._receive(c) for c in self._connections][0]
+            spaces = self._call_started()
         super().__init__(n_envs, *spaces)
 
     # --- talking to the workers ------------------------------------------------------------
+    def _call_started(self):
+        """The spaces of the envs, once every worker has built its envs."""
+        answers = [self._receive(connection) for connection in self._connections]
+        for ok, payload in answers:
+            if not ok:
+                self.close()
+                raise WorkerError(f"a rollout worker could not build its envs:\n{payload}")
+        return answers[0][1]
+
     def _receive(self, connection):
+        """A worker's answer: ``(True, result)``, or ``(False, its traceback)``."""
         try:
             status, payload = connection.recv()
         except EOFError:
             raise WorkerError("a rollout worker died (see its output above)") from None
-        if status == "error":
-            raise WorkerError(f"a rollout worker failed:\n{payload}")
-        return payload
+        return status == "ok", payload
 
     def _call(self, command: str, *args) -> list:
-        """``command`` on every worker, results in worker order."""
+        """``command`` on every worker, results in worker order. Every answer is read before
+        a failure is raised, so the pipes stay in step for the next call."""
         if self._local is not None:
             return [getattr(self._local, command)(*args)]
+        self._busy = True  # until every answer is in (an interrupt may cut the wait short)
         for connection in self._connections:
             connection.send((command, args))
-        return [self._receive(connection) for connection in self._connections]
+        answers = [self._receive(connection) for connection in self._connections]
+        self._busy = False
+        for ok, payload in answers:
+            if not ok:
+                raise WorkerError(f"a rollout worker failed:\n{payload}")
+        return [payload for _, payload in answers]
 
     def _in_env_order(self, per_worker: list[list]) -> list:
         flat = [item for items in per_worker for item in items]
@@ -373,13 +389,15 @@ class WorkerVecEnv(VecEnv):
             self._local = None
             return
         for connection, process in zip(self._connections, self._processes, strict=True):
-            try:
-                connection.send(("close", ()))
-                connection.recv()
-            except (OSError, EOFError):
-                pass
-            process.join(timeout=10)
+            if not self._busy:  # a worker in mid-rollout (after an interrupt) is just stopped
+                try:
+                    connection.send(("close", ()))
+                    connection.recv()
+                except (OSError, EOFError):
+                    pass
+                process.join(timeout=10)
             if process.is_alive():
                 process.terminate()
+                process.join(timeout=10)
             connection.close()
         self._connections, self._processes = [], []
