@@ -8,7 +8,12 @@ It reports the real-time factor (simulated seconds per wall-clock second) of
   TrajectorySource, with no Python system at all, advanced in one AdvanceTo call.
 - the Gymnasium env: env steps per second (20 ms each) and real-time factor for one env in
   one process and for ``--n-envs`` SubprocVecEnv workers (zero actions: the reference walks);
-- one PPO update at Table I's sizes (20480 samples, batch 2048, 4 epochs, 3 x 512 networks).
+- one PPO update at Table I's sizes (20480 samples, batch 2048, 4 epochs, 3 x 512 networks);
+- training: a real ``python -m drake_ferl.train`` run of the main job's config for two updates
+  (40,960 env steps), timed from the process's start to its end, in env steps per second; with
+  ``--baseline-tree DIR`` the same run of the code in DIR (a ``git worktree`` of an older
+  commit) in the same rounds; and two such runs side by side with one worker each (the
+  sweep's layout), in env steps per second of both together.
 Timing belongs here, never in the tests.
 """
 
@@ -16,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import functools
 import platform
 import sys
 import tempfile
@@ -24,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_ferl.cli import UsageError, run_main, write_json
+from drake_ferl.cli import UsageError, check_writable, run_main, write_json
 from drake_ferl.config import Scenario, with_overrides
 
 
@@ -34,6 +40,9 @@ class BenchConfig:
     repeats: int = 5  # interleaved rounds; the best round of each figure is reported
     n_envs: int = 2  # SubprocVecEnv workers for the vector-env figure
     ppo_update: bool = True  # also time one PPO update at Table I's sizes
+    train_timesteps: int = 40_960  # env steps of each timed training run (two updates)
+    train: bool = True  # also time real training runs
+    baseline_tree: str | None = None  # a source tree of older code, timed beside this one
 
 
 def _env_steps_per_second(scenario: Scenario, seconds: float) -> float:
@@ -51,10 +60,18 @@ def _env_steps_per_second(scenario: Scenario, seconds: float) -> float:
 
 
 def _vec_env_steps_per_second(n_envs: int, seconds: float) -> float:
-    from drake_ferl.config import TrainConfig
-    from drake_ferl.train import build_vec_env
+    """SB3's SubprocVecEnv, stepped in lockstep from this process (the layout training used
+    before ``rollout_workers``), zero actions."""
+    import os
 
-    venv = build_vec_env(TrainConfig(n_envs=n_envs))
+    from stable_baselines3.common.vec_env import SubprocVecEnv
+
+    from drake_ferl.config import TrainConfig
+    from drake_ferl.rollout_workers import make_env
+
+    os.environ["OMP_NUM_THREADS"] = "1"
+    venv = SubprocVecEnv([functools.partial(make_env, TrainConfig()) for _ in range(n_envs)],
+                         start_method="forkserver")
     venv.reset()
     steps = int(round(seconds / TrainConfig().scenario.sim.control_period))
     action = np.zeros((n_envs, 10), np.float32)
@@ -64,6 +81,54 @@ def _vec_env_steps_per_second(n_envs: int, seconds: float) -> float:
     rate = steps * n_envs / (time.perf_counter() - start)
     venv.close()
     return rate
+
+
+MAIN_JOB_CONFIG = Path("drake_ferl") / "configs" / "ferl_walk.yaml"  # relative to a tree
+
+
+def _tree_env(tree: Path) -> dict:
+    import os
+
+    return {**os.environ, "PYTHONPATH": str(tree), "PYTHONWARNINGS": "ignore"}
+
+
+def check_tree(tree: Path) -> str:
+    """The commit of source tree ``tree``, after checking that Python imports drake_ferl from
+    it (and not from the installed package) when it is on PYTHONPATH."""
+    import subprocess
+
+    if not (tree / "drake_ferl" / "train.py").is_file():
+        raise UsageError(f"--baseline-tree {tree} has no drake_ferl/train.py")
+    found = subprocess.run([sys.executable, "-c", "import drake_ferl; print(drake_ferl.__file__)"],
+                           cwd=tempfile.gettempdir(), env=_tree_env(tree), capture_output=True,
+                           text=True)
+    if found.returncode != 0 or not Path(found.stdout.strip()).is_relative_to(tree.resolve()):
+        raise UsageError(f"--baseline-tree {tree}: Python does not import drake_ferl from it "
+                         f"({found.stdout.strip() or found.stderr.strip()[-300:]})")
+    commit = subprocess.run(["git", "-C", str(tree), "rev-parse", "HEAD"], capture_output=True,
+                            text=True)
+    return commit.stdout.strip() or "unknown"
+
+
+def _train_steps_per_second(tree: Path, timesteps: int, copies: int = 1,
+                            extra: tuple[str, ...] = ()) -> float:
+    """Env steps per second of ``copies`` concurrent ``train`` runs of the code in ``tree``,
+    each timed from its process's start to its end (imports and diagram builds included)."""
+    import subprocess
+
+    tree = tree.resolve()
+    with tempfile.TemporaryDirectory() as folder:
+        start = time.perf_counter()
+        processes = [subprocess.Popen(
+            [sys.executable, "-m", "drake_ferl.train", "--config", str(tree / MAIN_JOB_CONFIG),
+             "--timesteps", str(timesteps), "--run-dir", str(Path(folder) / f"run{i}"),
+             *extra], cwd=folder, env=_tree_env(tree), stdout=subprocess.DEVNULL,
+            stderr=subprocess.PIPE, text=True) for i in range(copies)]
+        for process in processes:
+            _, err = process.communicate()
+            if process.returncode != 0:
+                raise RuntimeError(f"bench: training in {tree} failed:\n{err[-2000:]}")
+        return copies * timesteps / (time.perf_counter() - start)
 
 
 def _ppo_update_seconds(threads: int) -> float:
@@ -155,7 +220,7 @@ def _bare_plant_rtf(scenario: Scenario, seconds: float) -> float:
     return seconds / (time.perf_counter() - start)
 
 
-def measure(config: BenchConfig, scenario: Scenario) -> dict:
+def measure(config: BenchConfig, scenario: Scenario, baseline_commit: str | None = None) -> dict:
     """Real-time factors, measured in ``repeats`` interleaved rounds.
 
     This machine's speed drifts by 2x within seconds (shared cores), and noise only ever slows
@@ -164,17 +229,28 @@ def measure(config: BenchConfig, scenario: Scenario) -> dict:
     ratio (env / bare plant, ...) is the ratio of the two best figures; the JSON keeps every
     round.
     """
+    from drake_ferl.config import PACKAGE_ROOT
+
     period = scenario.sim.control_period
     rounds = []
     for _ in range(config.repeats):
-        rounds.append({
+        figures = {
             "closed_loop_rtf": _closed_loop_rtf(scenario, config.seconds, False),
             "closed_loop_with_pusher_rtf": _closed_loop_rtf(scenario, config.seconds, True),
             "bare_plant_rtf": _bare_plant_rtf(scenario, config.seconds),
             "env_steps_per_second": _env_steps_per_second(scenario, config.seconds),
             "vec_env_steps_per_second": _vec_env_steps_per_second(config.n_envs,
                                                                   config.seconds),
-        })
+        }
+        if config.train:
+            figures["train_steps_per_second"] = _train_steps_per_second(
+                PACKAGE_ROOT, config.train_timesteps)
+            figures["train_two_runs_steps_per_second"] = _train_steps_per_second(
+                PACKAGE_ROOT, config.train_timesteps, copies=2, extra=("--workers", "1"))
+            if config.baseline_tree:
+                figures["baseline_train_steps_per_second"] = _train_steps_per_second(
+                    Path(config.baseline_tree), config.train_timesteps)
+        rounds.append(figures)
     results = {key: max(r[key] for r in rounds) for key in rounds[0]}
 
     def best_ratio(numerator, denominator, scale=1.0):
@@ -187,6 +263,17 @@ def measure(config: BenchConfig, scenario: Scenario) -> dict:
     results["vec_env_rtf"] = results["vec_env_steps_per_second"] * period
     results["vec_env_speedup_over_env"] = best_ratio("vec_env_steps_per_second",
                                                      "env_steps_per_second")
+    if config.train:
+        results["train_fraction_of_env"] = best_ratio("train_steps_per_second",
+                                                      "env_steps_per_second")
+        results["train_two_runs_fraction_of_env"] = best_ratio(
+            "train_two_runs_steps_per_second", "env_steps_per_second")
+        results["train_minutes_per_million_steps"] = 1e6 / results["train_steps_per_second"] / 60
+        if config.baseline_tree:
+            results["baseline_train_fraction_of_env"] = best_ratio(
+                "baseline_train_steps_per_second", "env_steps_per_second")
+            results["train_speedup_over_baseline"] = best_ratio(
+                "train_steps_per_second", "baseline_train_steps_per_second")
     results["rounds"] = rounds
     if config.ppo_update:
         results["ppo_update_seconds_1_thread"] = _ppo_update_seconds(1)
@@ -195,6 +282,10 @@ def measure(config: BenchConfig, scenario: Scenario) -> dict:
                            "control_period": scenario.sim.control_period,
                            "contact_approximation": scenario.sim.contact_approximation,
                            "simulated_seconds": config.seconds, "repeats": config.repeats,
+                           "train_timesteps": config.train_timesteps,
+                           "train_config": str(MAIN_JOB_CONFIG),
+                           "baseline_tree": config.baseline_tree,
+                           "baseline_commit": baseline_commit,
                            "machine": f"{platform.machine()}, {platform.python_version()}"}
     return results
 
@@ -205,18 +296,32 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--repeats", type=int, help=f"runs per figure (default {BenchConfig.repeats})")
     p.add_argument("--n-envs", type=int, help=f"vector-env workers (default {BenchConfig.n_envs})")
     p.add_argument("--no-ppo", action="store_true", help="skip the PPO update timing")
+    p.add_argument("--no-train", action="store_true", help="skip the training runs")
+    p.add_argument("--train-timesteps", type=int,
+                   help=f"env steps of each timed training run (default {BenchConfig.train_timesteps:,})")
+    p.add_argument("--baseline-tree", metavar="DIR",
+                   help="also time training with the code in DIR (e.g. a git worktree of an "
+                        "older commit), in the same rounds")
     p.add_argument("--json", type=Path, help="also write the figures as JSON")
     return p
 
 
 def _bench(args: argparse.Namespace) -> int:
     config = with_overrides(BenchConfig(), seconds=args.seconds, repeats=args.repeats,
-                            n_envs=args.n_envs, ppo_update=False if args.no_ppo else None)
+                            n_envs=args.n_envs, ppo_update=False if args.no_ppo else None,
+                            train=False if args.no_train else None,
+                            train_timesteps=args.train_timesteps,
+                            baseline_tree=args.baseline_tree)
     if config.seconds <= 0 or config.repeats < 1 or config.n_envs < 1:
         raise UsageError(f"--seconds must be > 0, --repeats >= 1 and --n-envs >= 1, got "
                          f"{config.seconds}, {config.repeats}, {config.n_envs}")
+    if config.train_timesteps < 1:
+        raise UsageError(f"--train-timesteps must be >= 1, got {config.train_timesteps}")
+    if args.json is not None:
+        check_writable(args.json)
+    commit = check_tree(Path(config.baseline_tree)) if config.baseline_tree else None
     scenario = Scenario()
-    results = measure(config, scenario)
+    results = measure(config, scenario, commit)
     s = results["settings"]
     print(f"plant step {s['time_step'] * 1e3:.1f} ms, control period "
           f"{s['control_period'] * 1e3:.1f} ms, {s['contact_approximation']} SAP, "
@@ -234,6 +339,19 @@ def _bench(args: argparse.Namespace) -> int:
     if config.ppo_update:
         print(f"  PPO update at Table I sizes: {results['ppo_update_seconds_1_thread']:.2f} s "
               f"(1 torch thread), {results['ppo_update_seconds_2_threads']:.2f} s (2 threads)")
+    if config.train:
+        print(f"  training ({config.train_timesteps:,} env steps of {MAIN_JOB_CONFIG}, start to end): "
+              f"{results['train_steps_per_second']:6.0f} steps/s = "
+              f"{results['train_fraction_of_env']:.2f} x one env "
+              f"({results['train_minutes_per_million_steps']:.1f} min per million steps)")
+        print(f"  two such runs side by side, 1 worker each: "
+              f"{results['train_two_runs_steps_per_second']:6.0f} steps/s in all = "
+              f"{results['train_two_runs_fraction_of_env']:.2f} x one env")
+        if config.baseline_tree:
+            print(f"  the same training with {config.baseline_tree} ({commit[:10]}): "
+                  f"{results['baseline_train_steps_per_second']:6.0f} steps/s = "
+                  f"{results['baseline_train_fraction_of_env']:.2f} x one env; now "
+                  f"{results['train_speedup_over_baseline']:.2f} x faster")
     if args.json:
         write_json(args.json, results)
     return 0

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from drake_ferl.config import ConfigError, atomic_write_text
+from drake_ferl.policy_files import RunFolderError
 from drake_ferl.robot import ModelError
 
 USAGE_ERROR = 2
@@ -31,9 +32,24 @@ def run_main(body: Callable[[argparse.Namespace], int], parser: argparse.Argumen
     args.argv = argv
     try:
         return body(args)
-    except (UsageError, ConfigError, ModelError) as error:
+    except (UsageError, ConfigError, ModelError, RunFolderError) as error:
         print(f"{parser.prog}: error: {error}", file=sys.stderr)
         return USAGE_ERROR
+
+
+def check_writable(path: str | Path) -> None:
+    """Refuse an output file that cannot be written, before any work starts: its folder must
+    exist and be writable, and the path must not be a folder itself."""
+    import os
+
+    path = Path(path)
+    folder = path.parent if str(path.parent) else Path(".")
+    if path.is_dir():
+        raise UsageError(f"output {path} is a directory, not a file")
+    if not folder.is_dir():
+        raise UsageError(f"output {path}: folder {folder} does not exist")
+    if not os.access(folder, os.W_OK) or (path.exists() and not os.access(path, os.W_OK)):
+        raise UsageError(f"output {path} is not writable")
 
 
 def write_json(path: str | Path, data: dict) -> None:

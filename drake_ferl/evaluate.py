@@ -168,11 +168,14 @@ def sweep_checkpoints(run_dir: Path, env: EnvConfig, *, episodes: int, seed: int
                       min_steps: int = 0, verbose: bool = True) -> list[dict]:
     """Evaluate every numbered checkpoint of ``run_dir`` from ``min_steps`` env steps on: one
     row each, oldest first."""
-    from drake_ferl.policy_io import load_policy
+    from drake_ferl.policy_files import policy_paths
+    from drake_ferl.policy_io import checkpoint_steps, load_policy
     from drake_ferl.runs import CHECKPOINT_DIR
 
-    paths = [p for p in sorted((Path(run_dir) / CHECKPOINT_DIR).glob("model_*.zip"))
-             if int(p.stem.split("_")[-1]) >= min_steps]
+    folder = Path(run_dir) / CHECKPOINT_DIR
+    saved = {checkpoint_steps(p) for pattern in ("model_*.zip", "policy_*.pt")
+             for p in folder.glob(pattern)} - {None}
+    paths = [policy_paths(folder, steps)[0] for steps in sorted(saved) if steps >= min_steps]
     if not paths:
         raise UsageError(f"run folder {run_dir} has no checkpoints"
                          + (f" from {min_steps:,} env steps on" if min_steps else ""))

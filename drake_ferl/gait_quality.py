@@ -400,16 +400,25 @@ def _title(label: str, scenario, metrics: dict) -> str:
         kind = "reference alone (w = 0)"
     if not metrics["survived"]:
         return f"{label}: {kind}; fell at {metrics['fall_time']:.2f} s"
+    if "mean_vx" not in metrics:  # a rollout too short for the gait metrics
+        return f"{label}: {kind}; stayed up"
     return f"{label}: {kind}; stayed up, {metrics['mean_vx']:.3f} m/s forward"
 
 
 def _line(label: str, m: dict) -> str:
     if not m["valid"]:
+        if m.get("fall_time") is None:
+            return f"{label}: stayed up, but the rollout is too short for gait metrics"
         return f"{label}: fell at {m['fall_time']:.2f} s, too early for gait metrics"
-    return (f"{label}: correlation {m['reference_correlation']:.2f}, duty {m['duty_factor_mean']:.2f}"
-            f" (asym {m['duty_factor_asymmetry']:.2f}), clearance {m['foot_clearance_mm']:.1f} mm,"
-            f" |dq_cmd| {m['command_step_mean']:.4f} rad, HF {m['command_high_frequency_fraction']:.3f},"
-            f" peak torque {m['torque_peak']:.2f} N m ({m['torque_peak_fraction']:.0%})")
+
+    def f(name: str, spec: str) -> str:  # a metric that the rollout could not give: n/a
+        return "n/a" if m.get(name) is None else format(m[name], spec)
+
+    return (f"{label}: correlation {f('reference_correlation', '.2f')}, duty "
+            f"{f('duty_factor_mean', '.2f')} (asym {f('duty_factor_asymmetry', '.2f')}), clearance "
+            f"{f('foot_clearance_mm', '.1f')} mm, |dq_cmd| {f('command_step_mean', '.4f')} rad, "
+            f"HF {f('command_high_frequency_fraction', '.3f')}, peak torque "
+            f"{f('torque_peak', '.2f')} N m ({f('torque_peak_fraction', '.0%')})")
 
 
 def main(argv: list[str] | None = None) -> int:

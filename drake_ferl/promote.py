@@ -20,7 +20,13 @@ from pathlib import Path
 
 from drake_ferl.cli import UsageError, run_main, write_json
 from drake_ferl.evaluate import run_env_config, sweep_checkpoints
-from drake_ferl.policy_io import CONFIG_FILE, MODEL_FILE, NORMALIZATION_FILE, normalization_path_for
+from drake_ferl.policy_files import policy_paths
+from drake_ferl.policy_io import (
+    CONFIG_FILE,
+    MODEL_FILE,
+    NORMALIZATION_FILE,
+    normalization_path_for,
+)
 from drake_ferl.runs import CHECKPOINT_DIR, COMMAND_FILE, GIT_FILE, PROGRESS_FILE, STATE_FILE
 
 SELECTION_FILE = "selection.json"
@@ -37,17 +43,24 @@ def best_checkpoint(table: list[dict]) -> dict:
     return max(table, key=lambda row: (row["survived_fraction"], row["return"]))
 
 
-def export_run(run_dir: Path, checkpoint: Path, out: Path) -> None:
-    """Copy ``checkpoint`` (as model.zip, with its statistics) and the run's small files."""
+def export_run(run_dir: Path, steps: int, out: Path, slim: bool = False) -> None:
+    """Copy the checkpoint of ``steps`` env steps as the folder's policy (its safe policy and
+    statistics files, and unless ``slim`` SB3's model and VecNormalize pickles, which warm
+    starts need) with the run's small files."""
     out.mkdir(parents=True, exist_ok=True)
-    pairs = [(checkpoint, MODEL_FILE), (normalization_path_for(checkpoint), NORMALIZATION_FILE)]
-    pairs += [(run_dir / name, name) for name in (CONFIG_FILE, COMMAND_FILE, GIT_FILE,
-                                                   PROGRESS_FILE, STATE_FILE)]
-    for source, name in pairs:
+    checkpoints = run_dir / CHECKPOINT_DIR
+    pairs = list(zip(policy_paths(checkpoints, steps), policy_paths(out), strict=True))
+    if not slim:
+        model = checkpoints / f"model_{steps:09d}.zip"
+        pairs += [(model, out / MODEL_FILE),
+                  (normalization_path_for(model), out / NORMALIZATION_FILE)]
+    pairs += [(run_dir / name, out / name) for name in (CONFIG_FILE, COMMAND_FILE, GIT_FILE,
+                                                         PROGRESS_FILE, STATE_FILE)]
+    for source, target in pairs:
         if source.is_file():
-            tmp = out / f".{name}.tmp"
+            tmp = target.with_name(f".{target.name}.tmp")
             shutil.copyfile(source, tmp)
-            tmp.replace(out / name)
+            tmp.replace(target)
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -66,6 +79,8 @@ def _parser() -> argparse.ArgumentParser:
                    help="validate with the paper's pushes on (default: as the run trained)")
     p.add_argument("--force-range", type=float, nargs=2, metavar=("MIN", "MAX"),
                    help="validate with pushes of this range [N] (implies --perturb)")
+    p.add_argument("--slim", action="store_true",
+                   help="the safe policy files only, without SB3's pickles (no warm starts)")
     p.add_argument("--force", action="store_true", help="overwrite a non-empty --out")
     return p
 
@@ -86,7 +101,7 @@ def _promote(args: argparse.Namespace) -> int:
     best = best_checkpoint(table)
     if args.out.exists():
         shutil.rmtree(args.out)
-    export_run(args.run_dir, args.run_dir / CHECKPOINT_DIR / best["checkpoint"], args.out)
+    export_run(args.run_dir, best["env_steps"], args.out, slim=args.slim)
     write_json(args.out / SELECTION_FILE, {
         "run_dir": str(args.run_dir), "chosen": best, "rule": __doc__.strip().splitlines()[-1],
         "episodes": args.episodes, "seed": args.seed, "perturb": env.perturbation.enabled,

@@ -103,7 +103,8 @@ def _add_one(rms: RunningMeanStd, x: np.ndarray) -> None:
     rms.count = total
 
 
-def _make_env(config: TrainConfig):
+def make_env(config: TrainConfig):
+    """One env of a training run (picklable as a factory: `functools.partial(make_env, c)`)."""
     from drake_ferl.env import KHR3HVEnv
 
     return KHR3HVEnv(scenario=config.scenario, env_config=config.env)
@@ -113,7 +114,7 @@ class _EnvSlot:
     """One env and what SB3's VecEnv, VecNormalize and Monitor keep for it between steps."""
 
     def __init__(self, config: TrainConfig, index: int) -> None:
-        self.env = _make_env(config)
+        self.env = make_env(config)
         self.index = index
         self.noise = np.random.default_rng([config.seed, index, 7541])
         self.reset_seed: int | None = config.seed + index  # SB3 seeds env i with seed + i
@@ -265,6 +266,13 @@ class WorkerError(RuntimeError):
     """A rollout worker failed; the message carries its traceback."""
 
 
+class WorkerDied(WorkerError):
+    """A rollout worker process is gone (a segfault in Drake, the OOM killer, ...)."""
+
+
+WORKER_DIED_EXIT = 75  # train's exit status then: the run can be resumed (EX_TEMPFAIL)
+
+
 class WorkerVecEnv(VecEnv):
     """The run's ``n_envs`` envs, dealt in turn to ``workers`` processes (one worker: this
     process). PPO sees a VecEnv; ``drake_ferl.ppo.RolloutPPO`` collects through ``collect``."""
@@ -310,7 +318,7 @@ class WorkerVecEnv(VecEnv):
         try:
             status, payload = connection.recv()
         except EOFError:
-            raise WorkerError("a rollout worker died (see its output above)") from None
+            raise WorkerDied("a rollout worker died (see its output above)") from None
         return status == "ok", payload
 
     def _call(self, command: str, *args) -> list:

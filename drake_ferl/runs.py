@@ -6,8 +6,12 @@ A run folder holds everything needed to reproduce, evaluate and resume a run:
     command.txt          the command lines that created and resumed it
     git.txt              the git commit (and whether the tree had uncommitted changes)
     model.zip            the latest model (SB3 PPO) ...
-    vecnormalize.pkl     ... and its VecNormalize statistics, always saved together
-    checkpoints/         model_<steps>.zip and vecnormalize_<steps>.pkl, every checkpoint
+    vecnormalize.pkl     ... and its VecNormalize statistics, always saved together (pickles:
+                         read by train --resume and --init-from only)
+    policy.pt            the same model's actor (weights only) and its statistics as JSON:
+    normalization.json   what every command that runs a policy reads (policy_files)
+    checkpoints/         model_<steps>.zip, vecnormalize_<steps>.pkl, policy_<steps>.pt and
+                         normalization_<steps>.json, every checkpoint
     progress.csv         the learning curve, one row per PPO update
     state.json           counters for resuming (env steps, wall-clock seconds)
     tb/                  TensorBoard events
@@ -23,6 +27,7 @@ import sys
 from pathlib import Path
 
 from drake_ferl.config import PACKAGE_ROOT, TrainConfig, atomic_write_text, save_yaml
+from drake_ferl.policy_files import policy_paths, save_policy_files
 from drake_ferl.policy_io import CONFIG_FILE, MODEL_FILE, NORMALIZATION_FILE
 
 CHECKPOINT_DIR = "checkpoints"
@@ -73,15 +78,17 @@ def write_state(run_dir: Path, state: dict) -> None:
 
 
 def save_model_and_statistics(model, venv, run_dir: Path, steps: int | None = None) -> Path:
-    """Save the model with its VecNormalize statistics next to it, each through a temporary
-    file and a rename. ``steps`` also keeps a numbered copy under checkpoints/."""
-    targets = [(run_dir / MODEL_FILE, run_dir / NORMALIZATION_FILE)]
+    """Save the model with its VecNormalize statistics next to it, and the safe pair (actor
+    weights, statistics as JSON), each through a temporary file and a rename. ``steps`` also
+    keeps a numbered copy under checkpoints/."""
+    targets = [(run_dir / MODEL_FILE, run_dir / NORMALIZATION_FILE, policy_paths(run_dir))]
     if steps is not None:
         folder = run_dir / CHECKPOINT_DIR
         folder.mkdir(parents=True, exist_ok=True)
         targets.append((folder / f"model_{steps:09d}.zip",
-                        folder / f"vecnormalize_{steps:09d}.pkl"))
-    for model_path, stats_path in targets:
+                        folder / f"vecnormalize_{steps:09d}.pkl", policy_paths(folder, steps)))
+    for model_path, stats_path, safe in targets:
+        save_policy_files(model.policy, venv, *safe)
         tmp_model = model_path.with_name(f".{model_path.stem}.tmp.zip")
         model.save(tmp_model)
         tmp_stats = stats_path.with_name(f".{stats_path.name}.tmp")

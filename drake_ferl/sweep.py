@@ -23,12 +23,12 @@ resumes interrupted trainings from their last checkpoint (``train --resume``), c
 finished ones when ``--timesteps`` grew, and redoes an evaluation older than its model. A
 folder made with other settings than the grid's is refused, never overwritten.
 
-Backends. ``local`` runs ``--parallel`` runs at once, each in its own process (one env each
-by default: two single-env trainings share 2 cores better than one with two SubprocVecEnv
-workers). ``--backend ray [--address ADDR]`` sends each run out as one Ray task of ``n_envs``
-CPUs; the task runs the same commands on whichever node takes it, so OUT must be a folder
-every node can reach under the same path (a shared file system), and drake_ferl must be
-installed on every node.
+Backends. ``local`` runs ``--parallel`` runs at once, each in its own process with
+``workers`` rollout processes (by default two runs of one process each: see the README's
+speed section for the layouts measured). ``--backend ray [--address ADDR]`` sends each run
+out as one Ray task of ``workers`` CPUs; the task runs the same commands on whichever node
+takes it, so OUT must be a folder every node can reach under the same path (a shared file
+system), and drake_ferl must be installed on every node.
 
 Ctrl-C or SIGTERM stops the running trainings, each with a checkpoint (they get SIGTERM
 once, from here), and exits 130; the same command then resumes. A training that dies from a
@@ -119,7 +119,8 @@ class SweepConfig:
 
     entries: list[SweepEntry] = dataclasses.field(default_factory=weight_sweep)
     timesteps: int = PAPER_BUDGET_ENV_STEPS  # env steps per training run
-    n_envs: int = 1  # env workers per run (its CPUs on Ray)
+    n_envs: int | None = None  # envs per run (None: TrainConfig's)
+    workers: int = 1  # rollout processes per run (its CPUs on Ray)
     parallel: int = 2  # local backend: runs at once
     base_config: str | None = None  # a TrainConfig YAML under every run (the grid's flags win)
     gait: str | None = None  # a gait YAML for every run (default: the default gait)
@@ -137,7 +138,8 @@ class SweepConfig:
         repeated = sorted({n for n in names if names.count(n) > 1})
         _require(not repeated, f"entry names repeat: {', '.join(repeated)}")
         _require(self.timesteps > 0, f"timesteps must be > 0, got {self.timesteps}")
-        _require(self.n_envs >= 1, f"n_envs must be >= 1, got {self.n_envs}")
+        _require(self.n_envs is None or self.n_envs >= 1, f"n_envs must be >= 1, got {self.n_envs}")
+        _require(self.workers >= 1, f"workers must be >= 1, got {self.workers}")
         _require(self.parallel >= 1, f"parallel must be >= 1, got {self.parallel}")
         _require(self.crash_retries >= 0,
                  f"crash_retries must be >= 0, got {self.crash_retries}")
@@ -188,9 +190,11 @@ def _resolved(path: str | None) -> str | None:
 
 def train_command(config: SweepConfig, entry: SweepEntry, seed: int, run_dir: Path) -> list[str]:
     command = [PYTHON, "-m", "drake_ferl.train", "--run-dir", str(run_dir), "--seed", str(seed),
-               "--timesteps", str(config.timesteps), "--n-envs", str(config.n_envs),
+               "--timesteps", str(config.timesteps), "--workers", str(config.workers),
                "--task", entry.task]
     command += ["--weight", f"{entry.weight:g}"] if entry.reference else ["--no-reference"]
+    if config.n_envs is not None:
+        command += ["--n-envs", str(config.n_envs)]
     if entry.perturb:
         command.append("--perturb")
     config_file = entry_config_file(config, entry)
@@ -244,7 +248,7 @@ def trained_steps(run_dir: Path) -> int:
 
 # A run folder may differ from its grid entry in these fields only: a finished run is
 # extended when the grid's budget grows.
-EXTENSIBLE_FIELDS = frozenset({"timesteps"})
+EXTENSIBLE_FIELDS = frozenset({"timesteps", "workers"})  # workers: a layout, not a setting
 SHOWN_DIFFERENCES = 6  # a refusal names at most this many fields
 
 
@@ -337,7 +341,7 @@ def plan(config: SweepConfig, out: Path, only: list[str] | None = None) -> list[
                 if run_dir.exists():  # a folder whose first checkpoint never came
                     command.append("--force")
             elif steps < config.timesteps or not read_state(run_dir).get("finished", False):
-                command = resume_command(run_dir, config.timesteps)
+                command = resume_command(run_dir, config.timesteps, config.workers)
         evaluations = tuple((name, tuple(cmd)) for name, cmd in
                             evaluation_commands(config, entry, run_dir)
                             if command is not None or _stale(run_dir / name, run_dir))
@@ -349,9 +353,10 @@ def plan(config: SweepConfig, out: Path, only: list[str] | None = None) -> list[
     return jobs
 
 
-def resume_command(run_dir: Path, timesteps: int) -> list[str]:
-    return [PYTHON, "-m", "drake_ferl.train", "--resume", str(run_dir), "--timesteps",
-            str(timesteps)]
+def resume_command(run_dir: Path, timesteps: int, workers: int | None = None) -> list[str]:
+    command = [PYTHON, "-m", "drake_ferl.train", "--resume", str(run_dir), "--timesteps",
+               str(timesteps)]
+    return command + (["--workers", str(workers)] if workers is not None else [])
 
 
 def job_state(job: Job) -> str:
@@ -412,9 +417,12 @@ def stop_children() -> None:
 
 
 def crashed(returncode: int) -> bool:
-    """Killed by a signal that the sweep did not send: a segfault, an abort, the OOM killer."""
-    return (returncode < 0 and returncode not in (-signal.SIGTERM, -signal.SIGINT)
-            and not _stopping.is_set())
+    """Killed by a signal that the sweep did not send (a segfault, an abort, the OOM killer),
+    or stopped because one of its rollout workers was."""
+    from drake_ferl.rollout_workers import WORKER_DIED_EXIT
+
+    return ((returncode < 0 and returncode not in (-signal.SIGTERM, -signal.SIGINT))
+            or returncode == WORKER_DIED_EXIT) and not _stopping.is_set()
 
 
 def _train_with_retries(job: Job, log: Path) -> tuple[int, int]:
@@ -483,8 +491,8 @@ def run_local(jobs: list[Job], parallel: int, on_result) -> None:
 def run_ray(jobs: list[Job], config: SweepConfig, on_result, address: str | None) -> None:
     from drake_ferl.ray_backend import run_ray_tasks
 
-    run_ray_tasks(execute, [(job,) for job in jobs], num_cpus=config.n_envs,
-                  on_result=on_result, address=address, local_cpus=config.parallel * config.n_envs)
+    run_ray_tasks(execute, [(job,) for job in jobs], num_cpus=config.workers,
+                  on_result=on_result, address=address, local_cpus=config.parallel * config.workers)
 
 
 class ProgressPoller:

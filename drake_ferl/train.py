@@ -1,9 +1,12 @@
 """``python -m drake_ferl.train``: PPO (stable-baselines3) on the KHR-3HV FERL task.
 
 The defaults are the paper's Table I (``PPOConfig``) on the walking task with w = 0.2.
-Training runs in ``--n-envs`` SubprocVecEnv workers, each building its own Drake diagram.
-Ctrl-C or SIGTERM saves a checkpoint before exiting; ``--resume RUN_DIR`` continues with the
-step counters intact. See ``drake_ferl.runs`` for what the run folder holds.
+Each update's samples come from ``--n-envs`` envs dealt to ``--workers`` processes, each
+building its own Drake diagrams and stepping them with its own copy of the actor
+(``drake_ferl.rollout_workers``). Ctrl-C or SIGTERM saves the model of the last complete
+update before exiting; ``--resume RUN_DIR`` continues from it, counting only the steps that
+were trained on, and ends where an uninterrupted run would: after the update that reaches the
+budget. See ``drake_ferl.runs`` for what the run folder holds.
 """
 
 from __future__ import annotations
@@ -301,7 +304,10 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--no-reference", action="store_true", help="plain RL: no reference gait")
     p.add_argument("--perturb", action="store_true", help="the paper's random pushes, on")
     p.add_argument("--timesteps", type=int, help=f"env steps in all (default {d.timesteps:,})")
-    p.add_argument("--n-envs", type=int, help=f"parallel env workers (default {d.n_envs})")
+    p.add_argument("--n-envs", type=int, help=f"envs that collect each update (default {d.n_envs})")
+    p.add_argument("--workers", type=int,
+                   help=f"rollout processes the envs are dealt to; 1: this process "
+                        f"(default {d.workers})")
     p.add_argument("--seed", type=int, help=f"default {d.seed}")
     p.add_argument("--gait", type=Path, metavar="FILE.yaml", help="reference gait parameters")
     p.add_argument("--config", type=Path, metavar="FILE.yaml",
@@ -330,7 +336,8 @@ def resolve_config(args: argparse.Namespace) -> TrainConfig:
     env = with_overrides(config.env, task=args.task, perturbation=perturbation)
     return with_overrides(
         config, scenario=dataclasses.replace(scenario, control=control, gait=gait), env=env,
-        timesteps=args.timesteps, n_envs=args.n_envs, seed=args.seed, init_from=args.init_from)
+        timesteps=args.timesteps, n_envs=args.n_envs, workers=args.workers, seed=args.seed,
+        init_from=args.init_from)
 
 
 def config_from_command(argv: list[str]) -> TrainConfig:
@@ -358,6 +365,8 @@ def _train(args: argparse.Namespace) -> int:
             if args.timesteps <= 0:
                 raise UsageError(f"--timesteps must be > 0, got {args.timesteps}")
             config = with_overrides(config, timesteps=args.timesteps)
+        if args.workers is not None:  # the layout only: the samples stay the same
+            config = with_overrides(config, workers=args.workers)
         append_command(run_dir, args.argv)
     else:
         config = resolve_config(args)
@@ -378,6 +387,7 @@ def train(config: TrainConfig, run_dir: Path, resume: bool = False) -> int:
     import torch
 
     from drake_ferl.ppo import RolloutPPO
+    from drake_ferl.rollout_workers import WORKER_DIED_EXIT, WorkerDied
 
     torch.set_num_threads(config.ppo.torch_threads)
     state = read_state(run_dir) if resume else {}
@@ -402,12 +412,15 @@ def train(config: TrainConfig, run_dir: Path, resume: bool = False) -> int:
     trained_before = model.num_timesteps
     monitor.apply_curricula()
     previous = signal.signal(signal.SIGTERM, _raise_keyboard_interrupt)
-    interrupted = False
+    interrupted = died = False
     try:
         model.learn(remaining, callback=monitor, reset_num_timesteps=not resume,
                     tb_log_name="ppo")
     except KeyboardInterrupt:
         interrupted = True
+    except WorkerDied as error:  # the last update's checkpoint stands; the run resumes from it
+        print(f"{error}", file=sys.stderr)
+        interrupted = died = True
     finally:
         signal.signal(signal.SIGTERM, previous)
         if monitor.bar is not None:
@@ -418,9 +431,10 @@ def train(config: TrainConfig, run_dir: Path, resume: bool = False) -> int:
     write_state(run_dir, monitor.state(finished=not interrupted))
     venv.close()
     if interrupted:
-        print(f"interrupted at {model.num_timesteps:,} steps; checkpoint {path}. "
-              f"Continue with: python -m drake_ferl.train --resume {run_dir}", file=sys.stderr)
-        return 130
+        print(f"{'stopped' if died else 'interrupted'} at {model.num_timesteps:,} steps; "
+              f"checkpoint {path}. Continue with: python -m drake_ferl.train --resume {run_dir}",
+              file=sys.stderr)
+        return WORKER_DIED_EXIT if died else 130
     sim_s = model.num_timesteps * config.scenario.sim.control_period
     print(f"trained {model.num_timesteps:,} env steps ({sim_s:,.0f} s simulated, "
           f"{sim_s / PAPER_TIME_STEP / 1e6:.2f} M paper steps) in {monitor.wall() / 60:.1f} min; "

@@ -9,6 +9,7 @@ import numpy as np
 import yaml
 
 from drake_ferl.config import Scenario, to_dict
+from drake_ferl.policy_files import policy_paths, save_policy_files
 
 
 class BoxEnv(gym.Env):
@@ -41,6 +42,7 @@ def make_run_folder(path: Path, scenario: Scenario | None = None, num_obs: int =
                 policy_kwargs={"net_arch": [16]}, device="cpu")
     model.save(path / "model.zip")
     venv.save(str(path / "vecnormalize.pkl"))
+    save_policy_files(model.policy, venv, *policy_paths(path))
     config = {"scenario": to_dict(scenario or Scenario()), "env": {"include_phase": num_obs == 22}}
     (path / "config.yaml").write_text(yaml.safe_dump(config))
     return path

@@ -92,46 +92,64 @@ def test_two_workers_and_evaluate(tmp_path, small_config):
     assert [r["env_steps"] for r in rows] == [64, 128]
 
 
-def test_interrupt_saves_a_checkpoint_and_resume_continues(tmp_path, small_config):
+def test_interrupt_counts_only_trained_steps_and_resume_ends_at_the_budget(tmp_path):
+    """SIGTERM in mid-rollout (rollouts of 1,024 steps per env take seconds, updates of the
+    tiny network milliseconds) saves the last complete update: the run folder counts the steps
+    it trained on, not the cut-off rollout's. The resumed run then ends at the budget, with one
+    learning-curve row per update."""
+    from stable_baselines3 import PPO
+
+    config = tmp_path / "long_rollouts.yaml"
+    config.write_text(yaml.safe_dump({"ppo": {"buffer_size": 2048, "batch_size": 1024,
+                                              "hidden_units": 16, "n_epochs": 1},
+                                      "checkpoint_every": 2048}))
     run = tmp_path / "run"
-    command = [sys.executable, "-m", "drake_ferl.train", "--timesteps", "100000", "--n-envs",
-               "1", "--config", str(small_config), "--run-dir", str(run)]
+    budget = 4 * 2048
+    command = [sys.executable, "-m", "drake_ferl.train", "--timesteps", str(budget),
+               "--n-envs", "2", "--workers", "2", "--config", str(config), "--run-dir", str(run)]
     process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.time() + 300  # generous: under a loaded machine the imports alone take 30 s
-    while not (run / "checkpoints" / "model_000000192.zip").exists():
+    while not (run / "checkpoints" / "model_000002048.zip").exists():
         if process.poll() is not None or time.time() > deadline:
             process.kill()
             _, err = process.communicate()
-            pytest.fail(f"no checkpoint at 192 steps (exit {process.returncode}):\n{err[-3000:]}")
-        time.sleep(0.2)
+            pytest.fail(f"no checkpoint at 2048 steps (exit {process.returncode}):\n{err[-3000:]}")
+        time.sleep(0.05)
+    time.sleep(0.5)  # into the second rollout
     process.send_signal(signal.SIGTERM)
     _, err = process.communicate(timeout=60)
     assert process.returncode == 130, err
     assert "--resume" in err
     state = json.loads((run / "state.json").read_text())
-    interrupted_at = state["env_steps"]
-    assert interrupted_at >= 192 and state["finished"] is False
-    rows_before = np.genfromtxt(run / "progress.csv", delimiter=",", names=True)["env_steps"]
+    rows_before = train.read_progress(run)
+    assert state["finished"] is False
+    assert state["env_steps"] == rows_before[-1]["env_steps"] == 2048
+    assert PPO.load(run / "model.zip", device="cpu").num_timesteps == 2048
+    assert max(int(p.stem.split("_")[1]) for p in run.glob("checkpoints/model_*.zip")) == 2048
 
-    target = int(interrupted_at) + 128
-    assert train.main(["--resume", str(run), "--timesteps", str(target)]) == 0
+    assert train.main(["--resume", str(run)]) == 0
     state = json.loads((run / "state.json").read_text())
-    assert state["finished"] is True and state["env_steps"] >= target
-    steps = np.genfromtxt(run / "progress.csv", delimiter=",", names=True)["env_steps"]
-    assert np.all(np.diff(steps) > 0)  # the counter continued, nothing was written twice
-    assert list(steps[:len(rows_before)]) == list(rows_before)  # earlier rows are kept
+    assert state["finished"] is True and state["env_steps"] == budget
+    steps = [row["env_steps"] for row in train.read_progress(run)]
+    assert steps == [2048, 4096, 6144, 8192]  # one row per update, none counted twice
+    assert PPO.load(run / "model.zip", device="cpu").num_timesteps == budget
     assert (run / "command.txt").read_text().count("drake_ferl.train") == 2
 
 
 @pytest.mark.parametrize(("argv", "message"), [
     (["--weight", "1.5"], "--weight must be in [0, 1], got 1.5"),
     (["--timesteps", "0"], "--timesteps must be > 0, got 0"),
+    (["--n-envs", "0"], "n_envs must be >= 1, got 0"),
+    (["--n-envs", "-3"], "n_envs must be >= 1, got -3"),
+    (["--workers", "0"], "workers must be >= 1, got 0"),
     (["--resume", "/nonexistent/run"], "cannot resume /nonexistent/run"),
     (["--config", "/nonexistent.yaml"], "config file /nonexistent.yaml does not exist"),
 ])
-def test_train_bad_arguments_exit_2(argv, message, capsys):
-    assert train.main(argv) == 2
+def test_train_bad_arguments_exit_2(argv, message, capsys, tmp_path):
+    run = tmp_path / "run"
+    assert train.main([*argv, "--run-dir", str(run)]) == 2
     assert message in capsys.readouterr().err
+    assert not run.exists()  # no run folder is left behind
 
 
 def test_unknown_task_exits_2():
@@ -155,7 +173,7 @@ def test_existing_run_folder_needs_force(tmp_path, small_config, capsys):
 
 def test_evaluate_bad_input_exits_2(tmp_path, capsys):
     run = make_run_folder(tmp_path / "run")
-    (run / "model.zip").write_bytes(b"corrupt")
+    (run / "policy.pt").write_bytes(b"corrupt")
     assert evaluate.main([str(run), "--episodes", "1"]) == 2
     assert "unreadable" in capsys.readouterr().err
     mismatch = make_run_folder(tmp_path / "mismatch", num_obs=23)
@@ -250,16 +268,23 @@ def test_promote_exports_the_best_checkpoint(tmp_path, small_config):
     assert [r["env_steps"] for r in rows] == [64, 128]
     chosen = selection["chosen"]
     assert chosen == max(rows, key=lambda r: (r["survived_fraction"], r["return"]))
-    source = run / "checkpoints" / chosen["checkpoint"]
-    assert (out / "model.zip").read_bytes() == source.read_bytes()
-    stats = source.with_name(source.name.replace("model_", "vecnormalize_").replace(".zip", ".pkl"))
-    assert (out / "vecnormalize.pkl").read_bytes() == stats.read_bytes()
+    steps = chosen["env_steps"]
+    assert chosen["checkpoint"] == f"policy_{steps:09d}.pt"
+    for exported, saved in (("policy.pt", f"policy_{steps:09d}.pt"),
+                            ("normalization.json", f"normalization_{steps:09d}.json"),
+                            ("model.zip", f"model_{steps:09d}.zip"),
+                            ("vecnormalize.pkl", f"vecnormalize_{steps:09d}.pkl")):
+        assert (out / exported).read_bytes() == (run / "checkpoints" / saved).read_bytes()
     for name in ("config.yaml", "progress.csv", "command.txt", "git.txt"):
         assert (out / name).is_file(), name
     assert not (out / "checkpoints").exists()
     # the exported folder is a run folder that evaluate accepts, and nothing is overwritten
     assert evaluate.main([str(out), "--episodes", "1"]) == 0
     assert promote.main([str(run), "--out", str(out), "--episodes", "1"]) == 2
+    slim = tmp_path / "slim"  # the safe files only
+    assert promote.main([str(run), "--out", str(slim), "--episodes", "1", "--slim"]) == 0
+    assert not (slim / "model.zip").exists() and not (slim / "vecnormalize.pkl").exists()
+    assert evaluate.main([str(slim), "--episodes", "1"]) == 0
 
 
 def test_promote_best_checkpoint_rule():
