@@ -30,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_ferl.cli import UsageError, check_writable, run_main, write_json
+from drake_ferl.cli import UsageError, check_writable, describe, run_main, write_json
 from drake_ferl.config import Scenario, with_overrides
 
 
@@ -57,6 +57,34 @@ def _env_steps_per_second(scenario: Scenario, seconds: float) -> float:
         if any(env.step(action)[2:4]):
             env.reset()
     return steps / (time.perf_counter() - start)
+
+
+WALKER = Path("analysis") / "policies" / "ferl_walk_w0.2"  # the shipped walker, in a tree
+
+
+def _env_with_walker_steps_per_second(seconds: float) -> float:
+    """One env stepped with the shipped walker's own actions on its own gait: the physics
+    that training pays for (a walking policy's commands cost the contact solver more than
+    the reference alone does). The policy's inference is not timed."""
+    from drake_ferl.config import PACKAGE_ROOT
+    from drake_ferl.env import KHR3HVEnv
+    from drake_ferl.evaluate import run_env_config
+    from drake_ferl.policy_io import load_policy
+
+    loaded = load_policy(PACKAGE_ROOT / WALKER)
+    env = KHR3HVEnv(scenario=loaded.scenario,
+                    env_config=run_env_config(PACKAGE_ROOT / WALKER, perturb=None))
+    obs, _ = env.reset(seed=0)
+    steps = int(round(seconds / env.control_period))
+    stepping = 0.0
+    for _ in range(steps):
+        action = loaded.act(obs).astype(np.float32)
+        start = time.perf_counter()
+        obs, _, terminated, truncated, _ = env.step(action)
+        stepping += time.perf_counter() - start
+        if terminated or truncated:
+            obs, _ = env.reset()
+    return steps / stepping
 
 
 def _vec_env_steps_per_second(n_envs: int, seconds: float) -> float:
@@ -201,7 +229,7 @@ def _bare_plant_rtf(scenario: Scenario, seconds: float) -> float:
     plant, _ = AddMultibodyPlant(MultibodyPlantConfig(
         time_step=sim.time_step, discrete_contact_approximation=sim.contact_approximation),
         builder)
-    model = add_robot(plant, sim.sdf)
+    model = add_robot(plant, sim.sdf_path)
     add_terrain(plant, sim)
     plant.Finalize()
     source = builder.AddSystem(TrajectorySource(
@@ -239,6 +267,7 @@ def measure(config: BenchConfig, scenario: Scenario, baseline_commit: str | None
             "closed_loop_with_pusher_rtf": _closed_loop_rtf(scenario, config.seconds, True),
             "bare_plant_rtf": _bare_plant_rtf(scenario, config.seconds),
             "env_steps_per_second": _env_steps_per_second(scenario, config.seconds),
+            "env_with_walker_steps_per_second": _env_with_walker_steps_per_second(config.seconds),
             "vec_env_steps_per_second": _vec_env_steps_per_second(config.n_envs,
                                                                   config.seconds),
         }
@@ -263,9 +292,13 @@ def measure(config: BenchConfig, scenario: Scenario, baseline_commit: str | None
     results["vec_env_rtf"] = results["vec_env_steps_per_second"] * period
     results["vec_env_speedup_over_env"] = best_ratio("vec_env_steps_per_second",
                                                      "env_steps_per_second")
+    results["env_with_walker_fraction_of_env"] = best_ratio("env_with_walker_steps_per_second",
+                                                            "env_steps_per_second")
     if config.train:
         results["train_fraction_of_env"] = best_ratio("train_steps_per_second",
                                                       "env_steps_per_second")
+        results["train_fraction_of_env_with_walker"] = best_ratio(
+            "train_steps_per_second", "env_with_walker_steps_per_second")
         results["train_two_runs_fraction_of_env"] = best_ratio(
             "train_two_runs_steps_per_second", "env_steps_per_second")
         results["train_minutes_per_million_steps"] = 1e6 / results["train_steps_per_second"] / 60
@@ -291,7 +324,7 @@ def measure(config: BenchConfig, scenario: Scenario, baseline_commit: str | None
 
 
 def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="python -m drake_ferl.bench", description=__doc__.split("\n")[0])
+    p = argparse.ArgumentParser(prog="python -m drake_ferl.bench", description=describe(__doc__))
     p.add_argument("--seconds", type=float, help=f"simulated seconds (default {BenchConfig.seconds})")
     p.add_argument("--repeats", type=int, help=f"runs per figure (default {BenchConfig.repeats})")
     p.add_argument("--n-envs", type=int, help=f"vector-env workers (default {BenchConfig.n_envs})")
@@ -333,6 +366,9 @@ def _bench(args: argparse.Namespace) -> int:
     print(f"  closed loop / bare plant:                  {results['closed_loop_fraction_of_bare']:6.0%}")
     print(f"  Gymnasium env, 1 env:     {results['env_steps_per_second']:6.0f} steps/s = "
           f"{results['env_rtf']:5.1f} x real time ({results['env_fraction_of_bare']:.0%} of the bare plant)")
+    print(f"  the same env with the shipped walker's actions on its gait: "
+          f"{results['env_with_walker_steps_per_second']:6.0f} steps/s "
+          f"({results['env_with_walker_fraction_of_env']:.2f} x the reference alone)")
     print(f"  SubprocVecEnv, {results['vec_env_n']} envs:    {results['vec_env_steps_per_second']:6.0f} "
           f"steps/s = {results['vec_env_rtf']:5.1f} x real time in all "
           f"({results['vec_env_speedup_over_env']:.2f} x one env)")
@@ -342,7 +378,8 @@ def _bench(args: argparse.Namespace) -> int:
     if config.train:
         print(f"  training ({config.train_timesteps:,} env steps of {MAIN_JOB_CONFIG}, start to end): "
               f"{results['train_steps_per_second']:6.0f} steps/s = "
-              f"{results['train_fraction_of_env']:.2f} x one env "
+              f"{results['train_fraction_of_env']:.2f} x one env, "
+              f"{results['train_fraction_of_env_with_walker']:.2f} x one env with the walker "
               f"({results['train_minutes_per_million_steps']:.1f} min per million steps)")
         print(f"  two such runs side by side, 1 worker each: "
               f"{results['train_two_runs_steps_per_second']:6.0f} steps/s in all = "

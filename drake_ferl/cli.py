@@ -22,6 +22,17 @@ class UsageError(ValueError):
     """A bad command-line argument or input file; reported with exit status 2."""
 
 
+def raise_keyboard_interrupt(signum, frame):
+    """A signal handler that turns SIGTERM (or an inherited-ignored SIGINT) into Ctrl-C."""
+    raise KeyboardInterrupt
+
+
+def describe(doc: str) -> str:
+    """A command's ``--help`` description: the first paragraph of its module docstring, whole
+    (a first line alone can stop mid-sentence), without reST markup."""
+    return " ".join(doc.split("\n\n")[0].replace("``", "").split())
+
+
 def run_main(body: Callable[[argparse.Namespace], int], parser: argparse.ArgumentParser,
              argv: list[str] | None) -> int:
     """Parse ``argv`` and run ``body``; bad input prints one clear line and returns 2.
@@ -50,6 +61,20 @@ def check_writable(path: str | Path) -> None:
         raise UsageError(f"output {path}: folder {folder} does not exist")
     if not os.access(folder, os.W_OK) or (path.exists() and not os.access(path, os.W_OK)):
         raise UsageError(f"output {path} is not writable")
+
+
+def check_output_dir(path: str | Path) -> None:
+    """Refuse an output folder that cannot be made or written, before any work starts."""
+    import os
+
+    path = Path(path)
+    existing = path
+    while not existing.exists() and existing != existing.parent:
+        existing = existing.parent
+    if existing.exists() and not existing.is_dir():
+        raise UsageError(f"output folder {path}: {existing} is a file, not a folder")
+    if not os.access(existing, os.W_OK | os.X_OK):
+        raise UsageError(f"output folder {path} is not writable ({existing} is not)")
 
 
 def write_json(path: str | Path, data: dict) -> None:

@@ -21,8 +21,41 @@ from typing import Any
 import yaml
 
 PACKAGE_ROOT = Path(__file__).resolve().parent.parent
-DEFAULT_SDF = PACKAGE_ROOT / "sdf" / "khr3hv.sdf"
-GROUND_SDF = PACKAGE_ROOT / "sdf" / "ground.sdf"
+
+
+def _model_dir() -> Path:
+    """The robot and terrain models: ``drake_ferl/sdf/`` in an installed wheel (pyproject maps
+    the top-level ``sdf/`` there), ``sdf/`` beside the package in a checkout."""
+    for folder in (Path(__file__).resolve().parent / "sdf", PACKAGE_ROOT / "sdf"):
+        if (folder / "khr3hv.sdf").is_file():
+            return folder
+    raise FileNotFoundError(f"no khr3hv.sdf in {Path(__file__).resolve().parent / 'sdf'} "
+                            f"or {PACKAGE_ROOT / 'sdf'}: a broken install")
+
+
+MODEL_DIR = _model_dir()
+DEFAULT_SDF_NAME = "khr3hv.sdf"
+DEFAULT_SDF = MODEL_DIR / DEFAULT_SDF_NAME
+GROUND_SDF = MODEL_DIR / "ground.sdf"
+
+
+def resolve_sdf(value: str) -> Path:
+    """The robot model that ``SimConfig.sdf`` names: a file name in the package's model folder
+    (the default, ``khr3hv.sdf``), or a path to a file of one's own. A path that does not exist
+    here but names one of the package's models (an old run folder records the absolute path of
+    the machine that trained it) falls back to the package's model, with a warning."""
+    path = Path(value)
+    if path.name == str(value) and (MODEL_DIR / path.name).is_file():
+        return MODEL_DIR / path.name
+    if path.is_file():
+        return path
+    if (MODEL_DIR / path.name).is_file():
+        import warnings
+
+        warnings.warn(f"robot model {value} does not exist here; using the package's "
+                      f"{MODEL_DIR / path.name}", stacklevel=2)
+        return MODEL_DIR / path.name
+    raise ConfigError(f"sim.sdf: robot model {value} does not exist")
 
 
 class ConfigError(ValueError):
@@ -119,7 +152,12 @@ class SimConfig:
     contact_approximation: str = "lagged"  # SAP variant: lagged, similar or sap
     terrain: str = "flat"  # flat or stairs
     stairs: StairsConfig = dataclasses.field(default_factory=StairsConfig)
-    sdf: str = str(DEFAULT_SDF)  # robot model
+    sdf: str = DEFAULT_SDF_NAME  # robot model: a file in the package's sdf/, or a path
+
+    @property
+    def sdf_path(self) -> Path:
+        """The robot model file (see ``resolve_sdf``)."""
+        return resolve_sdf(self.sdf)
 
     def __post_init__(self) -> None:
         _require(self.time_step > 0, f"sim.time_step must be > 0 s, got {self.time_step}")
@@ -339,6 +377,7 @@ class TrainConfig:
         _require(self.timesteps >= 1, f"timesteps must be >= 1, got {self.timesteps}")
         _require(self.n_envs >= 1, f"n_envs must be >= 1, got {self.n_envs}")
         _require(self.workers >= 1, f"workers must be >= 1, got {self.workers}")
+        _require(self.seed >= 0, f"seed must be >= 0, got {self.seed}")
         _require(self.checkpoint_every >= 1,
                  f"checkpoint_every must be >= 1, got {self.checkpoint_every}")
         _require(not self.push_curriculum.enabled or self.env.perturbation.enabled,

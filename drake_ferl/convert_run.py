@@ -13,7 +13,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from drake_ferl.cli import UsageError, run_main
+from drake_ferl.cli import UsageError, describe, run_main
 from drake_ferl.policy_files import policy_paths, save_policy_files
 from drake_ferl.policy_io import MODEL_FILE, checkpoint_steps, normalization_path_for
 from drake_ferl.runs import CHECKPOINT_DIR
@@ -50,7 +50,7 @@ def convert(run_dir: Path, overwrite: bool = False) -> int:
 
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="python -m drake_ferl.convert_run",
-                                description=__doc__.split("\n\n")[0].replace("``", ""))
+                                description=describe(__doc__))
     p.add_argument("run_dirs", type=Path, nargs="+", metavar="RUN_DIR")
     p.add_argument("--overwrite", action="store_true", help="rewrite safe files that exist")
     return p

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_ferl.cli import UsageError, run_main, write_json
+from drake_ferl.cli import UsageError, describe, run_main, write_json
 from drake_ferl.config import atomic_write_bytes
 from drake_ferl.runs import PROGRESS_FILE
 
@@ -162,7 +162,7 @@ def _main(args: argparse.Namespace) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="python -m drake_ferl.curves", description=__doc__.split("\n")[0])
+    p = argparse.ArgumentParser(prog="python -m drake_ferl.curves", description=describe(__doc__))
     p.add_argument("run_dirs", type=Path, nargs="+", metavar="RUN_DIR")
     p.add_argument("--labels", nargs="+", help="one legend label per run folder")
     p.add_argument("--window", type=int, default=3, help="smoothing window in updates")

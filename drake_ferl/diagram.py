@@ -98,13 +98,13 @@ def build_diagram(scenario: Scenario, *, action_source: str = "port",
                              discrete_contact_approximation=sim.contact_approximation),
         builder)
     plant.set_name("plant")
-    model = add_robot(plant, sim.sdf)
+    model = add_robot(plant, sim.sdf_path)
     add_terrain(plant, sim, scene_graph, plant.GetBodyByName(TRUNK_BODY, model))
     plant.Finalize()
     if not plant.GetBodyByName(TRUNK_BODY, model).is_floating_base_body():
         # rollout.trunk_state reads the trunk's pose and velocity from its floating-base state.
         raise ConfigError(f"the SDF's {TRUNK_BODY!r} link must be the robot's floating base")
-    robot = load_robot(sim.sdf)
+    robot = load_robot(sim.sdf_path)
     actuated = [plant.get_joint_actuator(i).joint().name() for i in plant.GetJointActuatorIndices()]
     if tuple(actuated) != robot.joint_names:
         raise ConfigError(f"actuator order {actuated} differs from the joint order "
@@ -241,9 +241,13 @@ def write_diagram_files(out_dir: Path, scenario: Scenario | None = None) -> list
 
 
 def _write(args: argparse.Namespace) -> int:
+    from drake_ferl.cli import check_output_dir
+
+    check_output_dir(args.out)
     scenario = Scenario()
     if args.sdf:
-        scenario = dataclasses.replace(scenario, sim=with_overrides(scenario.sim, sdf=str(args.sdf)))
+        sim = with_overrides(scenario.sim, sdf=str(args.sdf.resolve()))
+        scenario = dataclasses.replace(scenario, sim=sim)
     for path in write_diagram_files(args.out, scenario):
         print(f"wrote {path}")
     return 0

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_ferl.cli import UsageError, run_main, write_json
+from drake_ferl.cli import UsageError, check_writable, describe, run_main, write_json
 from drake_ferl.config import (
     ConfigError,
     EnvConfig,
@@ -49,9 +49,9 @@ def evaluate_episodes(scenario: Scenario, env: EnvConfig, *, policy=None,
     """Run ``episodes`` closed-loop episodes; returns the JSON-ready summary."""
     meshcat = None
     if html is not None:
-        from pydrake.geometry import Meshcat
+        from drake_ferl.viewer import start_meshcat
 
-        meshcat = Meshcat()
+        meshcat = start_meshcat()
         meshcat.SetCameraPose(camera_in_world=[1.0, -2.2, 0.7], target_in_world=[1.0, 0.0, 0.12])
     ferl = build_diagram(scenario, action_source="policy" if policy else "zero", policy=policy,
                          include_phase=include_phase,
@@ -106,7 +106,7 @@ def evaluate_episodes(scenario: Scenario, env: EnvConfig, *, policy=None,
 
 def _parser() -> argparse.ArgumentParser:
     d = EvaluateConfig()
-    p = argparse.ArgumentParser(prog="python -m drake_ferl.evaluate", description=__doc__.split("\n")[0])
+    p = argparse.ArgumentParser(prog="python -m drake_ferl.evaluate", description=describe(__doc__))
     p.add_argument("run_dir", type=Path, nargs="?", metavar="RUN_DIR", help="a training run folder")
     p.add_argument("--reference-only", action="store_true",
                    help="evaluate the reference gait alone (w = 0) instead of a policy")
@@ -132,6 +132,11 @@ def _evaluate(args: argparse.Namespace) -> int:
     settings = with_overrides(EvaluateConfig(), episodes=args.episodes, seed=args.seed)
     if settings.episodes < 1:
         raise UsageError(f"--episodes must be >= 1, got {settings.episodes}")
+    if settings.seed < 0:
+        raise UsageError(f"--seed must be >= 0, got {settings.seed}")
+    for output in (args.json, args.html):
+        if output is not None:
+            check_writable(output)
     if (args.run_dir is None) == (not args.reference_only):
         raise UsageError("give either RUN_DIR or --reference-only")
     policy, include_phase = None, False

@@ -56,7 +56,7 @@ from typing import Any
 
 import numpy as np
 
-from drake_ferl.cli import UsageError, run_main, write_json
+from drake_ferl.cli import UsageError, check_output_dir, check_writable, run_main, write_json
 from drake_ferl.config import GaitConfig, atomic_write_bytes, load_config, to_dict
 from drake_ferl.gait import FootPaths, SinusoidalGait
 from drake_ferl.kinematics import leg_ik
@@ -748,6 +748,11 @@ def _plot_kinematics(plt, report: FeasibilityReport, robot: RobotModel, title: s
 # --- command line ----------------------------------------------------------------------------
 
 def _main(args: argparse.Namespace) -> int:
+    # outputs first: a verdict printed and then a traceback would read as "not feasible"
+    if args.json:
+        check_writable(args.json)
+    if args.plots:
+        check_output_dir(args.plots)
     if args.samples < MIN_SAMPLES:
         raise UsageError(f"--samples must be >= {MIN_SAMPLES}, got {args.samples}")
     config = load_config(GaitConfig, args.gait) if args.gait else GaitConfig()

@@ -363,9 +363,9 @@ def _gait_quality(args: argparse.Namespace) -> int:
         scenario, policy, include_phase = load()
         meshcat = None
         if settings.html_seconds > 0:
-            from pydrake.geometry import Meshcat
+            from drake_ferl.viewer import start_meshcat
 
-            meshcat = Meshcat()
+            meshcat = start_meshcat()
             meshcat.SetCameraPose(camera_in_world=[0.35, -0.95, 0.35],
                                   target_in_world=[0.35, 0.0, 0.12])
         ferl = build_diagram(scenario, action_source="policy" if policy else "zero",

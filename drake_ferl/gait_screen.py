@@ -30,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_ferl.cli import UsageError, run_main, write_json
+from drake_ferl.cli import UsageError, describe, run_main, write_json
 from drake_ferl.config import GaitConfig, atomic_write_bytes, atomic_write_text
 from drake_ferl.feasibility import CHECKS, DEFAULT_SAMPLES, check_gait
 
@@ -197,7 +197,7 @@ def _main(args: argparse.Namespace) -> int:
 
 def main(argv: list[str] | None = None) -> int:
     s = ScreenSettings()
-    p = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n")[0].split(": ", 1)[1])
+    p = argparse.ArgumentParser(prog=PROG, description=describe(__doc__).split(": ", 1)[1])
     p.add_argument("--out", type=Path, required=True, metavar="DIR")
     p.add_argument("--draws", type=int, help=f"random gaits (default {s.draws})")
     p.add_argument("--seed", type=int, help=f"seed of the draws (default {s.seed})")

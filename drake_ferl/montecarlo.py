@@ -61,7 +61,14 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_ferl.cli import UsageError, run_main, write_json
+from drake_ferl.cli import (
+    UsageError,
+    check_output_dir,
+    describe,
+    raise_keyboard_interrupt,
+    run_main,
+    write_json,
+)
 from drake_ferl.config import (
     ConfigError,
     GaitConfig,
@@ -487,7 +494,14 @@ def run_local(tasks: Sequence[Task], settings: MonteCarloConfig,
             for future in as_completed(futures):
                 on_record(future.result())
         except BaseException:
+            # Stop the workers too: shutdown alone lets the running trials finish, and a
+            # parent killed meanwhile leaves them orphaned.
+            workers = list(getattr(pool, "_processes", {}).values())
             pool.shutdown(wait=False, cancel_futures=True)
+            for worker in workers:
+                worker.terminate()
+            for worker in workers:
+                worker.join(timeout=10)
             raise
         pool.shutdown(wait=True)
 
@@ -568,7 +582,7 @@ def write_plots(summary: dict, out: Path) -> list[Path]:
 def _parser() -> argparse.ArgumentParser:
     d = MonteCarloConfig()
     p = argparse.ArgumentParser(prog="python -m drake_ferl.montecarlo",
-                                description=__doc__.split("\n")[0].split(": ", 1)[-1])
+                                description=describe(__doc__).split(": ", 1)[-1])
     p.add_argument("run_dirs", type=Path, nargs="*", metavar="RUN_DIR", help="policy run folders")
     p.add_argument("--reference-only", action="store_true",
                    help="also test the reference gait alone (w = 0), labelled 'reference'")
@@ -672,9 +686,9 @@ def _replay(args: argparse.Namespace, policies: list[PolicySpec], settings: Mont
     (policy,) = policies
     meshcat = None
     if args.html:
-        from pydrake.geometry import Meshcat
+        from drake_ferl.viewer import start_meshcat
 
-        meshcat = Meshcat()
+        meshcat = start_meshcat()
         meshcat.SetCameraPose(camera_in_world=[1.0, -2.2, 0.7], target_in_world=[1.0, 0.0, 0.12])
     simulation = build_simulation(policy, meshcat=meshcat)
     start = simulation.ferl.visualizer.StartRecording if meshcat is not None else None
@@ -702,6 +716,7 @@ def _prepare_out(args: argparse.Namespace, settings: MonteCarloConfig,
     records_path = out / RECORDS_FILE
     if out.exists() and not out.is_dir():
         raise UsageError(f"--out {out} is not a folder")
+    check_output_dir(out)
     nonempty = records_path.is_file() and records_path.stat().st_size > 0
     done: set[tuple[str, int]] = set()
     if args.resume:
@@ -768,6 +783,10 @@ def _montecarlo(args: argparse.Namespace) -> int:
         writer.write(record)
         bar.update(1)
 
+    # Ctrl-C and SIGTERM stop the run cleanly, even in a process started in the background by
+    # a shell script, which inherits SIGINT ignored.
+    previous = {s: signal.signal(s, raise_keyboard_interrupt)
+                for s in (signal.SIGINT, signal.SIGTERM)}
     try:
         if settings.backend == "ray":
             run_ray(tasks, settings, on_record, args.address)
@@ -781,10 +800,13 @@ def _montecarlo(args: argparse.Namespace) -> int:
         _finish(args.out, settings)
         return 130
     finally:
+        for number, handler in previous.items():
+            signal.signal(number, handler)
         bar.close()
         writer.close()
     _finish(args.out, settings)
     return 0
+
 
 
 def main(argv: list[str] | None = None) -> int:

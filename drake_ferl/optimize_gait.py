@@ -28,7 +28,7 @@ from pathlib import Path
 
 import yaml
 
-from drake_ferl.cli import UsageError, run_main, write_json
+from drake_ferl.cli import UsageError, describe, run_main, write_json
 from drake_ferl.config import GaitConfig, atomic_write_bytes, atomic_write_text, load_config, to_dict
 from drake_ferl.gait_optimizer import (
     FREE_PARAMETERS,
@@ -188,7 +188,7 @@ def plot_sweep(results: Sequence[OptimizationResult], path: str | Path) -> None:
 
 def _parser() -> argparse.ArgumentParser:
     d, r = SearchSettings(), SpeedRange()
-    p = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n")[0].split(": ", 1)[1])
+    p = argparse.ArgumentParser(prog=PROG, description=describe(__doc__).split(": ", 1)[1])
     mode = p.add_mutually_exclusive_group(required=True)
     mode.add_argument("--speed", type=float, help="requested nominal speed (m/s)")
     mode.add_argument("--speeds", type=float, nargs="+", metavar="V", help="a sweep of speeds (m/s)")

@@ -14,8 +14,9 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_ferl.cli import UsageError, run_main, write_csv, write_json
+from drake_ferl.cli import UsageError, check_writable, describe, run_main, write_csv, write_json
 from drake_ferl.config import (
+    EnvConfig,
     GaitConfig,
     Scenario,
     atomic_write_text,
@@ -23,7 +24,11 @@ from drake_ferl.config import (
     with_overrides,
 )
 from drake_ferl.diagram import build_diagram
+from drake_ferl.rewards import reward_function
 from drake_ferl.rollout import Rollout
+from drake_ferl.viewer import DEFAULT_MESHCAT_HOST, start_meshcat
+
+CONNECT_WAIT_SECONDS = 30.0  # --meshcat: how long to wait for a browser before starting
 
 
 @dataclasses.dataclass
@@ -36,7 +41,7 @@ class PlayConfig:
 
 
 def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="python -m drake_ferl.play", description=__doc__.split("\n")[0])
+    p = argparse.ArgumentParser(prog="python -m drake_ferl.play", description=describe(__doc__))
     p.add_argument("--weight", type=float, help="RL weight w in [0, 1]; 0 is the reference alone "
                    "(default: 0, or the run's weight with --policy)")
     p.add_argument("--policy", type=Path, metavar="RUN_DIR", help="a training run folder")
@@ -48,6 +53,11 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--stop-on-fall", action="store_true", default=None,
                    help="end the simulation when the robot falls")
     p.add_argument("--html", type=Path, metavar="FILE", help="write a self-contained Meshcat replay")
+    p.add_argument("--meshcat", action="store_true",
+                   help="show the run live in Meshcat, at real-time speed")
+    p.add_argument("--meshcat-host", default=DEFAULT_MESHCAT_HOST,
+                   help=f"the address Meshcat listens on (default {DEFAULT_MESHCAT_HOST}: this "
+                        "machine only; 0.0.0.0 opens it to the network)")
     p.add_argument("--trace", type=Path, metavar="FILE.csv", help="write one row per control step")
     p.add_argument("--json", type=Path, metavar="FILE", help="write a summary")
     return p
@@ -56,7 +66,7 @@ def _parser() -> argparse.ArgumentParser:
 def scenario_for(args: argparse.Namespace, base: Scenario) -> Scenario:
     """The scenario named by the command line, on top of ``base``."""
     gait = load_config(GaitConfig, args.gait) if args.gait else base.gait
-    sim = with_overrides(base.sim, terrain=args.terrain, sdf=str(args.sdf) if args.sdf else None)
+    sim = with_overrides(base.sim, terrain=args.terrain, sdf=str(args.sdf.resolve()) if args.sdf else None)
     control = with_overrides(base.control, weight=args.weight)
     return dataclasses.replace(base, gait=gait, sim=sim, control=control)
 
@@ -64,8 +74,13 @@ def scenario_for(args: argparse.Namespace, base: Scenario) -> Scenario:
 def _play(args: argparse.Namespace) -> int:
     settings = with_overrides(PlayConfig(), seconds=args.seconds, seed=args.seed,
                               stop_on_fall=args.stop_on_fall)
-    if settings.seconds <= 0:
-        raise UsageError(f"--seconds must be > 0, got {settings.seconds}")
+    if not (np.isfinite(settings.seconds) and settings.seconds > 0):
+        raise UsageError(f"--seconds must be a finite number > 0, got {settings.seconds}")
+    if settings.seed < 0:
+        raise UsageError(f"--seed must be >= 0, got {settings.seed}")
+    for output in (args.html, args.trace, args.json):
+        if output is not None:
+            check_writable(output)
     if args.weight is not None and not 0.0 <= args.weight <= 1.0:
         raise UsageError(f"--weight must be in [0, 1], got {args.weight}")
     policy = None
@@ -83,20 +98,25 @@ def _play(args: argparse.Namespace) -> int:
                                                                       weight=0.0))
     scenario = scenario_for(args, base)
     meshcat = None
-    if args.html:
-        from pydrake.geometry import Meshcat
-
-        meshcat = Meshcat()
+    if args.html or args.meshcat:
+        meshcat = start_meshcat(args.meshcat_host)
         # A 0.4 m robot is a speck from Meshcat's default camera: look at the first metre.
         meshcat.SetCameraPose(camera_in_world=[0.35, -0.95, 0.35], target_in_world=[0.35, 0.0, 0.12])
     ferl = build_diagram(scenario, action_source="policy" if policy else "zero", policy=policy,
                          include_phase=include_phase, include_pusher=False, meshcat=meshcat)
     rollout = Rollout(ferl)
     rollout.reset(np.random.default_rng(settings.seed))
-    if ferl.visualizer is not None:
+    if args.meshcat:
+        _wait_for_a_browser(meshcat)
+        rollout.simulator.set_target_realtime_rate(1.0)
+    if args.html:
         ferl.visualizer.StartRecording()
+    env = _scored_env(args, scenario)
     result = rollout.run(settings.seconds, record=bool(args.trace),
-                         stop_on_fall=settings.stop_on_fall)
+                         stop_on_fall=settings.stop_on_fall,
+                         reward=reward_function(env.reward, env.task),
+                         target_speed=env.target_speed, charge_falls=env.charge_falls,
+                         fall_charge_cap=env.fall_charge_cap)
     summary = {**result.summary(), "weight": scenario.control.weight,
                "reference": scenario.control.reference, "terrain": scenario.sim.terrain,
                "seed": settings.seed, "policy": str(args.policy) if args.policy else None,
@@ -105,7 +125,7 @@ def _play(args: argparse.Namespace) -> int:
         write_csv(args.trace, result.trace)
     if args.json:
         write_json(args.json, summary)
-    if ferl.visualizer is not None:
+    if args.html:
         ferl.visualizer.StopRecording()
         ferl.visualizer.PublishRecording()
         atomic_write_text(args.html, meshcat.StaticHtml())
@@ -117,6 +137,28 @@ def _play(args: argparse.Namespace) -> int:
         if path:
             print(f"wrote {path}")
     return 0
+
+
+def _scored_env(args: argparse.Namespace, scenario: Scenario) -> EnvConfig:
+    """The reward and episode rules the walk is scored by: the run's (as ``evaluate`` scores
+    it), or the task's defaults for the reference alone."""
+    task = "stairs" if scenario.sim.terrain == "stairs" else "walk"
+    if args.policy is None:
+        return with_overrides(EnvConfig(), task=task)
+    from drake_ferl.evaluate import run_env_config
+
+    return with_overrides(run_env_config(args.policy, perturb=False), task=task)
+
+
+def _wait_for_a_browser(meshcat) -> None:
+    """Give the user time to open the live view before the robot starts walking."""
+    import time
+
+    print(f"open {meshcat.web_url()} in a browser; starting when it connects (at most "
+          f"{CONNECT_WAIT_SECONDS:.0f} s)", flush=True)
+    deadline = time.monotonic() + CONNECT_WAIT_SECONDS
+    while meshcat.GetNumActiveConnections() == 0 and time.monotonic() < deadline:
+        time.sleep(0.2)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_ferl.cli import run_main
+from drake_ferl.cli import describe, run_main
 from drake_ferl.config import GaitConfig, atomic_write_bytes, load_config
 from drake_ferl.gait import SinusoidalGait
 from drake_ferl.robot import load_robot
@@ -69,7 +69,7 @@ def _main(args: argparse.Namespace) -> int:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m drake_ferl.plot_gait",
-                                     description=__doc__.split("\n")[0])
+                                     description=describe(__doc__))
     parser.add_argument("--out", type=Path, default=Path("analysis/figure4_reference_gait.png"))
     parser.add_argument("--gait", type=Path, metavar="FILE.yaml", help="gait parameters")
     return run_main(_main, parser, argv)

@@ -18,7 +18,7 @@ import shutil
 import sys
 from pathlib import Path
 
-from drake_ferl.cli import UsageError, run_main, write_json
+from drake_ferl.cli import UsageError, describe, run_main, write_json
 from drake_ferl.evaluate import run_env_config, sweep_checkpoints
 from drake_ferl.policy_files import policy_paths
 from drake_ferl.policy_io import (
@@ -66,7 +66,7 @@ def export_run(run_dir: Path, steps: int, out: Path, slim: bool = False) -> None
 def _parser() -> argparse.ArgumentParser:
     d = PromoteConfig()
     p = argparse.ArgumentParser(prog="python -m drake_ferl.promote",
-                                description=__doc__.split("\n")[0])
+                                description=describe(__doc__))
     p.add_argument("run_dir", type=Path, metavar="RUN_DIR", help="a training run folder")
     p.add_argument("--out", type=Path, required=True, help="the folder to write the best model to")
     p.add_argument("--episodes", type=int, default=d.episodes,

@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_ferl.cli import UsageError, run_main, write_json
+from drake_ferl.cli import UsageError, describe, run_main, write_json
 from drake_ferl.config import (
     ConfigError,
     EnvConfig,
@@ -182,7 +182,7 @@ def _run(args: argparse.Namespace) -> int:
 def _parser() -> argparse.ArgumentParser:
     d = CeilingConfig()
     p = argparse.ArgumentParser(prog="python -m drake_ferl.push_ceiling",
-                                description=__doc__.split("\n")[0])
+                                description=describe(__doc__))
     p.add_argument("run_dirs", type=Path, nargs="*", metavar="RUN_DIR")
     p.add_argument("--reference-only", action="store_true", help="also the reference alone (w = 0)")
     p.add_argument("--gait", type=Path, metavar="FILE.yaml", help="with --reference-only: the gait")

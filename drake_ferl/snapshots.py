@@ -63,7 +63,7 @@ class SnapshotRenderer:
                                  intensity=0.5)]
         params = RenderEngineVtkParams(lights=lights, default_clear_color=[0.93, 0.95, 1.0])
         self.scene_graph.AddRenderer("vtk", MakeRenderEngineVtk(params))
-        add_robot(self.plant, sim.sdf)
+        add_robot(self.plant, sim.sdf_path)
         add_terrain(self.plant, sim)
         self.plant.Finalize()
         # The trunk is the floating base: [quaternion (4), position (3)] from this index.

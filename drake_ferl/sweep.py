@@ -24,11 +24,11 @@ finished ones when ``--timesteps`` grew, and redoes an evaluation older than its
 folder made with other settings than the grid's is refused, never overwritten.
 
 Backends. ``local`` runs ``--parallel`` runs at once, each in its own process with
-``workers`` rollout processes (by default two runs of one process each: see the README's
-speed section for the layouts measured). ``--backend ray [--address ADDR]`` sends each run
-out as one Ray task of ``workers`` CPUs; the task runs the same commands on whichever node
-takes it, so OUT must be a folder every node can reach under the same path (a shared file
-system), and drake_ferl must be installed on every node.
+``workers`` rollout processes (by default one run at a time with two: faster on 2 cores than
+two runs of one process each, see the README's speed section). ``--backend ray [--address
+ADDR]`` sends each run out as one Ray task of ``workers`` CPUs; the task runs the same
+commands on whichever node takes it, so OUT must be a folder every node can reach under the
+same path (a shared file system), and drake_ferl must be installed on every node.
 
 Ctrl-C or SIGTERM stops the running trainings, each with a checkpoint (they get SIGTERM
 once, from here), and exits 130; the same command then resumes. A training that dies from a
@@ -52,12 +52,13 @@ import threading
 import time
 from pathlib import Path
 
-from drake_ferl.cli import UsageError, run_main, write_json
+from drake_ferl.cli import UsageError, describe, raise_keyboard_interrupt, run_main, write_json
 from drake_ferl.config import (
     ConfigError,
     GaitConfig,
     TrainConfig,
     load_config,
+    resolve_sdf,
     to_dict,
     with_overrides,
 )
@@ -120,8 +121,9 @@ class SweepConfig:
     entries: list[SweepEntry] = dataclasses.field(default_factory=weight_sweep)
     timesteps: int = PAPER_BUDGET_ENV_STEPS  # env steps per training run
     n_envs: int | None = None  # envs per run (None: TrainConfig's)
-    workers: int = 1  # rollout processes per run (its CPUs on Ray)
-    parallel: int = 2  # local backend: runs at once
+    workers: int = 2  # rollout processes per run (its CPUs on Ray)
+    parallel: int = 1  # local backend: runs at once (one run on both cores measured faster
+    # than two runs of one core each: README, speed)
     base_config: str | None = None  # a TrainConfig YAML under every run (the grid's flags win)
     gait: str | None = None  # a gait YAML for every run (default: the default gait)
     evaluate_episodes: int = EvaluateConfig.episodes  # per evaluation, flat and pushed
@@ -265,10 +267,10 @@ def _flatten(settings: dict, prefix: str = "") -> dict[str, object]:
 def _same_setting(name: str, made: object, wanted: object) -> bool:
     if made == wanted:
         return True
-    if name == "scenario.sim.sdf":  # the package's absolute path, which moves with its clone
+    if name == "scenario.sim.sdf":  # an old folder's absolute path, which moved with its clone
         try:
-            return Path(str(made)).read_bytes() == Path(str(wanted)).read_bytes()
-        except OSError:
+            return resolve_sdf(str(made)).read_bytes() == resolve_sdf(str(wanted)).read_bytes()
+        except (OSError, ConfigError):
             return False
     return False
 
@@ -540,7 +542,7 @@ class ProgressPoller:
         self.bar.close()
 
 
-def describe(result: dict) -> str:
+def describe_result(result: dict) -> str:
     line = f"{result['name']}: {result['status']} in {result['seconds'] / 60:.1f} min"
     if "step" in result:
         line += f" ({result['step']} exited {result['returncode']}; see {result['log']})"
@@ -565,7 +567,7 @@ def load_grid(path: Path | None) -> SweepConfig:
 def _parser() -> argparse.ArgumentParser:
     d = SweepConfig()
     p = argparse.ArgumentParser(prog="python -m drake_ferl.sweep",
-                                description=__doc__.split("\n")[0])
+                                description=describe(__doc__))
     p.add_argument("--grid", type=Path, metavar="FILE.yaml",
                    help="a SweepConfig YAML (default: the weight sweep)")
     p.add_argument("--out", type=Path, default=Path("runs/sweep"),
@@ -609,12 +611,12 @@ def _sweep(args: argparse.Namespace) -> int:
 
     def on_result(result: dict) -> None:
         results[result["name"]] = result
-        poller.write(describe(result))
+        poller.write(describe_result(result))
         write_json(status_path, {"runs": [results.get(j.name, {"name": j.name,
                                                                 "status": job_state(j)})
                                           for j in jobs]})
 
-    previous = signal.signal(signal.SIGTERM, _raise_keyboard_interrupt)
+    previous = signal.signal(signal.SIGTERM, raise_keyboard_interrupt)
     interrupted = False
     try:
         with ProgressPoller(todo) as poller:
@@ -638,9 +640,6 @@ def _sweep(args: argparse.Namespace) -> int:
     print(f"sweep complete: {len(jobs)} runs in {args.out}")
     return 0
 
-
-def _raise_keyboard_interrupt(signum, frame):
-    raise KeyboardInterrupt
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -46,7 +46,7 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_ferl.cli import UsageError, run_main, write_json
+from drake_ferl.cli import UsageError, describe, run_main, write_json
 from drake_ferl.config import atomic_write_bytes, atomic_write_text
 from drake_ferl.curves import (
     METRICS,
@@ -449,7 +449,7 @@ def _report(args: argparse.Namespace) -> int:
 
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="python -m drake_ferl.sweep_report",
-                                description=__doc__.split("\n")[0])
+                                description=describe(__doc__))
     p.add_argument("--grid", type=Path, metavar="FILE.yaml", help="the sweep's grid (default: "
                    "the weight sweep)")
     p.add_argument("--runs", type=Path, default=Path("runs/sweep"),

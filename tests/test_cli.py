@@ -119,3 +119,45 @@ def test_console_entry_point_dispatches_verbs(tmp_path, capsys):
     assert main(["nonsense"]) == 2
     assert "usage: drake-ferl" in capsys.readouterr().err
     assert main(["plot_gait", "--out", str(tmp_path / "g.png")]) == 0
+
+
+def test_no_command_prints_drakes_deformable_half_space_note():
+    """Drake warns at every rigid half-space that deformable contact ignores it; the terrain
+    filters exactly that note (other Drake warnings still pass)."""
+    import subprocess
+    import sys
+
+    done = subprocess.run([sys.executable, "-m", "drake_ferl.play", "--seconds", "0.1"],
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    assert "deformable" not in done.stderr
+
+
+def test_the_half_space_filter_keeps_other_drake_warnings():
+    import logging
+
+    from drake_ferl.terrain import _DeformableHalfSpaceNote
+
+    note = _DeformableHalfSpaceNote()
+    make = lambda text: logging.LogRecord("drake", logging.WARNING, "", 0, text, None, None)  # noqa: E731
+    assert not note.filter(make("Rigid (non-deformable) half spaces are not currently supported "
+                                "for deformable contact; registration is allowed"))
+    assert note.filter(make("something else went wrong"))
+
+
+def test_play_scores_the_walk_as_evaluate_does(tmp_path):
+    """play --json's return is evaluate's for the same policy and seed (it was 0.0)."""
+    import json
+
+    from drake_ferl import evaluate, play
+    from drake_ferl.config import PACKAGE_ROOT
+
+    walker = str(PACKAGE_ROOT / "analysis" / "policies" / "ferl_walk_w0.2")
+    assert play.main(["--policy", walker, "--seconds", "25", "--seed", "1000", "--stop-on-fall",
+                      "--json", str(tmp_path / "play.json")]) == 0
+    assert evaluate.main([walker, "--episodes", "1", "--seed", "1000",
+                          "--json", str(tmp_path / "evaluate.json")]) == 0
+    played = json.loads((tmp_path / "play.json").read_text())
+    scored = json.loads((tmp_path / "evaluate.json").read_text())["episodes"][0]
+    assert played["episode_return"] == scored["return"] and played["episode_return"] > 1000
+    assert played["reward_terms"] == scored["reward_terms"]

@@ -117,3 +117,21 @@ def test_the_trunk_passes_through_the_stairs_but_rests_on_the_ground():
     trunk_pairs = {pair for pair in pairs if "trunk" in pair}
     assert trunk_pairs and all("stairs" not in pair for pair in trunk_pairs)
     assert any("stairs" in pair and "trunk" not in pair for pair in pairs)  # the soles
+
+
+def test_the_robot_model_is_named_relative_to_the_package(tmp_path):
+    import warnings
+
+    from drake_ferl.config import DEFAULT_SDF, MODEL_DIR, SimConfig, resolve_sdf, to_dict
+
+    assert to_dict(SimConfig())["sdf"] == "khr3hv.sdf"  # no machine's path in a run's config
+    assert SimConfig().sdf_path == DEFAULT_SDF == MODEL_DIR / "khr3hv.sdf"
+    own = tmp_path / "mine.sdf"
+    own.write_text(DEFAULT_SDF.read_text())
+    assert resolve_sdf(str(own)) == own
+    with warnings.catch_warnings(record=True) as caught:  # an old folder's absolute path
+        warnings.simplefilter("always")
+        assert resolve_sdf("/elsewhere/machine/sdf/khr3hv.sdf") == DEFAULT_SDF
+    assert "does not exist here" in str(caught[0].message)
+    with pytest.raises(ConfigError, match="robot model /nowhere/robot.sdf does not exist"):
+        resolve_sdf("/nowhere/robot.sdf")

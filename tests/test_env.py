@@ -10,6 +10,7 @@ import pytest
 from pydrake.math import RigidTransform, RollPitchYaw
 
 import drake_ferl  # noqa: F401  (registers the env ids)
+from drake_ferl.config import PerturbationConfig
 from drake_ferl.env import KHR3HVEnv
 from drake_ferl.rewards import paper_stairs, paper_walk
 from drake_ferl.rollout import reward_state, trunk_state
@@ -328,3 +329,10 @@ def test_straight_variant_adds_heading_and_lateral_terms_by_hand(env):
     assert terms["heading"] == pytest.approx(-10.0 * np.radians(20.0), abs=1e-9)
     assert terms["lateral_velocity"] == pytest.approx(-0.1, abs=1e-9)
     assert terms["stability"] == pytest.approx(-0.35, abs=1e-9)  # Table III's terms unchanged
+
+
+@pytest.mark.parametrize("perturbation", [PerturbationConfig(force_max=50.0), {"force_max": 50.0}])
+def test_push_settings_without_enabled_warn_that_nothing_pushes(perturbation):
+    with pytest.warns(UserWarning, match="sets force_max but not enabled=True"):
+        env = KHR3HVEnv(perturbation=perturbation)
+    assert env.reset(seed=0)[1]["pushes"] == []

@@ -243,3 +243,56 @@ def test_wilson_ends_are_exact(n):
     for k in range(n + 1):
         low, high = wilson_interval(k, n)
         assert low <= k / n <= high
+
+
+def _children(pid: int) -> set[int]:
+    """The processes whose parent is ``pid`` (from /proc)."""
+    found = set()
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[1]) == pid:
+            found.add(int(stat.parent.name))
+    return found
+
+
+def _alive(pid: int) -> bool:
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except OSError:
+        return False
+    return state != "Z"
+
+
+@pytest.mark.parametrize("how", ["SIGTERM", "SIGINT in the background"])
+def test_a_stopped_run_leaves_no_worker_behind(tmp_path, how):
+    """SIGTERM, or SIGINT to a run that inherited SIGINT ignored (started with & from a
+    script), ends the run with its records kept, and its pool workers with it."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    ignore_sigint = (lambda: signal.signal(signal.SIGINT, signal.SIG_IGN)) if "SIGINT" in how \
+        else None
+    out = tmp_path / "mc"
+    process = subprocess.Popen([sys.executable, "-m", "drake_ferl.montecarlo", "--reference-only",
+                                "--trials", "150", "--workers", "2", "--out", str(out)],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               preexec_fn=ignore_sigint)
+    deadline = time.time() + 240
+    workers: set[int] = set()
+    while time.time() < deadline and not ((out / "records.jsonl").is_file()
+                                          and (out / "records.jsonl").stat().st_size > 0):
+        workers |= _children(process.pid)
+        time.sleep(0.2)
+    workers |= _children(process.pid)
+    assert workers, "no worker processes seen"
+    process.send_signal(signal.SIGTERM if how == "SIGTERM" else signal.SIGINT)
+    _, err = process.communicate(timeout=60)
+    assert process.returncode == 130, err[-2000:]
+    time.sleep(1.0)
+    assert not [pid for pid in workers if _alive(pid)]
+    assert (out / "records.jsonl").read_text().count("\n") >= 1

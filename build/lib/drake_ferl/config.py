@@ -1,0 +1,507 @@
+"""Every tunable of drake_ferl, as plain dataclasses with one default each.
+
+Configs load from YAML (``load_config``) and are validated on creation, so that a bad value
+is reported by name before any simulation starts. They are never mutated after creation:
+``with_overrides`` returns a changed copy.
+
+Coordinates: Drake is z-up with x forward and y left. The paper's Table III writes heights as
+p_y because Unity is y-up; here "height" is always world z and "forward" world x.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+import tempfile
+import types
+import typing
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+PACKAGE_ROOT = Path(__file__).resolve().parent.parent
+
+
+def _model_dir() -> Path:
+    """The robot and terrain models: ``drake_ferl/sdf/`` in an installed wheel (pyproject maps
+    the top-level ``sdf/`` there), ``sdf/`` beside the package in a checkout."""
+    for folder in (Path(__file__).resolve().parent / "sdf", PACKAGE_ROOT / "sdf"):
+        if (folder / "khr3hv.sdf").is_file():
+            return folder
+    raise FileNotFoundError(f"no khr3hv.sdf in {Path(__file__).resolve().parent / 'sdf'} "
+                            f"or {PACKAGE_ROOT / 'sdf'}: a broken install")
+
+
+MODEL_DIR = _model_dir()
+DEFAULT_SDF_NAME = "khr3hv.sdf"
+DEFAULT_SDF = MODEL_DIR / DEFAULT_SDF_NAME
+GROUND_SDF = MODEL_DIR / "ground.sdf"
+
+
+def resolve_sdf(value: str) -> Path:
+    """The robot model that ``SimConfig.sdf`` names: a file name in the package's model folder
+    (the default, ``khr3hv.sdf``), or a path to a file of one's own. A path that does not exist
+    here but names one of the package's models (an old run folder records the absolute path of
+    the machine that trained it) falls back to the package's model, with a warning."""
+    path = Path(value)
+    if path.name == str(value) and (MODEL_DIR / path.name).is_file():
+        return MODEL_DIR / path.name
+    if path.is_file():
+        return path
+    if (MODEL_DIR / path.name).is_file():
+        import warnings
+
+        warnings.warn(f"robot model {value} does not exist here; using the package's "
+                      f"{MODEL_DIR / path.name}", stacklevel=2)
+        return MODEL_DIR / path.name
+    raise ConfigError(f"sim.sdf: robot model {value} does not exist")
+
+
+class ConfigError(ValueError):
+    """A configuration value or file is invalid; the message names it."""
+
+
+def _require(condition: bool, message: str) -> None:
+    if not condition:
+        raise ConfigError(message)
+
+
+@dataclasses.dataclass
+class GaitConfig:
+    """The sinusoidal reference gait of the paper's section II-C.
+
+    One gait cycle (``period``) holds four phases: double support with the trunk swaying over
+    the left foot, left single support while the right foot swings forward, and the mirror
+    image of both. ``step_length`` is how far one foot travels relative to the trunk in one
+    single-support phase, so the nominal walking speed is ``2 * step_length / period``.
+    """
+
+    # The defaults pass every check of ``python -m drake_ferl.feasibility`` (joint rates under
+    # the servo's 7.48 rad/s, ZMP inside the stance sole, torques, contact, walks alone 25 s
+    # from 5 seeds): found by screening 2000 random gaits of a box with the six nominal checks
+    # and then the simulated one (analysis/gait_default/README.md). The hand-set gait they
+    # replace is configs/gait_hand.yaml.
+    period: float = 0.69  # s, whole two-step cycle
+    step_length: float = 0.047  # m, fore-aft travel of each foot per step (nominal 0.136 m/s)
+    step_height: float = 0.016  # m, peak lift of the swing foot's ankle
+    stance_width: float = 0.0102  # m, lateral distance of each ankle-roll axis from the mid-plane
+    stance_height: float = 0.205  # m, height of the hip-roll axes above the soles (crouch)
+    stance_x: float = 0.0055  # m, fore-aft offset of both ankles from the hip axes (+ = forward)
+    sway_amplitude: float = 0.015  # m, lateral trunk sway over the support foot
+    double_support_ratio: float = 0.31  # fraction of each half cycle with both feet down
+    sway_phase: float = 0.45  # rad, phase lag of the sway; 0 peaks it a quarter cycle after touchdown
+    ramp_time: float = 0.69  # s, smooth start: step length and sway grow from 0 over this time
+
+    def __post_init__(self) -> None:
+        _require(self.period > 0, f"gait.period must be > 0 s, got {self.period}")
+        _require(self.step_length >= 0, f"gait.step_length must be >= 0 m, got {self.step_length}")
+        _require(self.step_height >= 0, f"gait.step_height must be >= 0 m, got {self.step_height}")
+        _require(self.stance_height > 0,
+                 f"gait.stance_height must be > 0 m, got {self.stance_height}")
+        _require(self.stance_width >= 0, f"gait.stance_width must be >= 0 m, got {self.stance_width}")
+        _require(self.sway_amplitude >= 0,
+                 f"gait.sway_amplitude must be >= 0 m, got {self.sway_amplitude}")
+        _require(0 <= self.double_support_ratio < 1,
+                 f"gait.double_support_ratio must be in [0, 1), got {self.double_support_ratio}")
+        _require(self.ramp_time >= 0, f"gait.ramp_time must be >= 0 s, got {self.ramp_time}")
+
+    @property
+    def nominal_speed(self) -> float:
+        """Forward speed of the trunk if the stance foot never slips (m/s)."""
+        return 2.0 * self.step_length / self.period
+
+
+@dataclasses.dataclass
+class StairsConfig:
+    """A straight flight of stairs along +x, generated as SDF (see ``terrain.py``)."""
+
+    rise: float = 0.015  # m, height of each step
+    run: float = 0.14  # m, depth of each step (longer than the 95 mm sole)
+    count: int = 5  # number of steps up; a landing follows the last one
+    start_x: float = 0.25  # m, world x of the first riser
+    width: float = 0.6  # m
+
+    def __post_init__(self) -> None:
+        _require(self.rise > 0, f"stairs.rise must be > 0 m, got {self.rise}")
+        _require(self.run > 0, f"stairs.run must be > 0 m, got {self.run}")
+        _require(self.count >= 1, f"stairs.count must be >= 1, got {self.count}")
+        _require(self.width > 0, f"stairs.width must be > 0 m, got {self.width}")
+
+    @property
+    def top_height(self) -> float:
+        return self.rise * self.count
+
+    @property
+    def landing_x(self) -> float:
+        """World x of the top riser: the landing starts here."""
+        return self.start_x + self.count * self.run
+
+    @property
+    def success_x(self) -> float:
+        """The stairs are climbed when the trunk gets half a step's run over the landing."""
+        return self.landing_x + 0.5 * self.run
+
+
+@dataclasses.dataclass
+class SimConfig:
+    """The plant, its contact model and the control rate."""
+
+    time_step: float = 0.005  # s, plant step: the paper's fixed physics step
+    control_period: float = 0.02  # s, the reference and the policy update at this rate
+    contact_approximation: str = "lagged"  # SAP variant: lagged, similar or sap
+    terrain: str = "flat"  # flat or stairs
+    stairs: StairsConfig = dataclasses.field(default_factory=StairsConfig)
+    sdf: str = DEFAULT_SDF_NAME  # robot model: a file in the package's sdf/, or a path
+
+    @property
+    def sdf_path(self) -> Path:
+        """The robot model file (see ``resolve_sdf``)."""
+        return resolve_sdf(self.sdf)
+
+    def __post_init__(self) -> None:
+        _require(self.time_step > 0, f"sim.time_step must be > 0 s, got {self.time_step}")
+        _require(self.control_period >= self.time_step,
+                 f"sim.control_period ({self.control_period}) must be >= sim.time_step "
+                 f"({self.time_step})")
+        ratio = self.control_period / self.time_step
+        _require(abs(ratio - round(ratio)) < 1e-6,
+                 f"sim.control_period ({self.control_period}) must be a whole multiple of "
+                 f"sim.time_step ({self.time_step})")
+        _require(self.contact_approximation in ("lagged", "similar", "sap"),
+                 f"sim.contact_approximation must be lagged, similar or sap, got "
+                 f"{self.contact_approximation!r}")
+        _require(self.terrain in ("flat", "stairs"),
+                 f"sim.terrain must be flat or stairs, got {self.terrain!r}")
+
+
+@dataclasses.dataclass
+class ControlConfig:
+    """How the policy's action becomes a joint command: q_cmd = clip(q_ref + w * S * a)."""
+
+    weight: float = 0.2  # w, the paper's RL weight; 0 plays the reference alone
+    reference: bool = True  # False: plain RL, q_cmd = clip(q_zero + S * a)
+    span_fraction: float = 0.5  # S = span_fraction * (upper - lower) per joint
+
+    def __post_init__(self) -> None:
+        _require(0.0 <= self.weight <= 1.0, f"weight must be in [0, 1], got {self.weight}")
+        _require(0.0 < self.span_fraction <= 1.0,
+                 f"control.span_fraction must be in (0, 1], got {self.span_fraction}")
+
+
+@dataclasses.dataclass
+class FallConfig:
+    """When the robot counts as fallen (ends an episode as ``terminated``)."""
+
+    min_height: float = 0.12  # m, trunk origin (hip-roll axes) height above the ground under it
+    max_tilt: float = 0.7854  # rad (45 deg), angle between the trunk's z axis and world z
+
+    def __post_init__(self) -> None:
+        _require(self.min_height > 0, f"fall.min_height must be > 0 m, got {self.min_height}")
+        _require(0 < self.max_tilt < 3.1416, f"fall.max_tilt must be in (0, pi), got {self.max_tilt}")
+
+
+@dataclasses.dataclass
+class Scenario:
+    """Everything that defines one simulated set-up of the KHR-3HV."""
+
+    gait: GaitConfig = dataclasses.field(default_factory=GaitConfig)
+    sim: SimConfig = dataclasses.field(default_factory=SimConfig)
+    control: ControlConfig = dataclasses.field(default_factory=ControlConfig)
+    fall: FallConfig = dataclasses.field(default_factory=FallConfig)
+    initial_joint_noise: float = 0.02  # rad, std of Gaussian noise on the initial joint angles
+
+    def __post_init__(self) -> None:
+        _require(self.initial_joint_noise >= 0,
+                 f"initial_joint_noise must be >= 0 rad, got {self.initial_joint_noise}")
+
+
+
+
+@dataclasses.dataclass
+class PerturbationConfig:
+    """The paper's pushes (section III-C): once per gait cycle, at a random moment, a force on
+    the trunk along a random world axis (random sign). Impulse = force * duration."""
+
+    enabled: bool = False
+    force_min: float = 10.0  # N
+    force_max: float = 300.0  # N
+    duration: float = 0.005  # s: one 5 ms physics step, so 10-300 N is 0.05-1.5 N s
+    pushes_per_cycle: int = 1
+
+    def __post_init__(self) -> None:
+        _require(0 <= self.force_min <= self.force_max,
+                 f"perturbation force range must satisfy 0 <= force_min <= force_max, got "
+                 f"[{self.force_min}, {self.force_max}] N")
+        _require(self.force_max > 0, f"perturbation.force_max must be > 0 N, got {self.force_max}")
+        _require(self.duration > 0, f"perturbation.duration must be > 0 s, got {self.duration}")
+        _require(self.pushes_per_cycle >= 1,
+                 f"perturbation.pushes_per_cycle must be >= 1, got {self.pushes_per_cycle}")
+
+
+TASKS = ("walk", "stairs")
+
+
+@dataclasses.dataclass
+class EnvConfig:
+    """The Gymnasium task around a Scenario: reward, episode length, observation options."""
+
+    task: str = "walk"  # walk (Table III task I) or stairs (task II)
+    reward: str = "paper"  # reward variant, see drake_ferl.rewards.REWARDS
+    episode_seconds: float = 25.0  # truncation: the paper's 5000 steps of 5 ms
+    target_speed: float = 0.3  # m/s, the v_x target of Table III
+    include_phase: bool = False  # append [sin, cos] of the gait phase to the observation
+    perturbation: PerturbationConfig = dataclasses.field(default_factory=PerturbationConfig)
+    # Episode rules that the paper leaves unstated; they change no term of Table III.
+    # Stairs: the trunk at StairsConfig.success_x ends the episode (terminated, a success),
+    # so that the negative living reward asks to get there "as soon as possible".
+    end_at_top: bool = True
+    # A fall pays the living reward of the steps it cuts off when that reward is negative
+    # (the stairs' r_l = -2). Without it, falling at once is the best return on the stairs:
+    # with Table III literally (False), both stairs trainings learned to fall within 0.5 s.
+    # No effect on walking (r_l = +1: a fall already forgoes it).
+    charge_falls: bool = True
+    # At most this many steps are charged (None: all the steps the fall cuts off). About
+    # 1 / (1 - gamma) steps make a fall cost more than standing still for PPO's discounted
+    # return, without the fall dominating the return as a whole episode's charge does.
+    fall_charge_cap: int | None = None
+
+    def __post_init__(self) -> None:
+        _require(self.task in TASKS, f"unknown task {self.task!r} (known: {', '.join(TASKS)})")
+        _require(self.episode_seconds > 0,
+                 f"env.episode_seconds must be > 0 s, got {self.episode_seconds}")
+        _require(self.fall_charge_cap is None or self.fall_charge_cap >= 1,
+                 f"env.fall_charge_cap must be >= 1 step or null, got {self.fall_charge_cap}")
+
+    def goal_x(self, sim: SimConfig) -> float | None:
+        """World x of the trunk that ends an episode as a success (the stairs' top), or None."""
+        return sim.stairs.success_x if self.task == "stairs" and self.end_at_top else None
+
+
+@dataclasses.dataclass
+class PPOConfig:
+    """SB3 PPO settings; the defaults are the paper's Table I where it gives one."""
+
+    buffer_size: int = 20480  # Table I: samples per update, = n_steps * n_envs
+    batch_size: int = 2048  # Table I
+    learning_rate: float = 3e-4  # Table I
+    ent_coef: float = 0.005  # Table I "beta"
+    clip_range: float = 0.2  # Table I "epsilon"
+    gae_lambda: float = 0.95  # Table I "lambda"
+    n_epochs: int = 4  # Table I "num_epoch"
+    gamma: float = 0.99  # not in Table I; ML-Agents' and SB3's default
+    hidden_units: int = 512  # Table I: 3 hidden layers of 512, for the policy and the value
+    hidden_layers: int = 3
+    log_std_init: float = -1.0  # initial action std exp(-1) = 0.37; SB3's 0 (std 1) made
+    # a w = 0.2 prototype fall in roll after 1.4 s on average, -1 after 2.9 s (design.md 5)
+    normalize_observations: bool = True  # Table I "normalize: true" (VecNormalize)
+    normalize_rewards: bool = False  # ML-Agents normalises inputs only
+    target_kl: float | None = None  # not in Table I: stop an update's epochs early when the
+    # approximate KL to the old policy passes 1.5 * target_kl (SB3); None = never
+    torch_threads: int = 2
+
+    def __post_init__(self) -> None:
+        for name in ("buffer_size", "batch_size", "n_epochs", "hidden_units", "hidden_layers",
+                     "torch_threads"):
+            _require(getattr(self, name) >= 1, f"ppo.{name} must be >= 1, got {getattr(self, name)}")
+        _require(self.learning_rate > 0, f"ppo.learning_rate must be > 0, got {self.learning_rate}")
+        _require(0 < self.gamma <= 1, f"ppo.gamma must be in (0, 1], got {self.gamma}")
+        _require(self.target_kl is None or self.target_kl > 0,
+                 f"ppo.target_kl must be > 0 or null, got {self.target_kl}")
+
+
+@dataclasses.dataclass
+class PushCurriculum:
+    """Training only: start the pushes weak and make them stronger as the policy copes.
+
+    Episodes first push with at most ``start_force_max``; after every PPO update in which at
+    least ``promote_at`` of the finished training episodes lasted the whole episode, the
+    ceiling rises by ``step`` up to ``env.perturbation.force_max`` (the paper's 300 N)."""
+
+    enabled: bool = False
+    start_force_max: float = 50.0  # N; the reference alone survives single pushes this strong
+    step: float = 25.0  # N
+    promote_at: float = 0.5  # fraction of an update's finished episodes that last 25 s
+
+    def __post_init__(self) -> None:
+        _require(self.start_force_max > 0,
+                 f"push_curriculum.start_force_max must be > 0 N, got {self.start_force_max}")
+        _require(self.step > 0, f"push_curriculum.step must be > 0 N, got {self.step}")
+        _require(0 < self.promote_at <= 1,
+                 f"push_curriculum.promote_at must be in (0, 1], got {self.promote_at}")
+
+
+@dataclasses.dataclass
+class StairsCurriculum:
+    """Training only: start on low steps and raise them as the policy climbs.
+
+    Episodes first climb steps of ``start_rise``; after every PPO update in which at least
+    ``promote_at`` of the finished training episodes reached the top (exploration noise trips
+    the robot: at 2 mm, 22-47 % of a w = 0.2 training's episodes did), the rise grows by
+    ``step`` up to ``scenario.sim.stairs.rise`` (the task's own stairs, which evaluation uses).
+    The reference gait alone reaches the top of 2 mm steps in 5 of 5 episodes, of 5 mm ones in
+    2 of 5, and of 10 or 15 mm ones never (``evaluate --reference-only --task stairs --rise``)."""
+
+    enabled: bool = False
+    start_rise: float = 0.002  # m
+    step: float = 0.001  # m
+    promote_at: float = 0.3  # fraction of an update's finished episodes that reach the top
+
+    def __post_init__(self) -> None:
+        _require(self.start_rise > 0,
+                 f"stairs_curriculum.start_rise must be > 0 m, got {self.start_rise}")
+        _require(self.step > 0, f"stairs_curriculum.step must be > 0 m, got {self.step}")
+        _require(0 < self.promote_at <= 1,
+                 f"stairs_curriculum.promote_at must be in (0, 1], got {self.promote_at}")
+
+
+@dataclasses.dataclass
+class TrainConfig:
+    """One training run: the scenario, the task, PPO, and the budget."""
+
+    scenario: Scenario = dataclasses.field(default_factory=Scenario)
+    env: EnvConfig = dataclasses.field(default_factory=EnvConfig)
+    ppo: PPOConfig = dataclasses.field(default_factory=PPOConfig)
+    timesteps: int = 400_000  # env steps (control periods) in all, over every env
+    n_envs: int = 4  # envs that collect each update's samples together (actions batched per worker)
+    workers: int = 2  # processes the envs are dealt to (at most n_envs; 1: this process),
+    # each stepping its envs with its own copy of the policy (drake_ferl.rollout_workers)
+    seed: int = 0
+    checkpoint_every: int = 40_960  # env steps between checkpoints (two default updates)
+    push_curriculum: PushCurriculum = dataclasses.field(default_factory=PushCurriculum)
+    stairs_curriculum: StairsCurriculum = dataclasses.field(default_factory=StairsCurriculum)
+    init_from: str | None = None  # warm start: a run folder (or model .zip) whose weights and
+    # observation statistics start this run, e.g. a flat-ground walker fine-tuned with pushes
+
+    def __post_init__(self) -> None:
+        _require(self.timesteps >= 1, f"timesteps must be >= 1, got {self.timesteps}")
+        _require(self.n_envs >= 1, f"n_envs must be >= 1, got {self.n_envs}")
+        _require(self.workers >= 1, f"workers must be >= 1, got {self.workers}")
+        _require(self.seed >= 0, f"seed must be >= 0, got {self.seed}")
+        _require(self.checkpoint_every >= 1,
+                 f"checkpoint_every must be >= 1, got {self.checkpoint_every}")
+        _require(not self.push_curriculum.enabled or self.env.perturbation.enabled,
+                 "push_curriculum.enabled needs env.perturbation.enabled")
+        _require(not self.push_curriculum.enabled
+                 or self.env.perturbation.force_min <= self.push_curriculum.start_force_max,
+                 f"push_curriculum.start_force_max ({self.push_curriculum.start_force_max} N) "
+                 f"must be >= env.perturbation.force_min ({self.env.perturbation.force_min} N)")
+        stairs = self.stairs_curriculum
+        _require(not stairs.enabled or (self.env.task == "stairs" and self.env.end_at_top),
+                 "stairs_curriculum.enabled needs env.task: stairs and env.end_at_top")
+        _require(not stairs.enabled or stairs.start_rise <= self.scenario.sim.stairs.rise,
+                 f"stairs_curriculum.start_rise ({stairs.start_rise} m) must be <= "
+                 f"scenario.sim.stairs.rise ({self.scenario.sim.stairs.rise} m)")
+        _require(self.ppo.buffer_size % self.n_envs == 0,
+                 f"ppo.buffer_size ({self.ppo.buffer_size}) must be a multiple of n_envs "
+                 f"({self.n_envs})")
+
+    @property
+    def n_steps(self) -> int:
+        """Steps per env per PPO update."""
+        return self.ppo.buffer_size // self.n_envs
+
+
+def from_dict[T](cls: type[T], data: Any, where: str = "") -> T:
+    """Build dataclass ``cls`` from a mapping, checking every key and type by name."""
+    prefix = f"{where}." if where else ""
+    if not isinstance(data, dict):
+        raise ConfigError(f"{where or 'config'} must be a mapping, got {type(data).__name__}")
+    hints = typing.get_type_hints(cls)
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    unknown = sorted(set(data) - set(fields))
+    if unknown:
+        raise ConfigError(f"unknown config field {prefix}{unknown[0]} "
+                          f"(known: {', '.join(sorted(fields))})")
+    kwargs = {}
+    for name, value in data.items():
+        kwargs[name] = _coerce(hints[name], value, f"{prefix}{name}")
+    try:
+        return cls(**kwargs)
+    except ConfigError as error:
+        raise ConfigError(f"{error}" if not where else f"{where}: {error}") from None
+
+
+def _coerce(hint: Any, value: Any, where: str) -> Any:
+    if dataclasses.is_dataclass(hint):
+        return from_dict(hint, value, where)
+    origin = typing.get_origin(hint)
+    if origin in (typing.Union, types.UnionType):
+        options = [h for h in typing.get_args(hint) if h is not type(None)]
+        if value is None:
+            return None
+        return _coerce(options[0], value, where)
+    if origin in (list, tuple):
+        if not isinstance(value, (list, tuple)):
+            raise ConfigError(f"config field {where} must be a list, got {value!r}")
+        (item,) = typing.get_args(hint)[:1]
+        return origin(_coerce(item, v, f"{where}[{i}]") for i, v in enumerate(value))
+    if hint is bool:
+        if not isinstance(value, bool):
+            raise ConfigError(f"config field {where} must be true or false, got {value!r}")
+        return value
+    if hint is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ConfigError(f"config field {where} must be an integer, got {value!r}")
+        return value
+    if hint is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ConfigError(f"config field {where} must be a number, got {value!r}")
+        return float(value)
+    if hint is str:
+        if not isinstance(value, str):
+            raise ConfigError(f"config field {where} must be a string, got {value!r}")
+        return value
+    return value
+
+
+def to_dict(config: Any) -> dict[str, Any]:
+    """The plain-data form of a config dataclass, ready for YAML."""
+    return dataclasses.asdict(config)
+
+
+def load_config[T](cls: type[T], path: str | os.PathLike[str]) -> T:
+    """Load dataclass ``cls`` from a YAML file; a bad field is reported with the file's name."""
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(f"config file {path} does not exist")
+    try:
+        data = yaml.safe_load(path.read_text()) or {}
+    except yaml.YAMLError as error:
+        raise ConfigError(f"config file {path} is not valid YAML: {error}") from None
+    try:
+        return from_dict(cls, data)
+    except ConfigError as error:
+        raise ConfigError(f"{path}: {error}") from None
+
+
+def with_overrides[T](config: T, **changes: Any) -> T:
+    """A validated copy of ``config`` with some fields replaced (None values are ignored)."""
+    changes = {k: v for k, v in changes.items() if v is not None}
+    return dataclasses.replace(config, **changes)
+
+
+def atomic_write_text(path: str | os.PathLike[str], text: str) -> None:
+    """Write ``text`` to ``path`` through a temporary file and a rename: never half-written."""
+    atomic_write_bytes(path, text.encode())
+
+
+def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> None:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as handle:
+            handle.write(data)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600 files; give the usual mode
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def save_yaml(path: str | os.PathLike[str], config: Any) -> None:
+    """Write a config dataclass as YAML, atomically."""
+    atomic_write_text(path, yaml.safe_dump(to_dict(config), sort_keys=False))

@@ -1,0 +1,292 @@
+"""``python -m drake_ferl.evaluate``: run a trained policy (or the reference alone) in the
+closed-loop Drake diagram, episode by episode, and summarise what it did.
+
+The policy runs as the diagram's PolicySystem with the run's saved observation
+normalisation, not through the training env. Episode i uses seed ``--seed + i`` for its
+pushes and initial-state noise, drawn in the same order as the env draws them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from drake_ferl.cli import UsageError, check_writable, describe, run_main, write_json
+from drake_ferl.config import (
+    ConfigError,
+    EnvConfig,
+    GaitConfig,
+    Scenario,
+    StairsConfig,
+    TrainConfig,
+    atomic_write_text,
+    from_dict,
+    load_config,
+    with_overrides,
+)
+from drake_ferl.diagram import build_diagram
+from drake_ferl.env import episode_pushes
+from drake_ferl.rewards import reward_function
+from drake_ferl.rollout import Rollout
+from drake_ferl.terrain import ground_height
+
+EPISODE_KEYS = ("survival_time", "fell", "distance_x", "lateral_drift", "mean_vx", "return")
+
+
+@dataclasses.dataclass
+class EvaluateConfig:
+    episodes: int = 10
+    seed: int = 1000  # episode i uses seed + i; training seeds its envs from 0 up
+
+
+def evaluate_episodes(scenario: Scenario, env: EnvConfig, *, policy=None,
+                      include_phase: bool = False, episodes: int, seed: int,
+                      html: Path | None = None) -> dict:
+    """Run ``episodes`` closed-loop episodes; returns the JSON-ready summary."""
+    meshcat = None
+    if html is not None:
+        from drake_ferl.viewer import start_meshcat
+
+        meshcat = start_meshcat()
+        meshcat.SetCameraPose(camera_in_world=[1.0, -2.2, 0.7], target_in_world=[1.0, 0.0, 0.12])
+    ferl = build_diagram(scenario, action_source="policy" if policy else "zero", policy=policy,
+                         include_phase=include_phase,
+                         include_pusher=env.perturbation.enabled, meshcat=meshcat)
+    rollout = Rollout(ferl)
+    reward = reward_function(env.reward, env.task)
+    records = []
+    for i in range(episodes):
+        rng = np.random.default_rng(seed + i)
+        pushes = episode_pushes(rng, env, scenario.gait.period)
+        rollout.reset(rng, pushes)
+        if meshcat is not None and i == 0:
+            ferl.visualizer.StartRecording()
+        result = rollout.run(env.episode_seconds, stop_on_fall=True, reward=reward,
+                             target_speed=env.target_speed, goal_x=env.goal_x(scenario.sim),
+                             charge_falls=env.charge_falls,
+                             fall_charge_cap=env.fall_charge_cap)
+        if meshcat is not None and i == 0:
+            ferl.visualizer.StopRecording()
+            ferl.visualizer.PublishRecording()
+            atomic_write_text(html, meshcat.StaticHtml())
+        if env.task == "stairs":
+            stairs = scenario.sim.stairs
+            climbed = float(ground_height(result.max_x, scenario.sim)) / stairs.rise
+            extra = {"reached_top": bool(result.max_x >= stairs.success_x),
+                     "steps_climbed": int(round(climbed))}
+        else:
+            extra = {}
+        records.append({
+            "seed": seed + i, **extra,
+            "survival_time": result.fall_time if result.fell else result.seconds_simulated,
+            "fell": result.fell, "distance_x": result.distance_x,
+            "lateral_drift": result.lateral_drift, "mean_vx": result.mean_vx,
+            "return": result.episode_return, "reward_terms": result.reward_terms,
+            "pushes": len(pushes), "impulse_total": float(sum(p.impulse for p in pushes))})
+    mean = {k: float(np.mean([r[k] for r in records])) for k in EPISODE_KEYS}
+    terms = sorted({t for r in records for t in r["reward_terms"]})
+    mean["reward_terms"] = {t: float(np.mean([r["reward_terms"].get(t, 0.0) for r in records]))
+                            for t in terms}
+    mean["survived_fraction"] = float(np.mean([not r["fell"] for r in records]))
+    if env.task == "stairs":
+        mean["reached_top_fraction"] = float(np.mean([r["reached_top"] for r in records]))
+        mean["steps_climbed"] = float(np.mean([r["steps_climbed"] for r in records]))
+    return {"episodes": records, "mean": mean,
+            "settings": {"episodes": episodes, "seed": seed, "episode_seconds": env.episode_seconds,
+                         "perturbation": dataclasses.asdict(env.perturbation),
+                         "weight": scenario.control.weight, "reference": scenario.control.reference,
+                         "task": env.task, "reward": env.reward,
+                         **({"stairs_rise": scenario.sim.stairs.rise} if env.task == "stairs"
+                            else {})}}
+
+
+def _parser() -> argparse.ArgumentParser:
+    d = EvaluateConfig()
+    p = argparse.ArgumentParser(prog="python -m drake_ferl.evaluate", description=describe(__doc__))
+    p.add_argument("run_dir", type=Path, nargs="?", metavar="RUN_DIR", help="a training run folder")
+    p.add_argument("--reference-only", action="store_true",
+                   help="evaluate the reference gait alone (w = 0) instead of a policy")
+    p.add_argument("--gait", type=Path, metavar="FILE.yaml", help="with --reference-only: the gait")
+    p.add_argument("--model", type=Path, help="a checkpoint (default: RUN_DIR/model.zip)")
+    p.add_argument("--checkpoints", action="store_true",
+                   help="evaluate every checkpoint of RUN_DIR (one line each) instead of the model")
+    p.add_argument("--episodes", type=int, help=f"default {d.episodes}")
+    p.add_argument("--seed", type=int, help=f"seed of the first episode (default {d.seed})")
+    p.add_argument("--perturb", action="store_true", help="the paper's random pushes, on")
+    p.add_argument("--force-range", type=float, nargs=2, metavar=("MIN", "MAX"),
+                   help="push forces [N] (implies --perturb; default the paper's 10 300)")
+    p.add_argument("--task", choices=("walk", "stairs"), help="with --reference-only (default walk)")
+    p.add_argument("--rise", type=float, metavar="M",
+                   help="on the stairs task: the steps' height [m] (default the task's, "
+                        f"{StairsConfig().rise})")
+    p.add_argument("--html", type=Path, help="Meshcat replay of the first episode")
+    p.add_argument("--json", type=Path, help="write the per-episode records and their means")
+    return p
+
+
+def _evaluate(args: argparse.Namespace) -> int:
+    settings = with_overrides(EvaluateConfig(), episodes=args.episodes, seed=args.seed)
+    if settings.episodes < 1:
+        raise UsageError(f"--episodes must be >= 1, got {settings.episodes}")
+    if settings.seed < 0:
+        raise UsageError(f"--seed must be >= 0, got {settings.seed}")
+    for output in (args.json, args.html):
+        if output is not None:
+            check_writable(output)
+    if (args.run_dir is None) == (not args.reference_only):
+        raise UsageError("give either RUN_DIR or --reference-only")
+    policy, include_phase = None, False
+    if args.reference_only:
+        scenario = reference_scenario(args.gait)
+        env = with_overrides(EnvConfig(), task=args.task)
+    elif args.checkpoints:
+        if args.rise is not None:
+            raise UsageError("--rise does not go with --checkpoints")
+        return _evaluate_checkpoints(args, settings)
+    else:
+        from drake_ferl.policy_io import load_policy
+
+        loaded = load_policy(args.run_dir, args.model)
+        policy, include_phase, scenario = loaded.act, loaded.include_phase, loaded.scenario
+        env = run_env_config(args.run_dir, perturb=False)
+    scenario = scenario_for_task(scenario, env.task)
+    if args.rise is not None:
+        scenario = with_stairs_rise(scenario, env.task, args.rise)
+    env = with_pushes(env, args.perturb, args.force_range)
+    summary = evaluate_episodes(scenario, env, policy=policy, include_phase=include_phase,
+                                episodes=settings.episodes, seed=settings.seed, html=args.html)
+    summary["settings"]["run_dir"] = str(args.run_dir) if args.run_dir else "reference-only"
+    _print(summary)
+    if args.json:
+        write_json(args.json, summary)
+        print(f"wrote {args.json}")
+    if args.html:
+        print(f"wrote {args.html}")
+    return 0
+
+
+def sweep_checkpoints(run_dir: Path, env: EnvConfig, *, episodes: int, seed: int,
+                      min_steps: int = 0, verbose: bool = True) -> list[dict]:
+    """Evaluate every numbered checkpoint of ``run_dir`` from ``min_steps`` env steps on: one
+    row each, oldest first."""
+    from drake_ferl.policy_files import policy_paths
+    from drake_ferl.policy_io import checkpoint_steps, load_policy
+    from drake_ferl.runs import CHECKPOINT_DIR
+
+    folder = Path(run_dir) / CHECKPOINT_DIR
+    saved = {checkpoint_steps(p) for pattern in ("model_*.zip", "policy_*.pt")
+             for p in folder.glob(pattern)} - {None}
+    paths = [policy_paths(folder, steps)[0] for steps in sorted(saved) if steps >= min_steps]
+    if not paths:
+        raise UsageError(f"run folder {run_dir} has no checkpoints"
+                         + (f" from {min_steps:,} env steps on" if min_steps else ""))
+    table = []
+    if verbose:
+        print(f"{'env steps':>10} {'survived':>8} {'vx [m/s]':>8} {'drift [m]':>9} "
+              f"{'max drift':>9} {'return':>8}")
+    for path in paths:
+        loaded = load_policy(run_dir, path)
+        summary = evaluate_episodes(loaded.scenario, env, policy=loaded.act,
+                                    include_phase=loaded.include_phase,
+                                    episodes=episodes, seed=seed)
+        m = summary["mean"]
+        row = {"checkpoint": path.name, "env_steps": int(path.stem.split("_")[-1]),
+               "survived_fraction": m["survived_fraction"], "mean_vx": m["mean_vx"],
+               "lateral_drift": m["lateral_drift"],
+               "max_lateral_drift": max(e["lateral_drift"] for e in summary["episodes"]),
+               "survival_time": m["survival_time"], "return": m["return"]}
+        table.append(row)
+        if verbose:
+            print(f"{row['env_steps']:>10,} {row['survived_fraction']:>8.0%} "
+                  f"{row['mean_vx']:>8.3f} {row['lateral_drift']:>9.3f} "
+                  f"{row['max_lateral_drift']:>9.3f} {row['return']:>8.1f}", flush=True)
+    return table
+
+
+def reference_scenario(gait: str | Path | None = None) -> Scenario:
+    """The default scenario with w = 0: the reference gait alone (``gait``: a GaitConfig YAML;
+    None: the default gait)."""
+    scenario = Scenario()
+    if gait is not None:
+        try:
+            scenario = dataclasses.replace(scenario, gait=load_config(GaitConfig, gait))
+        except ConfigError as error:
+            raise UsageError(f"--gait {gait}: {error}") from None
+    return dataclasses.replace(scenario, control=with_overrides(scenario.control, weight=0.0))
+
+
+def scenario_for_task(scenario: Scenario, task: str) -> Scenario:
+    """The scenario with the task's terrain (the stairs task walks on the stairs)."""
+    if task != "stairs":
+        return scenario
+    return dataclasses.replace(scenario, sim=with_overrides(scenario.sim, terrain="stairs"))
+
+
+def with_stairs_rise(scenario: Scenario, task: str, rise: float) -> Scenario:
+    """``scenario`` with stairs of step height ``rise`` [m] (``--rise``; the stairs task only)."""
+    if task != "stairs":
+        raise UsageError(f"--rise {rise} needs the stairs task (this evaluation is on {task})")
+    try:
+        stairs = with_overrides(scenario.sim.stairs, rise=rise)
+    except ConfigError as error:
+        raise UsageError(f"--rise: {error}") from None
+    return dataclasses.replace(scenario, sim=dataclasses.replace(scenario.sim, stairs=stairs))
+
+
+def run_env_config(run_dir: Path, perturb: bool | None,
+                   force_range: tuple[float, float] | None = None) -> EnvConfig:
+    """The env a run trained on, with the pushes switched as asked (None: as it trained)."""
+    from drake_ferl.policy_io import read_run_config
+
+    env = from_dict(TrainConfig, read_run_config(run_dir)).env
+    if perturb is None and force_range is None:
+        return env
+    return with_pushes(env, bool(perturb), force_range)
+
+
+def with_pushes(env: EnvConfig, perturb: bool,
+                force_range: tuple[float, float] | None = None) -> EnvConfig:
+    """``env`` with pushes on or off (``force_range`` [N] implies on)."""
+    changes: dict = {"enabled": bool(perturb or force_range)}
+    if force_range is not None:
+        changes.update(force_min=float(force_range[0]), force_max=float(force_range[1]))
+    try:
+        return dataclasses.replace(env, perturbation=with_overrides(env.perturbation, **changes))
+    except ConfigError as error:
+        raise UsageError(f"--force-range: {error}") from None
+
+
+def _evaluate_checkpoints(args: argparse.Namespace, settings: EvaluateConfig) -> int:
+    """One line per checkpoint: for choosing a model, and for seeing when a run got good."""
+    env = run_env_config(args.run_dir, args.perturb, args.force_range)
+    table = sweep_checkpoints(args.run_dir, env, episodes=settings.episodes, seed=settings.seed)
+    if args.json:
+        write_json(args.json, {"checkpoints": table, "episodes": settings.episodes,
+                               "seed": settings.seed, "perturb": env.perturbation.enabled})
+        print(f"wrote {args.json}")
+    return 0
+
+
+def _print(summary: dict) -> None:
+    print(f"{'seed':>6} {'survived s':>10} {'fell':>5} {'x [m]':>7} {'drift [m]':>9} "
+          f"{'vx [m/s]':>8} {'return':>8}")
+    for r in summary["episodes"]:
+        print(f"{r['seed']:>6} {r['survival_time']:>10.2f} {str(r['fell']):>5} "
+              f"{r['distance_x']:>7.3f} {r['lateral_drift']:>9.3f} {r['mean_vx']:>8.3f} "
+              f"{r['return']:>8.1f}")
+    m = summary["mean"]
+    print(f"{'mean':>6} {m['survival_time']:>10.2f} {1 - m['survived_fraction']:>5.0%} "
+          f"{m['distance_x']:>7.3f} {m['lateral_drift']:>9.3f} {m['mean_vx']:>8.3f} "
+          f"{m['return']:>8.1f}   survived the whole episode: {m['survived_fraction']:.0%}")
+
+
+def main(argv: list[str] | None = None) -> int:
+    return run_main(_evaluate, _parser(), argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

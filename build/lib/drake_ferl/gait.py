@@ -1,0 +1,164 @@
+"""The sinusoidal four-phase reference gait of the paper's section II-C (pure numpy).
+
+The gait is described by the two ankle targets in the trunk frame T (x forward, y left,
+z up) as functions of time. One cycle of ``period`` seconds has four phases:
+
+1. double support: both feet down, the trunk sways over the left (support) foot;
+2. left single support: the rear right foot lifts and swings forward while the left foot
+   moves backward under the trunk; the trunk sways back toward the middle;
+3. and 4.: the mirror image, with the right foot as the support.
+
+Fore-aft foot motion uses a half-cosine blend and the lift a full cosine bump, so the foot
+paths are continuous in position and velocity at every phase boundary. The lateral trunk
+sway is a sinusoid of the cycle's frequency, which peaks at the end of each double support.
+At the start, step length and sway grow smoothly from zero over ``ramp_time`` so the robot
+can start from standing with its feet side by side.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from drake_ferl.config import ConfigError, GaitConfig
+from drake_ferl.kinematics import leg_ik
+from drake_ferl.robot import RobotModel
+
+_RATE_STEP = 1e-5  # s, central-difference step for the joint rates
+
+
+def _smoothstep(x: np.ndarray) -> np.ndarray:
+    """C1 ramp from 0 (x <= 0) to 1 (x >= 1)."""
+    x = np.clip(x, 0.0, 1.0)
+    return x * x * (3.0 - 2.0 * x)
+
+
+@dataclasses.dataclass(frozen=True)
+class FootPaths:
+    """Ankle targets of both legs in the trunk frame, and the trunk sway, at given times."""
+
+    time: np.ndarray  # (N,)
+    left: np.ndarray  # (N, 3)
+    right: np.ndarray  # (N, 3)
+    sway: np.ndarray  # (N,) lateral trunk offset over the feet (+ = trunk to the left)
+    left_swing: np.ndarray  # (N,) bool, left foot in the air (lifting phase)
+    right_swing: np.ndarray  # (N,) bool
+
+
+class SinusoidalGait:
+    """Ankle targets and joint references q_ref(t), qdot_ref(t) of the reference gait."""
+
+    def __init__(self, config: GaitConfig, robot: RobotModel, validate: bool = True) -> None:
+        """``validate=False`` skips the reach and joint-limit refusal, for the feasibility
+        pass, which reports those as verdicts with margins instead."""
+        self.config = config
+        self.robot = robot
+        if validate:
+            self._validate()
+
+    # --- foot paths -------------------------------------------------------------------------
+    def envelope(self, t: np.ndarray) -> np.ndarray:
+        """Start-up ramp in [0, 1] that scales step length and sway."""
+        ramp = self.config.ramp_time
+        if ramp <= 0:
+            return np.ones_like(t)
+        return _smoothstep(t / ramp)
+
+    def foot_paths(self, t: ArrayLike) -> FootPaths:
+        """Ankle targets (trunk frame) at times ``t`` (s; scalar or array)."""
+        c = self.config
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        half = 0.5 * c.period
+        single = (1.0 - c.double_support_ratio) * half
+        e = self.envelope(t)
+        # Left touches down at t = 0 (mod period), right half a period later; each swings
+        # during the single support of the other leg, just before its own touchdown.
+        left_x, left_lift, left_swing = self._one_foot(t, 0.0, single)
+        right_x, right_lift, right_swing = self._one_foot(t, half, single)
+        sway = c.sway_amplitude * e * np.sin(2.0 * np.pi * t / c.period - c.sway_phase)
+        z = -(c.stance_height - self.robot.legs["left"].sole_drop)
+        left = np.stack([c.stance_x + e * left_x, c.stance_width - sway, z + left_lift], axis=-1)
+        right = np.stack([c.stance_x + e * right_x, -c.stance_width - sway, z + right_lift],
+                         axis=-1)
+        return FootPaths(t, left, right, sway, left_swing, right_swing)
+
+    def _one_foot(self, t: np.ndarray, touchdown: float, single: float
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Fore-aft offset (before the ramp), lift and swing flag of one foot.
+
+        On the ground the foot moves backward under the trunk at the nominal speed V, so the
+        trunk advances steadily ("alternating linear movement", section II-C). In the air it
+        returns forward along a cubic Hermite curve whose end slopes match -V, so position
+        and velocity stay continuous at lift-off and touchdown.
+        """
+        c = self.config
+        speed = c.nominal_speed
+        stance_time = c.period - single
+        reach = 0.5 * speed * stance_time  # foot x at touchdown (front) is +reach
+        u = np.mod(t - touchdown, c.period)  # time since this foot's last touchdown
+        swing = u >= stance_time
+        s = np.clip((u - stance_time) / single, 0.0, 1.0)
+        h00, h10 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s
+        h01, h11 = -2 * s**3 + 3 * s**2, s**3 - s**2
+        slope = -speed * single  # dx/ds at both ends of the swing
+        swing_x = -reach * h00 + slope * h10 + reach * h01 + slope * h11
+        stance_x = reach - speed * u
+        x = np.where(swing, swing_x, stance_x)
+        lift = np.where(swing, c.step_height * 0.5 * (1.0 - np.cos(2.0 * np.pi * s)), 0.0)
+        return x, lift, swing & (lift > 0)
+
+    # --- joint references -------------------------------------------------------------------
+    def joint_reference(self, t: ArrayLike) -> np.ndarray:
+        """q_ref at times ``t``: (10,) for a scalar time, (N, 10) for an array (SDF order)."""
+        scalar = np.ndim(t) == 0
+        paths = self.foot_paths(t)
+        q = np.concatenate([leg_ik(paths.left, self.robot.legs["left"]),
+                            leg_ik(paths.right, self.robot.legs["right"])], axis=-1)
+        return q[0] if scalar else q
+
+    def joint_rates(self, t: ArrayLike) -> np.ndarray:
+        """qdot_ref at times ``t`` by a central difference of the (smooth) references."""
+        return self.reference_and_rates(t)[1]
+
+    def reference_and_rates(self, t: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+        """(q_ref, qdot_ref) at times ``t``, from one batched IK evaluation."""
+        t = np.asarray(t, dtype=float)
+        h = _RATE_STEP
+        q = self.joint_reference(np.concatenate([np.ravel(t) - h, np.ravel(t), np.ravel(t) + h]))
+        before, now, after = np.split(q, 3)
+        rates = (after - before) / (2 * h)
+        return now.reshape(*np.shape(t), -1), rates.reshape(*np.shape(t), -1)
+
+    def periodic_from(self) -> float:
+        """Time from which the gait repeats exactly every period (the end of the ramp)."""
+        return self.config.ramp_time
+
+    def sample_cycle(self, samples_per_cycle: int = 400, cycle: int = 2) -> np.ndarray:
+        """Times covering one whole cycle after the start-up ramp (for checks and plots)."""
+        start = np.ceil(self.config.ramp_time / self.config.period) + cycle - 1
+        start = max(start, 0) * self.config.period
+        return start + np.arange(samples_per_cycle) * self.config.period / samples_per_cycle
+
+    # --- validation -------------------------------------------------------------------------
+    def _validate(self) -> None:
+        """Reject gaits the legs cannot follow, naming the parameter most likely at fault."""
+        t = self.sample_cycle(200)
+        c = self.config
+        try:
+            q = self.joint_reference(t)
+        except ValueError as error:
+            raise ConfigError(
+                f"gait unreachable (step_length={c.step_length} m, step_height={c.step_height} m,"
+                f" stance_height={c.stance_height} m, stance_width={c.stance_width} m, "
+                f"sway_amplitude={c.sway_amplitude} m): {error}") from None
+        lower, upper = self.robot.lower, self.robot.upper
+        for i, name in enumerate(self.robot.joint_names):
+            lo, hi = q[:, i].min(), q[:, i].max()
+            if lo < lower[i] - 1e-9 or hi > upper[i] + 1e-9:
+                raise ConfigError(
+                    f"gait (step_length={c.step_length} m, stance_height={c.stance_height} m) "
+                    f"drives {name} to [{lo:.3f}, {hi:.3f}] rad, outside its limits "
+                    f"[{lower[i]:.3f}, {upper[i]:.3f}] rad")
+

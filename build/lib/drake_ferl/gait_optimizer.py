@@ -1,0 +1,673 @@
+"""Gait parameters chosen by optimisation: the most balance and torque margin at a given speed.
+
+The decision variables are GaitConfig fields (``FREE_PARAMETERS``, each inside its interval of
+``GaitBounds``). The speed is not a variable: at a requested nominal speed V the step length is
+``V * period / 2`` (``GaitConfig.nominal_speed``), so every candidate walks exactly at V and the
+speed needs no equality constraint. Each candidate is judged by the feasibility pass
+(``feasibility.check_gait``): its six checks are the constraints, each check's worst margin
+minus a small required slack (``RequiredMargins``) must stay >= 0. The needed friction ratio,
+which the pass reports but leaves out of its verdict, is a seventh constraint by default: a
+reference whose stance sole would have to slip is no use in the simulator.
+
+Objective: the worse of the two normalised margins that the issue names, balance (ZMP distance
+to the support polygon's edge, as a fraction of half the sole's width: the most a ZMP on one
+foot can have) and torque (as a fraction of the servo's effort limit), plus ``tie_break`` times
+their mean, so that the larger one still improves once the smaller is at its best.
+
+Method: COBYLA (scipy), a derivative-free trust-region method with linear models, in the unit
+box. A check's margin is a minimum over the samples of a cycle, with kinks wherever the worst
+sample moves, and the stance flags of the fixed sample grid flip as ``double_support_ratio``
+changes; finite-difference gradients (SLSQP) see those as noise. So the constraints are handed
+to COBYLA per sample (each sample's margin is smooth in the parameters), and the max-min terms
+are written in epigraph form (an extra variable s with ``margin_i - s >= 0``). Two phases per
+start: phase 1 maximises the worst normalised constraint margin (always well posed; an optimum
+< 0 says "infeasible" and by how much); phase 2, from phase 1's point, maximises the objective
+subject to all constraints. The max-min margins have many local maxima in distinct basins, so
+the starts are the best points of a cheap screening (Latin-hypercube points of the box, the
+base gait and any warm starts), drawn from one seeded ``numpy.random.Generator``. This is a
+multi-start local search: it does not prove global optimality.
+
+The search samples ``samples`` points per cycle (fewer than the feasibility CLI's 400, for speed);
+the chosen gait is rounded as it will be written to YAML and checked again at ``verify_samples``
+with no slack, so a "feasible" result is exactly what ``python -m drake_ferl.feasibility --gait``
+says of the written file.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time as _time
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from drake_ferl.config import ConfigError, GaitConfig, to_dict
+from drake_ferl.feasibility import CHECKS, MIN_SAMPLES, FeasibilityReport, check_gait, reach_margin
+from drake_ferl.gait import SinusoidalGait
+from drake_ferl.whole_body import WholeBodyModel
+
+FREE_PARAMETERS = ("period", "step_height", "stance_width", "stance_height", "stance_x",
+                   "sway_amplitude", "sway_phase", "double_support_ratio")
+CONSTRAINTS = (*CHECKS, "friction")
+OBJECTIVE_CHECKS = ("balance", "effort")
+METHOD = "COBYLA"
+_STENCIL = 1e-5  # s, gait.py's central-difference step for the joint rates
+_ROUND = {"period": 4, "step_length": 6, "step_height": 5, "stance_width": 5, "stance_height": 5,
+          "stance_x": 5, "sway_amplitude": 5, "sway_phase": 4, "double_support_ratio": 4}
+
+
+@dataclasses.dataclass(frozen=True)
+class GaitBounds:
+    """The search box: (lower, upper) of every parameter the optimiser may choose.
+
+    The step length is not free (``speed * period / 2``); the reach check bounds it.
+    """
+
+    period: tuple[float, float] = (0.5, 2.0)  # s; 0.6 s cycles already fell alone in design.md 5;
+    # beyond 2 s the steps of a useful speed outgrow the legs' reach
+    step_height: tuple[float, float] = (0.015, 0.04)  # m; >= 15 mm so that the 3 mm sole spheres
+    # clear the ground while the trunk rocks (an estimate); above 40 mm the reach margin goes
+    stance_width: tuple[float, float] = (0.010, 0.035)  # m; each sole's inner edge is 3.6 mm
+    # inside its ankle-roll axis (SDF), so 10 mm leaves a 13 mm gap between the soles
+    stance_height: tuple[float, float] = (0.185, 0.228)  # m; hip-roll axes above the soles,
+    # 0.233 m with straight legs; khr3hv.md suggests a hip-pitch height of 0.17-0.18 m (0.21-0.22)
+    stance_x: tuple[float, float] = (-0.015, 0.03)  # m; both ankles ahead (+) of the hips (the
+    # sole's centre is 21 mm behind the ankle, the trunk's CoM ahead of the hips)
+    sway_amplitude: tuple[float, float] = (0.0, 0.06)  # m; each sole's centre is 24 mm outward
+    # of its ankle, so at most stance_width + 24 mm from the mid-plane
+    sway_phase: tuple[float, float] = (0.0, 0.5 * math.pi)  # rad; delays the sway's peak from
+    # the end of double support (0, the default gait's) by up to a quarter cycle
+    double_support_ratio: tuple[float, float] = (0.1, 0.6)  # of each half cycle
+
+    def __post_init__(self) -> None:
+        for name in FREE_PARAMETERS:
+            lo, hi = getattr(self, name)
+            if not lo < hi:
+                raise ConfigError(f"bounds.{name} must have lower < upper, got ({lo}, {hi})")
+        if self.period[0] <= 0 or not 0 <= self.double_support_ratio[0] <= self.double_support_ratio[1] < 1:
+            raise ConfigError("bounds: period must be > 0 and double_support_ratio in [0, 1)")
+
+    def interval(self, name: str) -> tuple[float, float]:
+        return getattr(self, name)
+
+    def to_dict(self) -> dict[str, list[float]]:
+        return {name: list(getattr(self, name)) for name in FREE_PARAMETERS}
+
+
+@dataclasses.dataclass(frozen=True)
+class RequiredMargins:
+    """Slack each constraint keeps during the search (in the check's unit), so that the gait
+    still passes at the verification's denser sampling and after rounding."""
+
+    reach: float = 0.5  # mm
+    kinematics: float = 0.01  # rad
+    joint_rates: float = 0.1  # rad/s
+    balance: float = 0.5  # mm
+    effort: float = 0.02  # N m
+    contact: float = 0.2  # N
+    friction: float = 0.03  # friction coefficient: needed ratio <= mu - this
+
+
+@dataclasses.dataclass(frozen=True)
+class SearchSettings:
+    """How hard the optimiser searches; every default lives here."""
+
+    starts: int = 6  # COBYLA runs, from the best points of the screening
+    screen: int = 384  # Latin-hypercube points of the box screened (with the base and warm starts)
+    start_spacing: float = 0.3  # least distance between two starts, in the unit box
+    seed: int = 0  # seeds the Generator of the screening's random points
+    screen_samples: int = 60  # samples per cycle in the screening
+    samples: int = 160  # samples per cycle during the search
+    verify_samples: int = 400  # samples per cycle of the final check (the feasibility CLI's)
+    max_evals: int = 300  # gait evaluations per COBYLA phase and start
+    rhobeg: float = 0.2  # initial trust-region radius, in the unit box
+    rhoend: float = 1e-3  # final radius: 1/1000 of each interval
+    tie_break: float = 0.1  # weight of the mean of the two objective margins
+    friction: bool = True  # also require the needed friction ratio <= the sole's mu
+    reach_scale: float = 10.0  # mm: one normalised unit of reach margin
+    kinematics_scale: float = 0.2  # rad: one normalised unit of joint-limit margin
+    free: tuple[str, ...] = FREE_PARAMETERS  # the parameters chosen; the rest come from the base
+    required: RequiredMargins = dataclasses.field(default_factory=RequiredMargins)
+    bounds: GaitBounds = dataclasses.field(default_factory=GaitBounds)
+
+    def __post_init__(self) -> None:
+        if self.starts < 1:
+            raise ConfigError(f"starts must be >= 1, got {self.starts}")
+        if self.screen < 0:
+            raise ConfigError(f"screen must be >= 0, got {self.screen}")
+        if self.start_spacing < 0:
+            raise ConfigError(f"start_spacing must be >= 0, got {self.start_spacing}")
+        for name in ("screen_samples", "samples", "verify_samples"):
+            if getattr(self, name) < MIN_SAMPLES:
+                raise ConfigError(f"{name} must be >= {MIN_SAMPLES}, got {getattr(self, name)}")
+        if self.max_evals < 10:
+            raise ConfigError(f"max_evals must be >= 10, got {self.max_evals}")
+        if not 0 < self.rhoend < self.rhobeg <= 1:
+            raise ConfigError(f"need 0 < rhoend < rhobeg <= 1, got {self.rhoend}, {self.rhobeg}")
+        unknown = [n for n in self.free if n not in FREE_PARAMETERS]
+        if unknown or not self.free or len(set(self.free)) != len(self.free):
+            raise ConfigError(f"free parameters must be distinct names among "
+                              f"{', '.join(FREE_PARAMETERS)}; got {', '.join(self.free) or 'none'}")
+        if self.tie_break < 0:
+            raise ConfigError(f"tie_break must be >= 0, got {self.tie_break}")
+
+
+@dataclasses.dataclass(frozen=True)
+class Evaluation:
+    """One candidate gait as the search sees it."""
+
+    config: GaitConfig
+    margins: dict[str, float | None]  # per constraint, in the check's unit (None: not evaluated)
+    constraints: np.ndarray  # normalised (margin - required) / scale, per constraint and sample
+    objective_samples: np.ndarray  # normalised balance, then torque margins per sample, no slack
+    objective_margins: np.ndarray  # their minima: the normalised [balance, torque] margins
+    objective: float  # min of objective_margins + tie_break * their mean
+
+    @property
+    def worst(self) -> float:
+        """The worst normalised constraint margin (>= 0: feasible at the search's sampling)."""
+        return float(self.constraints.min())
+
+
+@dataclasses.dataclass(frozen=True)
+class PhaseRecord:
+    """What one COBYLA run did."""
+
+    phase: int  # 1: maximise the worst constraint margin, 2: maximise the objective
+    start: int
+    status: int
+    message: str
+    evaluations: int
+    value: float  # phase 1: the worst normalised margin; phase 2: the objective
+
+    def to_dict(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
+
+
+@dataclasses.dataclass(frozen=True)
+class OptimizationResult:
+    """The best gait found at one speed, verified by the feasibility pass."""
+
+    speed: float
+    feasible: bool  # the verified report says feasible (and the friction constraint holds)
+    config: GaitConfig  # the best feasible gait, or the least infeasible one found
+    report: FeasibilityReport  # check_gait of ``config`` at verify_samples, no slack
+    objective: float  # of ``config`` (at the verification's sampling)
+    worst_margin: float  # its worst normalised constraint margin (verification sampling)
+    start_config: GaitConfig  # the base gait at this speed (clipped into the box): the reference point
+    start_objective: float
+    start_worst_margin: float
+    start_feasible: bool
+    phases: tuple[PhaseRecord, ...]
+    evaluations: int  # gait evaluations in all
+    seconds: float
+    message: str  # one line: what was found
+    settings: SearchSettings
+    scales: dict[str, float]  # one normalised unit of each margin
+
+    @property
+    def normalized_margins(self) -> dict[str, float | None]:
+        return {n: (None if m is None else m / self.scales[n])
+                for n, m in _margins_of(self.report).items()}
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON form: the chosen parameters, the margins per check, the speed, the optimiser."""
+        checks = self.report.to_dict()
+        margins = {name: checks[name] for name in CHECKS}
+        margins["friction"] = _friction_entry(self.report)
+        statuses = [p.message for p in self.phases]
+        return {
+            "speed": self.speed,
+            "nominal_speed": self.config.nominal_speed,
+            "feasible": self.feasible,
+            "message": self.message,
+            "parameters": {n: getattr(self.config, n) for n in ("step_length", *self.settings.free)},
+            "gait": to_dict(self.config),
+            "objective": self.objective,
+            "objective_definition": "min(balance / half sole width, torque margin / effort limit)"
+                                    f" + {self.settings.tie_break} * their mean",
+            "worst_normalized_margin": self.worst_margin,
+            "margins": margins,
+            "normalized_margins": self.normalized_margins,
+            "failed": self.report.failed,
+            "start": {"gait": to_dict(self.start_config), "objective": self.start_objective,
+                      "worst_normalized_margin": self.start_worst_margin,
+                      "feasible": self.start_feasible},
+            "optimizer": {
+                "method": METHOD,
+                "status": "feasible" if self.feasible else "infeasible",
+                "evaluations": self.evaluations,
+                "iterations": sum(p.evaluations for p in self.phases),
+                "phases": [p.to_dict() for p in self.phases],
+                "last_message": statuses[-1] if statuses else None,
+                "seconds": self.seconds,
+            },
+            "settings": _settings_dict(self.settings),
+        }
+
+
+def _settings_dict(settings: SearchSettings) -> dict[str, Any]:
+    data = dataclasses.asdict(settings)
+    data["free"] = list(settings.free)
+    data["bounds"] = settings.bounds.to_dict()
+    return data
+
+
+def _friction_entry(report: FeasibilityReport) -> dict[str, Any]:
+    contact = report.checks["contact"]
+    if not contact.evaluated:
+        return {"evaluated": False, "worst_margin": None}
+    mu, ratio = contact.extra["sole_friction"], contact.extra["max_friction_ratio"]
+    return {"evaluated": True, "worst_margin": mu - ratio, "unit": "friction coefficient",
+            "needed": ratio, "sole_mu": mu, "worst_time": contact.extra["max_friction_ratio_time"],
+            "feasible": bool(ratio <= mu)}
+
+
+# --- the problem ---------------------------------------------------------------------------
+
+def _margins_of(report: FeasibilityReport) -> dict[str, float | None]:
+    margins: dict[str, float | None] = {n: report.checks[n].worst_margin for n in CHECKS}
+    margins["friction"] = _friction_entry(report)["worst_margin"]
+    return margins
+
+
+def margin_scales(model: WholeBodyModel, settings: SearchSettings | None = None) -> dict[str, float]:
+    """One normalised unit of each margin; from the robot model wherever the robot defines it.
+
+    balance: half the width of a sole's contact points (the most a ZMP on one foot can have);
+    joint_rates, effort: the smallest servo limit; contact: the robot's weight; friction: 1.
+    """
+    settings = settings or SearchSettings()
+    robot = model.robot
+    half_width = min(0.5 * float(np.ptp(s.p_F_points[:, 1])) for s in model.soles.values())
+    return {"reach": settings.reach_scale, "kinematics": settings.kinematics_scale,
+            "joint_rates": float(robot.velocity_limit.min()), "balance": 1e3 * half_width,
+            "effort": float(robot.effort_limit.min()),
+            "contact": float(model.mass * -model.gravity[2]), "friction": 1.0}
+
+
+def sample_margins(report: FeasibilityReport) -> dict[str, np.ndarray] | None:
+    """Each constraint's margin at every sample of the cycle (in the check's unit; the worst
+    joint or foot of the sample), or None when some ankle target is out of reach. The minimum
+    of each is the check's worst margin."""
+    tr, robot = report.trace, report.robot
+    if tr.torque is None:
+        return None
+    loaded = np.abs(tr.wrench).sum(axis=-1) > 0
+    normal = tr.normal_force
+    tangential = np.hypot(tr.wrench[:, :, 3], tr.wrench[:, :, 4])
+    pushing = loaded & (normal > 0)
+    ratio = np.where(pushing, tangential / np.where(pushing, normal, 1.0), 0.0).max(axis=1)
+    balance = 1e3 * tr.balance_margin
+    return {
+        "reach": 1e3 * tr.reach_margin.min(axis=1),
+        "kinematics": np.minimum(tr.q - robot.lower, robot.upper - tr.q).min(axis=1),
+        "joint_rates": (robot.velocity_limit - np.abs(tr.qdot)).min(axis=1),
+        # No ZMP (the ground would have to pull): as bad as a ZMP a sole's length outside.
+        "balance": np.where(np.isfinite(balance), balance, -1e3 * robot.legs["left"].sole_size[0]),
+        "effort": (robot.effort_limit - np.abs(tr.torque)).min(axis=1),
+        "contact": np.where(loaded, normal, np.inf).min(axis=1),
+        "friction": report.checks["contact"].extra["sole_friction"] - ratio,
+    }
+
+
+def evaluation_of(report: FeasibilityReport, settings: SearchSettings, scales: dict[str, float],
+                  constraint_names: Sequence[str] = CONSTRAINTS, slack: bool = True) -> Evaluation:
+    """Normalised constraint margins and objective of a feasibility report.
+
+    The constraints are per sample (one value per sample and constraint, the worst joint of the
+    sample): a minimum over the samples would have a kink wherever the worst sample moves, and
+    COBYLA's linear models fit each sample's smooth margin much better. When some ankle target
+    is out of reach every value is the normalised reach margin minus one: worse than the reach
+    itself, and improving with it, so the search is pulled back into reach rather than meeting
+    a cliff.
+    """
+    margins = _margins_of(report)
+    required = dataclasses.asdict(settings.required) if slack else dict.fromkeys(CONSTRAINTS, 0.0)
+    per_sample = sample_margins(report)
+    n = report.samples
+    if per_sample is None:
+        fallback = (margins["reach"] - required["reach"]) / scales["reach"] - 1.0
+        constraints = np.full(n * len(constraint_names), fallback)
+        objective_samples = np.full(n * len(OBJECTIVE_CHECKS), fallback)
+    else:
+        constraints = np.concatenate([(per_sample[k] - required[k]) / scales[k]
+                                      for k in constraint_names])
+        objective_samples = np.concatenate([per_sample[k] / scales[k] for k in OBJECTIVE_CHECKS])
+    objective_margins = objective_samples.reshape(len(OBJECTIVE_CHECKS), n).min(axis=1)
+    objective = float(objective_margins.min() + settings.tie_break * objective_margins.mean())
+    return Evaluation(report.config, margins, constraints, objective_samples, objective_margins,
+                      objective)
+
+
+class GaitProblem:
+    """The optimisation problem at one speed: unit-box variables to gait, margins and objective."""
+
+    def __init__(self, speed: float, base: GaitConfig, settings: SearchSettings,
+                 model: WholeBodyModel) -> None:
+        self.speed, self.base, self.settings, self.model = speed, base, settings, model
+        self.free = settings.free
+        self.lower = np.array([settings.bounds.interval(n)[0] for n in self.free])
+        self.upper = np.array([settings.bounds.interval(n)[1] for n in self.free])
+        self.constraint_names = tuple(n for n in CONSTRAINTS if settings.friction or n != "friction")
+        self.scales = margin_scales(model, settings)
+        self.evaluations = 0
+        self._cache: dict[bytes, Evaluation] = {}
+
+    def to_unit(self, config: GaitConfig) -> np.ndarray:
+        """The unit-box point of a gait's free parameters (clipped into the box)."""
+        x = np.array([getattr(config, n) for n in self.free])
+        return np.clip((x - self.lower) / (self.upper - self.lower), 0.0, 1.0)
+
+    def config_at(self, z: np.ndarray) -> GaitConfig:
+        """The gait at unit-box point ``z``, rounded as the YAML will hold it."""
+        x = self.lower + np.clip(z, 0.0, 1.0) * (self.upper - self.lower)
+        values = {n: round(float(v), _ROUND[n]) for n, v in zip(self.free, x, strict=True)}
+        period = values.get("period", self.base.period)
+        values["step_length"] = round(0.5 * self.speed * period, _ROUND["step_length"])
+        return dataclasses.replace(self.base, **values)
+
+    def evaluate(self, z: np.ndarray) -> Evaluation:
+        """The search's evaluation (search sampling, with slack) at ``z``, cached."""
+        z = np.clip(np.asarray(z, dtype=float), 0.0, 1.0)
+        key = z.tobytes()
+        if key not in self._cache:
+            self._cache[key] = self.evaluate_config(self.config_at(z))[1]
+        return self._cache[key]
+
+    def evaluate_config(self, config: GaitConfig, samples: int | None = None, slack: bool = True
+                        ) -> tuple[FeasibilityReport | None, Evaluation]:
+        """Check one gait; ``slack=False`` judges it with no required margins (the verdict).
+
+        The report is None when ``check_gait`` raised: an ankle target that is just reachable
+        at every sample can be out of reach at the rates' central-difference stencil (t +- 10
+        us), and the pass's rate evaluation then raises ValueError. Such a gait counts as
+        out of reach by a hair."""
+        self.evaluations += 1
+        samples = samples or self.settings.samples
+        try:
+            report = check_gait(config, samples=samples, model=self.model)
+        except ValueError:
+            return None, self._at_reach_edge(config, samples, slack)
+        return report, evaluation_of(report, self.settings, self.scales, self.constraint_names, slack)
+
+    def _at_reach_edge(self, config: GaitConfig, samples: int, slack: bool) -> Evaluation:
+        gait = SinusoidalGait(config, self.model.robot, validate=False)
+        t = gait.sample_cycle(samples)
+        paths = gait.foot_paths(np.concatenate([t - _STENCIL, t, t + _STENCIL]))
+        legs = self.model.robot.legs
+        reach = 1e3 * min(float(reach_margin(paths.left, legs["left"]).min()),
+                          float(reach_margin(paths.right, legs["right"]).min()), 0.0) - 1e-3
+        required = self.settings.required.reach if slack else 0.0
+        fallback = (reach - required) / self.scales["reach"] - 1.0
+        k = len(self.constraint_names)
+        margins: dict[str, float | None] = dict.fromkeys(CONSTRAINTS)
+        margins["reach"] = reach
+        objective_margins = np.full(len(OBJECTIVE_CHECKS), fallback)
+        return Evaluation(config, margins, np.full(k * samples, fallback),
+                          np.full(len(OBJECTIVE_CHECKS) * samples, fallback), objective_margins,
+                          float(fallback * (1.0 + self.settings.tie_break)))
+
+    def verify(self, z: np.ndarray) -> tuple[FeasibilityReport | None, Evaluation]:
+        """The gait at ``z`` judged as the feasibility CLI would (verify_samples, no slack)."""
+        return self.evaluate_config(self.config_at(z), self.settings.verify_samples, slack=False)
+
+
+# --- the search ----------------------------------------------------------------------------
+
+def _cobyla(fun, constraint, x0: np.ndarray, settings: SearchSettings, f_target: float = -np.inf):
+    from scipy.optimize import minimize
+
+    bounds = [(0.0, 1.0)] * (len(x0) - 1) + [(-10.0, 10.0)]  # the box, and the epigraph variable
+    return minimize(fun, x0, method="COBYLA", bounds=bounds,
+                    constraints=[{"type": "ineq", "fun": constraint}],
+                    options={"rhobeg": settings.rhobeg, "tol": settings.rhoend,
+                             "maxiter": settings.max_evals, "f_target": f_target, "catol": 1e-6})
+
+
+def _phase1(problem: GaitProblem, z0: np.ndarray, stop_at: float | None) -> tuple[np.ndarray, Any]:
+    """Maximise s subject to every normalised constraint margin >= s (epigraph form); stop
+    early once s >= ``stop_at``."""
+    d = len(z0)
+    s0 = float(np.clip(problem.evaluate(z0).worst, -9.9, 9.9))
+    result = _cobyla(lambda x: -x[d], lambda x: problem.evaluate(x[:d]).constraints - x[d],
+                     np.append(z0, s0), problem.settings,
+                     f_target=-np.inf if stop_at is None else -stop_at)
+    return np.clip(result.x[:d], 0.0, 1.0), result
+
+
+def _phase2(problem: GaitProblem, z0: np.ndarray) -> tuple[np.ndarray, Any]:
+    """Maximise s + tie_break * mean(objective margins) subject to both objective margins >= s
+    and every constraint >= 0."""
+    d = len(z0)
+    lam = problem.settings.tie_break
+
+    def fun(x: np.ndarray) -> float:
+        return -(x[d] + lam * float(problem.evaluate(x[:d]).objective_margins.mean()))
+
+    def constraints(x: np.ndarray) -> np.ndarray:
+        ev = problem.evaluate(x[:d])
+        return np.concatenate([ev.objective_samples - x[d], ev.constraints])
+
+    s0 = float(np.clip(problem.evaluate(z0).objective_margins.min(), -9.9, 9.9))
+    result = _cobyla(fun, constraints, np.append(z0, s0), problem.settings)
+    return np.clip(result.x[:d], 0.0, 1.0), result
+
+
+def latin_hypercube(n: int, d: int, rng: np.random.Generator) -> np.ndarray:
+    """``n`` points of the unit box [0, 1]^d, one in each of n equal slices of every axis."""
+    slices = np.stack([rng.permutation(n) for _ in range(d)], axis=1)
+    return (slices + rng.uniform(0.0, 1.0, size=(n, d))) / max(n, 1)
+
+
+def start_points(problem: GaitProblem, warm: Sequence[GaitConfig], rng: np.random.Generator
+                 ) -> list[np.ndarray]:
+    """The COBYLA starts: the best of the base gait, the warm starts and ``screen`` Latin-hypercube
+    points of the box, each judged cheaply (``screen_samples``), kept ``start_spacing`` apart.
+
+    Ranked feasible first (by objective), then by the worst margin: the max-min margins have
+    many local maxima in distinct basins (e.g. long slow cycles with a wide sway, and short
+    ones with a narrow sway), and a cheap global look finds better basins than random starts.
+    """
+    settings = problem.settings
+    base = problem.to_unit(problem.base)
+    points = [base] + [problem.to_unit(c) for c in warm]
+    points += list(latin_hypercube(settings.screen, len(problem.free), rng))
+    chosen: list[np.ndarray] = []
+    scored = []
+    for z in points:
+        _, ev = problem.evaluate_config(problem.config_at(z), settings.screen_samples)
+        scored.append(((ev.worst >= 0, ev.objective if ev.worst >= 0 else ev.worst), z))
+    scored.sort(key=lambda item: item[0], reverse=True)
+    for _, z in scored:
+        if len(chosen) >= settings.starts:
+            break
+        if all(np.linalg.norm(z - c) >= settings.start_spacing for c in chosen):
+            chosen.append(z)
+    return chosen
+
+
+def optimize_at_speed(speed: float, base: GaitConfig | None = None,
+                      settings: SearchSettings | None = None, *, model: WholeBodyModel | None = None,
+                      warm_starts: Sequence[GaitConfig] = (), maximise_margins: bool = True
+                      ) -> OptimizationResult:
+    """The gait with the most balance and torque margin at nominal speed ``speed`` (m/s).
+
+    ``base`` gives the parameters that are not free and the first start. ``maximise_margins=
+    False`` stops at the first start whose phase-1 point passes the verification (enough to
+    answer "is this speed feasible?", as ``fastest_feasible`` asks). Raises ConfigError on a
+    bad speed.
+    """
+    t_start = _time.perf_counter()
+    if isinstance(speed, bool) or not isinstance(speed, (int, float)) or not math.isfinite(speed) \
+            or speed <= 0:
+        raise ConfigError(f"speed must be a finite number > 0 m/s, got {speed}")
+    settings = settings or SearchSettings()
+    base = base or GaitConfig()
+    if model is None:
+        from drake_ferl.whole_body import whole_body_model
+
+        model = whole_body_model()
+    problem = GaitProblem(float(speed), base, settings, model)
+    rng = np.random.default_rng(settings.seed)
+    starts = start_points(problem, warm_starts, rng)
+    _, start_eval = problem.verify(problem.to_unit(base))
+    phases: list[PhaseRecord] = []
+    candidates: list[tuple[float, np.ndarray]] = []  # (objective, z), feasible when searched
+    infeasible: list[tuple[float, np.ndarray]] = []  # (worst margin, z)
+    chosen: tuple[FeasibilityReport, Evaluation] | None = None
+    for k, z0 in enumerate(starts):
+        z1, r1 = _phase1(problem, z0, stop_at=0.05 if maximise_margins else 0.0)
+        e1 = problem.evaluate(z1)
+        phases.append(PhaseRecord(1, k, int(r1.status), str(r1.message), int(r1.nfev), e1.worst))
+        if e1.worst < 0:
+            infeasible.append((e1.worst, z1))
+            continue
+        candidates.append((e1.objective, z1))
+        if not maximise_margins:
+            chosen = _verified(problem, z1)
+            if chosen is not None:
+                break
+            continue
+        z2, r2 = _phase2(problem, z1)
+        e2 = problem.evaluate(z2)
+        phases.append(PhaseRecord(2, k, int(r2.status), str(r2.message), int(r2.nfev), e2.objective))
+        if e2.worst >= 0:
+            candidates.append((e2.objective, z2))
+    if chosen is None:
+        for _, z in sorted(candidates, key=lambda c: -c[0]):
+            chosen = _verified(problem, z)
+            if chosen is not None:
+                break
+    if chosen is None:
+        pool = infeasible + [(problem.evaluate(z).worst, z) for _, z in candidates]
+        for _, z in sorted(pool, key=lambda c: -c[0]) + [(0.0, problem.to_unit(base))]:
+            report, ev = problem.verify(z)
+            if report is not None:
+                chosen = (report, ev)
+                break
+        else:
+            raise RuntimeError(f"check_gait failed on every gait found at {speed} m/s")
+    report, ev = chosen
+    result = OptimizationResult(
+        speed=float(speed), feasible=_passes(report, ev), config=report.config, report=report,
+        objective=ev.objective, worst_margin=ev.worst, start_config=start_eval.config,
+        start_objective=start_eval.objective, start_worst_margin=start_eval.worst,
+        start_feasible=bool(start_eval.worst >= 0), phases=tuple(phases),
+        evaluations=problem.evaluations, seconds=_time.perf_counter() - t_start, message="",
+        settings=settings, scales=problem.scales)
+    return dataclasses.replace(result, message=describe(result, found_at_search=bool(candidates)))
+
+
+def _passes(report: FeasibilityReport | None, ev: Evaluation) -> bool:
+    """Feasible by the pass's verdict and (when required) by friction; no slack."""
+    return bool(report is not None and report.feasible and ev.worst >= 0)
+
+
+def _verified(problem: GaitProblem, z: np.ndarray) -> tuple[FeasibilityReport, Evaluation] | None:
+    report, ev = problem.verify(z)
+    return (report, ev) if _passes(report, ev) else None
+
+
+def describe(result: OptimizationResult, found_at_search: bool = False) -> str:
+    """One line: the verdict, and for an infeasible speed the best margins found."""
+    c = result.config
+    if result.feasible:
+        m = result.report.checks
+        return (f"feasible at {result.speed:g} m/s: balance margin {m['balance'].worst_margin:.1f} mm, "
+                f"torque margin {m['effort'].worst_margin:.3f} N m, joint-rate margin "
+                f"{m['joint_rates'].worst_margin:.2f} rad/s (period {c.period:g} s, step "
+                f"{c.step_length:g} m)")
+    names = tuple(n for n in CONSTRAINTS if result.settings.friction or n != "friction")
+    ev = evaluation_of(result.report, result.settings, result.scales, names, slack=False)
+    by_name = ev.constraints.reshape(len(names), -1).min(axis=1)
+    failing = [n for n, g in zip(names, by_name, strict=True) if g < 0]
+    worst = names[int(np.argmin(by_name))]
+    margins = ", ".join(f"{n} {_fmt(result, n)}" for n in failing)
+    note = ("; a gait feasible at the search's sampling failed the verification"
+            if found_at_search else "")
+    return (f"infeasible: no gait within the bounds reaches {result.speed:g} m/s; the best found "
+            f"(period {c.period:g} s, step {c.step_length:g} m) has a worst normalised margin of "
+            f"{result.worst_margin:.3f} ({worst}); failing: {margins}{note}")
+
+
+def _fmt(result: OptimizationResult, name: str) -> str:
+    if name == "friction":
+        entry = _friction_entry(result.report)
+        return ("not evaluated" if not entry["evaluated"]
+                else f"needs mu {entry['needed']:.2f} > {entry['sole_mu']:.2f}")
+    check = result.report.checks[name]
+    if check.worst_margin is None:
+        return "not evaluated"
+    return f"{check.worst_margin:.3g} {check.unit}"
+
+
+# --- speed sweeps --------------------------------------------------------------------------
+
+def sweep(speeds: Sequence[float], base: GaitConfig | None = None,
+          settings: SearchSettings | None = None, *, model: WholeBodyModel | None = None,
+          progress=None) -> list[OptimizationResult]:
+    """``optimize_at_speed`` at each speed, in ascending order, each warm-started from the best
+    gaits found so far (the last feasible one first)."""
+    results: list[OptimizationResult] = []
+    warm: list[GaitConfig] = []
+    for v in sorted(speeds):
+        result = optimize_at_speed(v, base, settings, model=model, warm_starts=warm[:2])
+        results.append(result)
+        if result.feasible:
+            warm.insert(0, result.config)
+        if progress is not None:
+            progress(result)
+    return results
+
+
+@dataclasses.dataclass(frozen=True)
+class SpeedSearch:
+    """The outcome of ``fastest_feasible``."""
+
+    fastest: OptimizationResult | None  # the optimised gait at the fastest feasible speed
+    first_infeasible: float | None  # the slowest speed tried that was found infeasible
+    tried: tuple[tuple[float, bool, float], ...]  # (speed, feasible, worst normalised margin)
+
+
+def fastest_feasible(low: float, high: float, tol: float = 0.005, base: GaitConfig | None = None,
+                     settings: SearchSettings | None = None, *, model: WholeBodyModel | None = None,
+                     progress=None) -> SpeedSearch:
+    """Bisection on the speed for the fastest nominal speed in [low, high] with a feasible gait,
+    then the margin-maximising gait there. Feasibility at a speed is phase 1's answer
+    (verified); it is assumed to shrink with speed, which a sweep can confirm."""
+    if not (math.isfinite(low) and math.isfinite(high) and 0 < low < high):
+        raise ConfigError(f"speed range must satisfy 0 < low < high, got [{low}, {high}]")
+    if not tol > 0:
+        raise ConfigError(f"speed tolerance must be > 0, got {tol}")
+    tried: list[tuple[float, bool, float]] = []
+    warm: list[GaitConfig] = []
+
+    def feasible_at(v: float) -> OptimizationResult:
+        r = optimize_at_speed(v, base, settings, model=model, warm_starts=warm[:2],
+                              maximise_margins=False)
+        tried.append((v, r.feasible, r.worst_margin))
+        if r.feasible:
+            warm.insert(0, r.config)
+        if progress is not None:
+            progress(r)
+        return r
+
+    if not feasible_at(low).feasible:
+        return SpeedSearch(None, low, tuple(tried))
+    lo, hi = low, high
+    first_infeasible: float | None = None
+    if feasible_at(high).feasible:
+        lo = high
+    else:
+        first_infeasible = high
+        while hi - lo > tol:
+            mid = 0.5 * (lo + hi)
+            if feasible_at(mid).feasible:
+                lo = mid
+            else:
+                hi = first_infeasible = mid
+    best = optimize_at_speed(lo, base, settings, model=model, warm_starts=warm[:2])
+    return SpeedSearch(best, first_infeasible, tuple(tried))

@@ -1,0 +1,120 @@
+"""``python -m drake_ferl.promote RUN_DIR --out DIR``: pick a run's best checkpoint on
+validation seeds and export it as a small, shippable run folder.
+
+PPO's last update is not always its best: the default walker's final update collapsed its
+episodes from 25 s to 3 s. So every numbered checkpoint is evaluated deterministically in the
+closed-loop diagram on validation seeds (2000 up by default, apart from ``evaluate``'s 1000 up,
+so the reported evaluation is not the one that chose the model), and the best one is copied
+out with its normalisation, the run's config, command, commit and learning curve.
+
+Best = the highest fraction of episodes survived whole, then the highest mean return.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import shutil
+import sys
+from pathlib import Path
+
+from drake_ferl.cli import UsageError, describe, run_main, write_json
+from drake_ferl.evaluate import run_env_config, sweep_checkpoints
+from drake_ferl.policy_files import policy_paths
+from drake_ferl.policy_io import (
+    CONFIG_FILE,
+    MODEL_FILE,
+    NORMALIZATION_FILE,
+    normalization_path_for,
+)
+from drake_ferl.runs import CHECKPOINT_DIR, COMMAND_FILE, GIT_FILE, PROGRESS_FILE, STATE_FILE
+
+SELECTION_FILE = "selection.json"
+
+
+@dataclasses.dataclass
+class PromoteConfig:
+    episodes: int = 5  # validation episodes per checkpoint
+    seed: int = 2000  # validation seeds: seed, seed + 1, ...; evaluate's default starts at 1000
+
+
+def best_checkpoint(table: list[dict]) -> dict:
+    """The row that survives most often; ties go to the higher mean return."""
+    return max(table, key=lambda row: (row["survived_fraction"], row["return"]))
+
+
+def export_run(run_dir: Path, steps: int, out: Path, slim: bool = False) -> None:
+    """Copy the checkpoint of ``steps`` env steps as the folder's policy (its safe policy and
+    statistics files, and unless ``slim`` SB3's model and VecNormalize pickles, which warm
+    starts need) with the run's small files."""
+    out.mkdir(parents=True, exist_ok=True)
+    checkpoints = run_dir / CHECKPOINT_DIR
+    pairs = list(zip(policy_paths(checkpoints, steps), policy_paths(out), strict=True))
+    if not slim:
+        model = checkpoints / f"model_{steps:09d}.zip"
+        pairs += [(model, out / MODEL_FILE),
+                  (normalization_path_for(model), out / NORMALIZATION_FILE)]
+    pairs += [(run_dir / name, out / name) for name in (CONFIG_FILE, COMMAND_FILE, GIT_FILE,
+                                                         PROGRESS_FILE, STATE_FILE)]
+    for source, target in pairs:
+        if source.is_file():
+            tmp = target.with_name(f".{target.name}.tmp")
+            shutil.copyfile(source, tmp)
+            tmp.replace(target)
+
+
+def _parser() -> argparse.ArgumentParser:
+    d = PromoteConfig()
+    p = argparse.ArgumentParser(prog="python -m drake_ferl.promote",
+                                description=describe(__doc__))
+    p.add_argument("run_dir", type=Path, metavar="RUN_DIR", help="a training run folder")
+    p.add_argument("--out", type=Path, required=True, help="the folder to write the best model to")
+    p.add_argument("--episodes", type=int, default=d.episodes,
+                   help=f"validation episodes per checkpoint (default {d.episodes})")
+    p.add_argument("--seed", type=int, default=d.seed,
+                   help=f"first validation seed (default {d.seed})")
+    p.add_argument("--min-steps", type=int, default=0,
+                   help="skip checkpoints before this many env steps (default: none skipped)")
+    p.add_argument("--perturb", action="store_true",
+                   help="validate with the paper's pushes on (default: as the run trained)")
+    p.add_argument("--force-range", type=float, nargs=2, metavar=("MIN", "MAX"),
+                   help="validate with pushes of this range [N] (implies --perturb)")
+    p.add_argument("--slim", action="store_true",
+                   help="the safe policy files only, without SB3's pickles (no warm starts)")
+    p.add_argument("--force", action="store_true", help="overwrite a non-empty --out")
+    return p
+
+
+def _promote(args: argparse.Namespace) -> int:
+    if args.episodes < 1:
+        raise UsageError(f"--episodes must be >= 1, got {args.episodes}")
+    if not args.run_dir.is_dir():
+        raise UsageError(f"run folder {args.run_dir} does not exist")
+    if args.out.resolve() == args.run_dir.resolve():
+        raise UsageError("--out must be a different folder from RUN_DIR")
+    if args.out.exists() and any(args.out.iterdir()) and not args.force:
+        raise UsageError(f"{args.out} already exists; pass --force to overwrite it")
+    env = run_env_config(args.run_dir, perturb=True if args.perturb else None,
+                         force_range=args.force_range)
+    table = sweep_checkpoints(args.run_dir, env, episodes=args.episodes, seed=args.seed,
+                              min_steps=args.min_steps)
+    best = best_checkpoint(table)
+    if args.out.exists():
+        shutil.rmtree(args.out)
+    export_run(args.run_dir, best["env_steps"], args.out, slim=args.slim)
+    write_json(args.out / SELECTION_FILE, {
+        "run_dir": str(args.run_dir), "chosen": best, "rule": __doc__.strip().splitlines()[-1],
+        "episodes": args.episodes, "seed": args.seed, "perturb": env.perturbation.enabled,
+        "min_steps": args.min_steps, "force_range": args.force_range,
+        "checkpoints": table})
+    print(f"best: {best['checkpoint']} ({best['env_steps']:,} env steps, survived "
+          f"{best['survived_fraction']:.0%}, return {best['return']:.1f}); wrote {args.out}")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    return run_main(_promote, _parser(), argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

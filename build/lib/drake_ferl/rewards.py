@@ -1,0 +1,97 @@
+"""The rewards of Table III as named terms, and the named variants beside them.
+
+Each reward function maps a ``RewardState`` to a dict of named terms; the step reward is
+their sum, and the env reports every term in ``info["reward_terms"]``.
+
+Reading of Table III (Unity is y-up, Drake z-up):
+- r_s = -0.01 (theta_roll + theta_pitch + theta_yaw): the trunk's absolute deviation angles,
+  in degrees (Unity reports Euler angles in degrees; in radians the term would vanish). We
+  use Drake's roll-pitch-yaw of the trunk in the world frame, each in (-180, 180].
+- r_a, walking: 3 exp(-|v_x - 0.3|), v_x the trunk's forward (world x) velocity.
+- r_a, stairs: exp(-|v_x - 0.3|) + p_y + p_x, where the paper's p_y is the height (our world
+  z of the trunk origin) and p_x the forward position (our world x; the robot starts at 0).
+- r_l: +1 per step (walking) and -2 per step (stairs).
+
+Beside Table III, ``fall_charge`` gives the ``fall`` term of the episode rule
+``EnvConfig.charge_falls``: a fall pays the negative living reward of the steps it cuts off.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable
+
+import numpy as np
+
+
+@dataclasses.dataclass(frozen=True)
+class RewardState:
+    """What the rewards look at, after one control step."""
+
+    roll: float  # rad, trunk roll-pitch-yaw in the world frame
+    pitch: float
+    yaw: float
+    velocity: np.ndarray  # (3,) m/s, trunk origin, world frame
+    position: np.ndarray  # (3,) m, trunk origin, world frame
+    target_speed: float  # m/s
+
+
+def _stability(s: RewardState) -> float:
+    return -0.01 * float(np.degrees(abs(s.roll) + abs(s.pitch) + abs(s.yaw)))
+
+
+def paper_walk(s: RewardState) -> dict[str, float]:
+    """Table III, task I: walking on flat ground."""
+    return {"alive": 1.0, "stability": _stability(s),
+            "velocity": 3.0 * float(np.exp(-abs(s.velocity[0] - s.target_speed)))}
+
+
+def paper_stairs(s: RewardState) -> dict[str, float]:
+    """Table III, task II: climbing the stairs."""
+    return {"alive": -2.0, "stability": _stability(s),
+            "velocity": float(np.exp(-abs(s.velocity[0] - s.target_speed))),
+            "height": float(s.position[2]), "forward": float(s.position[0])}
+
+
+def straight_walk(s: RewardState) -> dict[str, float]:
+    """Table III, task I, plus two terms that ask for a straight walk. The legs have no hip
+    yaw, so the heading drifts unless the reward asks for it; Table III's yaw share of r_s
+    (0.01 per degree) was too weak: a w = 0.2 policy drifted 2 m sideways in 25 s. Both new
+    terms use observed quantities (the trunk quaternion and velocity)."""
+    terms = paper_walk(s)
+    terms["heading"] = -10.0 * abs(s.yaw)  # rad: 0.1 rad (5.7 deg) costs 1 per step
+    terms["lateral_velocity"] = -1.0 * abs(float(s.velocity[1]))  # m/s
+    return terms
+
+
+RewardFn = Callable[[RewardState], dict[str, float]]
+
+FALL_TERM = "fall"
+
+
+def fall_charge(terms: dict[str, float], steps_left: int,
+                cap: int | None = None) -> dict[str, float]:
+    """The term a fall adds under ``EnvConfig.charge_falls``: the step's living reward
+    (``alive``) for each of the ``steps_left`` steps the fall cuts off (at most ``cap`` of
+    them, ``EnvConfig.fall_charge_cap``), when that reward is negative (the stairs' r_l = -2),
+    so that no fall ends a costly episode early. Empty for walking, whose r_l = +1 a fall
+    already forgoes."""
+    alive = terms.get("alive", 0.0)
+    charged = steps_left if cap is None else min(steps_left, cap)
+    return {FALL_TERM: alive * charged} if alive < 0 and charged > 0 else {}
+
+# variant name -> task -> reward function. "paper" is the default of every task.
+REWARDS: dict[str, dict[str, RewardFn]] = {
+    "paper": {"walk": paper_walk, "stairs": paper_stairs},
+    "straight": {"walk": straight_walk},
+}
+
+
+def reward_function(variant: str, task: str) -> RewardFn:
+    from drake_ferl.config import ConfigError
+
+    if variant not in REWARDS:
+        raise ConfigError(f"unknown reward variant {variant!r} (known: {', '.join(REWARDS)})")
+    if task not in REWARDS[variant]:
+        raise ConfigError(f"reward variant {variant!r} has no {task!r} task")
+    return REWARDS[variant][task]

@@ -1,0 +1,224 @@
+"""Run a built FERL diagram in Drake's Simulator, step by control step, and summarise it.
+
+``play``, ``evaluate`` and the Monte Carlo analysis all roll out through here, and the
+Gymnasium env uses the same fall test, so "fell" means one thing everywhere.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Sequence
+
+import numpy as np
+from pydrake.common.eigen_geometry import Quaternion
+from pydrake.math import RotationMatrix
+from pydrake.systems.analysis import Simulator
+
+from drake_ferl.diagram import FerlDiagram, set_initial_state
+from drake_ferl.rewards import RewardFn, RewardState, fall_charge
+from drake_ferl.systems.pusher import Push
+from drake_ferl.terrain import ground_height
+
+BASE_POSE_COLUMNS = ("base_x", "base_y", "base_z", "base_qw", "base_qx", "base_qy", "base_qz")
+BASE_VELOCITY_COLUMNS = ("base_vx", "base_vy", "base_vz")
+
+
+@dataclasses.dataclass(frozen=True)
+class TrunkState:
+    """The trunk's pose and velocity in the world frame.
+
+    Orientation is kept as the unit quaternion; the rotation matrix, tilt and roll-pitch-yaw
+    are computed from it with scalar math (the env evaluates them at every control step, and a
+    few scalar formulas cost less than building Drake rotation objects there).
+    """
+
+    position: np.ndarray  # (3,) trunk origin, m
+    quaternion: np.ndarray  # (4,) [w, x, y, z], unit
+    velocity: np.ndarray  # (3,) trunk origin velocity, m/s
+    angular_velocity: np.ndarray  # (3,) rad/s
+
+    @property
+    def rotation(self) -> np.ndarray:
+        """R_WT (3 x 3)."""
+        return RotationMatrix(Quaternion(self.quaternion)).matrix()
+
+    @property
+    def tilt(self) -> float:
+        """Angle between the trunk's z axis and world z (rad): R_WT[2, 2] = 1 - 2 (x^2 + y^2)."""
+        _, x, y, _ = self.quaternion.tolist()
+        return math.acos(min(1.0, max(-1.0, 1.0 - 2.0 * (x * x + y * y))))
+
+    @property
+    def roll_pitch_yaw(self) -> tuple[float, float, float]:
+        """Drake's RollPitchYaw convention, R_WT = Rz(yaw) Ry(pitch) Rx(roll)."""
+        w, x, y, z = self.quaternion.tolist()
+        roll = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
+        pitch = math.asin(min(1.0, max(-1.0, 2.0 * (w * y - z * x))))
+        yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+        return roll, pitch, yaw
+
+
+def trunk_state(ferl: FerlDiagram, root_context,
+                plant_state: np.ndarray | None = None) -> TrunkState:
+    """The trunk's world pose and velocity, read from its floating-base state.
+
+    The trunk is the robot's floating base, so its quaternion, origin position, angular and
+    origin velocity (world frame) are entries of the plant state [q; v]: reading them costs no
+    kinematics pass (EvalBodyPoseInWorld would recompute the whole tree after each step).
+    Pass ``plant_state`` when it has been read already.
+    """
+    if plant_state is None:
+        plant_state = ferl.plant.GetPositionsAndVelocities(
+            ferl.plant.GetMyContextFromRoot(root_context))
+    q_slice, v_slice = ferl.trunk_state_slices
+    q, v = plant_state[q_slice], plant_state[v_slice]
+    # Unit length, and w >= 0 (q and -q are the same rotation; as RotationMatrix.ToQuaternion).
+    scale = math.copysign(1.0 / math.sqrt(q[:4] @ q[:4]), q[0])
+    return TrunkState(q[4:7], q[:4] * scale, v[3:6], v[:3])
+
+
+def trace_tilt(trace: dict[str, np.ndarray]) -> np.ndarray:
+    """Trunk tilt (rad) at every row of a recorded trace, as ``TrunkState.tilt``."""
+    qx, qy = trace["base_qx"], trace["base_qy"]
+    return np.arccos(np.clip(1.0 - 2.0 * (qx * qx + qy * qy), -1.0, 1.0))
+
+
+def reward_state(state: TrunkState, target_speed: float) -> RewardState:
+    """What the rewards of Table III look at, from the trunk's state."""
+    roll, pitch, yaw = state.roll_pitch_yaw
+    return RewardState(roll=roll, pitch=pitch, yaw=yaw, velocity=state.velocity,
+                       position=state.position, target_speed=target_speed)
+
+
+def is_fallen(ferl: FerlDiagram, state: TrunkState) -> bool:
+    """Fallen: the trunk origin is below ``fall.min_height`` above the walking surface under
+    it, or the trunk is tilted more than ``fall.max_tilt`` from upright."""
+    fall = ferl.scenario.fall
+    height = state.position[2] - float(ground_height(state.position[0], ferl.scenario.sim))
+    return bool(height < fall.min_height or state.tilt > fall.max_tilt)
+
+
+@dataclasses.dataclass
+class RolloutResult:
+    """What one rollout did. Distances are measured up to the fall, or to the end."""
+
+    seconds_simulated: float
+    fell: bool
+    fall_time: float | None
+    distance_x: float
+    lateral_drift: float
+    mean_vx: float
+    final_height: float
+    max_x: float = 0.0  # furthest trunk x up to the fall (or the end)
+    reached_goal: bool = False  # stopped at goal_x (the stairs' top) before any fall
+    episode_return: float = 0.0  # sum of the step rewards (when a reward was given)
+    reward_terms: dict[str, float] = dataclasses.field(default_factory=dict)  # sums per term
+    trace: dict[str, np.ndarray] | None = None
+
+    def summary(self) -> dict:
+        return {k: v for k, v in dataclasses.asdict(self).items() if k != "trace"}
+
+
+class Rollout:
+    """A simulator over one FERL diagram, reusable across episodes."""
+
+    def __init__(self, ferl: FerlDiagram) -> None:
+        self.ferl = ferl
+        self.simulator = Simulator(ferl.diagram)
+        self.context = self.simulator.get_mutable_context()
+
+    def reset(self, rng: np.random.Generator | None = None,
+              pushes: Sequence[Push] = ()) -> None:
+        self.context.SetTime(0.0)
+        self.ferl.diagram.SetDefaultContext(self.context)
+        set_initial_state(self.ferl, self.context, rng)
+        pusher = self.ferl.pusher
+        if pusher is not None:
+            pusher.set_schedule(pusher.GetMyMutableContextFromRoot(self.context), pushes)
+        elif pushes:
+            raise ValueError("this diagram was built without a Pusher (include_pusher=False)")
+        self.simulator.Initialize()
+
+    def run(self, seconds: float, *, record: bool = False, stop_on_fall: bool = False,
+            reward: RewardFn | None = None, target_speed: float = 0.0,
+            goal_x: float | None = None, charge_falls: bool = False,
+            fall_charge_cap: int | None = None) -> RolloutResult:
+        """Simulate from the current (reset) state for ``seconds``; with ``reward``, sum the
+        step rewards as the env would (up to and including the step that falls, with the
+        env's ``fall`` term when ``charge_falls``, of at most ``fall_charge_cap`` steps). With
+        ``goal_x``, stop when the trunk gets there before any fall, as the env's episode does
+        (``EnvConfig.goal_x``)."""
+        ferl = self.ferl
+        period = ferl.scenario.sim.control_period
+        steps = int(round(seconds / period))
+        rows: list[np.ndarray] = []
+        start = trunk_state(ferl, self.context)
+        at_fall = None
+        fall_time = None
+        state = start
+        max_x = float(start.position[0])
+        if record:
+            rows.append(self._row(state))
+        terms: dict[str, float] = {}
+        reached_goal = False
+        for k in range(1, steps + 1):
+            self.simulator.AdvanceTo(k * period)
+            state = trunk_state(ferl, self.context)
+            if record:
+                rows.append(self._row(state))
+            falls_now = fall_time is None and is_fallen(ferl, state)
+            if reward is not None and fall_time is None:
+                step_terms = reward(reward_state(state, target_speed))
+                if falls_now and charge_falls:
+                    step_terms.update(fall_charge(step_terms, steps - k, fall_charge_cap))
+                for name, value in step_terms.items():
+                    terms[name] = terms.get(name, 0.0) + value
+            if falls_now:
+                fall_time, at_fall = k * period, state
+                if stop_on_fall:
+                    break
+            if fall_time is None:
+                max_x = max(max_x, float(state.position[0]))
+                if goal_x is not None and max_x >= goal_x:
+                    reached_goal = True
+                    break
+        end = at_fall or state
+        t_end = fall_time if fall_time is not None else self.context.get_time()
+        distance = float(end.position[0] - start.position[0])
+        trace = None
+        if record:
+            table = np.array(rows)
+            trace = dict(zip(self.trace_columns(), table.T, strict=True))
+        return RolloutResult(
+            seconds_simulated=float(self.context.get_time()),
+            fell=fall_time is not None,
+            fall_time=fall_time,
+            distance_x=distance,
+            lateral_drift=float(abs(end.position[1] - start.position[1])),
+            mean_vx=distance / t_end if t_end > 0 else 0.0,
+            final_height=float(state.position[2]),
+            max_x=max_x,
+            reached_goal=reached_goal,
+            episode_return=float(sum(terms.values())),
+            reward_terms=terms,
+            trace=trace)
+
+    def trace_columns(self) -> list[str]:
+        names = self.ferl.robot.joint_names
+        return (["time"] + [f"ref_{n}" for n in names] + [f"cmd_{n}" for n in names]
+                + [f"q_{n}" for n in names] + list(BASE_POSE_COLUMNS)
+                + list(BASE_VELOCITY_COLUMNS))
+
+    def _row(self, state: TrunkState) -> np.ndarray:
+        ferl, context = self.ferl, self.context
+        n = ferl.robot.num_joints
+        if ferl.reference is not None:
+            q_ref = ferl.reference.q_ref_port.Eval(ferl.reference.GetMyContextFromRoot(context))
+        else:
+            q_ref = np.full(n, np.nan)
+        desired = ferl.adder.desired_state_port.Eval(ferl.adder.GetMyContextFromRoot(context))
+        q = ferl.observer.observe(
+            ferl.plant.get_state_output_port().Eval(ferl.plant.GetMyContextFromRoot(context)))
+        return np.concatenate([[context.get_time()], q_ref, desired[:n], q[:n], state.position,
+                               state.quaternion, state.velocity])

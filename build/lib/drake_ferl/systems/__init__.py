@@ -1,0 +1,1 @@
+"""Drake LeafSystems of the FERL diagram, one per module."""

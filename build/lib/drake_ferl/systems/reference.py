@@ -1,0 +1,89 @@
+"""ReferenceGaitSystem: the sinusoidal reference gait as a periodic discrete update."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+from drake_ferl.gait import SinusoidalGait
+
+
+class ReferenceGaitSystem(LeafSystem):
+    """Samples q_ref(t) and qdot_ref(t) of the gait at the control rate.
+
+    .. pydrake_system::
+
+        name: ReferenceGaitSystem
+        output_ports:
+        - q_ref
+        - v_ref
+        - phase
+
+    - ``q_ref`` (10): joint position references in SDF joint order (rad).
+    - ``v_ref`` (10): their rates (rad/s).
+    - ``phase`` (2): [sin, cos] of the gait-cycle phase, for optional observation features.
+
+    The values are held in discrete state and refreshed every ``control_period`` seconds
+    (the update at time t_k stores the gait at t_k). Outputs are state outputs, so reading
+    them costs no Python call. When a whole number of gait cycles (up to
+    ``MAX_TABLE_CYCLES``) is a whole number of control periods, the samples are tabulated
+    once (the start-up ramp, then those cycles, which repeat exactly), so an update is a table
+    look-up instead of an IK solve: the default gait's 0.69 s cycle is 34.5 control periods,
+    so two cycles (69 samples) repeat.
+    """
+
+    MAX_TABLE_CYCLES = 50
+
+    def __init__(self, gait: SinusoidalGait, control_period: float) -> None:
+        super().__init__()
+        self.gait = gait
+        self.control_period = control_period
+        self._table = self._tabulate()
+        q0, v0, phase0 = self._sample(0.0)
+        self._q_index = self.DeclareDiscreteState(BasicVector(q0))
+        self._v_index = self.DeclareDiscreteState(BasicVector(v0))
+        self._phase_index = self.DeclareDiscreteState(BasicVector(phase0))
+        self.q_ref_port = self.DeclareStateOutputPort("q_ref", self._q_index)
+        self.v_ref_port = self.DeclareStateOutputPort("v_ref", self._v_index)
+        self.phase_port = self.DeclareStateOutputPort("phase", self._phase_index)
+        self.DeclarePeriodicDiscreteUpdateEvent(control_period, 0.0, self._update)
+
+    def _compute(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        q, v = self.gait.reference_and_rates(t)
+        angle = 2.0 * np.pi * np.asarray(t) / self.gait.config.period
+        return q, v, np.stack([np.sin(angle), np.cos(angle)], axis=-1)
+
+    def _tabulate(self):
+        h = self.control_period
+        per_cycle = self.gait.config.period / h
+        for cycles in range(1, self.MAX_TABLE_CYCLES + 1):
+            if abs(cycles * per_cycle - round(cycles * per_cycle)) < 1e-9:
+                break
+        else:
+            return None
+        self._cycle_steps = int(round(cycles * per_cycle))  # samples before the table repeats
+        self._periodic_from = math.ceil(self.gait.periodic_from() / h - 1e-9)
+        count = self._periodic_from + self._cycle_steps
+        return self._compute(np.arange(count) * h)
+
+    @property
+    def tabulated(self) -> bool:
+        """Whether updates are table look-ups (else each one solves the IK)."""
+        return self._table is not None
+
+    def _sample(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        if self._table is not None:
+            k = round(t / self.control_period)
+            if abs(k * self.control_period - t) < 1e-9:
+                if k >= self._periodic_from + self._cycle_steps:
+                    k = self._periodic_from + (k - self._periodic_from) % self._cycle_steps
+                return tuple(column[k] for column in self._table)
+        return self._compute(np.asarray(t))
+
+    def _update(self, context, discrete_state) -> None:
+        q, v, phase = self._sample(context.get_time())
+        discrete_state.get_mutable_vector(self._q_index).SetFromVector(q)
+        discrete_state.get_mutable_vector(self._v_index).SetFromVector(v)
+        discrete_state.get_mutable_vector(self._phase_index).SetFromVector(phase)
