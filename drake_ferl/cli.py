@@ -49,32 +49,35 @@ def run_main(body: Callable[[argparse.Namespace], int], parser: argparse.Argumen
 
 
 def check_writable(path: str | Path) -> None:
-    """Refuse an output file that cannot be written, before any work starts: its folder must
-    exist and be writable, and the path must not be a folder itself."""
+    """Refuse an output file that cannot be written, before any work starts: the path must not
+    be a folder, and its folder must exist or be makeable, and be writable."""
     import os
 
     path = Path(path)
-    folder = path.parent if str(path.parent) else Path(".")
     if path.is_dir():
         raise UsageError(f"output {path} is a directory, not a file")
-    if not folder.is_dir():
-        raise UsageError(f"output {path}: folder {folder} does not exist")
-    if not os.access(folder, os.W_OK) or (path.exists() and not os.access(path, os.W_OK)):
+    if path.exists() and not os.access(path, os.W_OK):  # a read-only file of another user
         raise UsageError(f"output {path} is not writable")
+    check_output_dir(path.parent if str(path.parent) else Path("."))
 
 
 def check_output_dir(path: str | Path) -> None:
-    """Refuse an output folder that cannot be made or written, before any work starts."""
-    import os
+    """Refuse an output folder that cannot be made or written, before any work starts. It
+    probes with a temporary file, since ``os.access`` says yes to root even on /sys."""
+    import tempfile
 
     path = Path(path)
     existing = path
     while not existing.exists() and existing != existing.parent:
         existing = existing.parent
-    if existing.exists() and not existing.is_dir():
+    if not existing.is_dir():
         raise UsageError(f"output folder {path}: {existing} is a file, not a folder")
-    if not os.access(existing, os.W_OK | os.X_OK):
-        raise UsageError(f"output folder {path} is not writable ({existing} is not)")
+    try:
+        with tempfile.NamedTemporaryFile(dir=existing, prefix=".drake_ferl_probe"):
+            pass
+    except OSError as error:
+        raise UsageError(f"output folder {path} is not writable ({existing}: "
+                         f"{error.strerror})") from None
 
 
 def write_json(path: str | Path, data: dict) -> None:

@@ -12,7 +12,7 @@ from drake_ferl import bench
     (["--train-timesteps", "0"], "--train-timesteps must be >= 1, got 0"),
     (["--repeats", "0"], "--repeats >= 1"),
     (["--baseline-tree", "/nonexistent"], "--baseline-tree /nonexistent has no drake_ferl/train.py"),
-    (["--json", "/nonexistent/dir/b.json"], "folder /nonexistent/dir does not exist"),
+    (["--json", "/sys/b.json"], "output folder /sys is not writable"),
 ])
 def test_bad_bench_arguments_exit_2(argv, message, capsys):
     assert bench.main(argv) == 2

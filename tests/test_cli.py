@@ -53,8 +53,8 @@ def test_play_stairs_terrain(tmp_path):
     (["--weight", "1.5"], "--weight must be in [0, 1], got 1.5"),
     (["--weight", "-0.1"], "got -0.1"),
     (["--weight", "0.2"], "needs --policy"),
-    (["--seconds", "0"], "--seconds must be > 0"),
-    (["--sdf", "/nonexistent/robot.sdf"], "robot SDF /nonexistent/robot.sdf does not exist"),
+    (["--seconds", "0"], "--seconds must be a finite number > 0"),
+    (["--sdf", "/nonexistent/robot.sdf"], "robot model /nonexistent/robot.sdf does not exist"),
     (["--policy", "/nonexistent/run"], "run folder /nonexistent/run does not exist"),
 ])
 def test_play_bad_arguments_exit_2(argv, message, capsys):
@@ -161,3 +161,39 @@ def test_play_scores_the_walk_as_evaluate_does(tmp_path):
     scored = json.loads((tmp_path / "evaluate.json").read_text())["episodes"][0]
     assert played["episode_return"] == scored["return"] and played["episode_return"] > 1000
     assert played["reward_terms"] == scored["reward_terms"]
+
+
+@pytest.mark.parametrize(("argv", "message"), [
+    (["diagram", "--out", "/sys/x"], "output folder /sys/x is not writable"),
+    (["play", "--html", "/sys/x.html"], "output folder /sys is not writable"),
+    (["play", "--html", "/tmp"], "output /tmp is a directory, not a file"),
+    (["play", "--seed", "-1"], "--seed must be >= 0, got -1"),
+    (["play", "--seconds", "inf"], "--seconds must be a finite number > 0, got inf"),
+    (["evaluate", "--reference-only", "--seed", "-1"], "--seed must be >= 0, got -1"),
+    (["evaluate", "--reference-only", "--json", "/sys/x.json"], "output folder /sys is not writable"),
+    (["train", "--seed", "-1"], "seed must be >= 0, got -1"),
+    (["feasibility", "--plots", "/sys/plots"], "output folder /sys/plots is not writable"),
+])
+def test_bad_outputs_and_values_exit_2_before_any_work(argv, message, capsys, tmp_path):
+    import importlib
+
+    module = importlib.import_module(f"drake_ferl.{argv[0]}")
+    assert module.main(argv[1:]) == 2
+    assert message in capsys.readouterr().err
+
+
+def test_montecarlo_out_under_a_file_exits_2(tmp_path, capsys):
+    from drake_ferl import montecarlo
+
+    afile = tmp_path / "a_file"
+    afile.write_text("")
+    assert montecarlo.main(["--reference-only", "--trials", "1", "--out", str(afile / "mc")]) == 2
+    assert "is a file, not a folder" in capsys.readouterr().err
+
+
+def test_train_with_a_bad_seed_leaves_no_run_folder(tmp_path):
+    from drake_ferl import train
+
+    run = tmp_path / "run"
+    assert train.main(["--seed", "-1", "--run-dir", str(run)]) == 2
+    assert not run.exists()

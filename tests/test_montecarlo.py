@@ -199,7 +199,7 @@ def test_bad_input_exits_2(tmp_path, capsys, extra, named):
 def test_bad_run_folder_and_missing_ray(tmp_path, capsys):
     folder = _config_only_run_folder(tmp_path / "no_model")
     assert main([str(folder), "--out", str(tmp_path / "out")]) == 2
-    assert "model.zip" in capsys.readouterr().err
+    assert "policy.pt" in capsys.readouterr().err
     with pytest.raises(SystemExit) as exit_info:  # argparse: --force-range without values
         main(["--reference-only", "--out", str(tmp_path / "out"), "--force-range"])
     assert exit_info.value.code == 2

@@ -254,7 +254,8 @@ def test_ray_backend_writes_the_same_runs(tiny_sweep, tmp_path):
     for name in ("ferl-seed0", "plain-seed1"):
         local, remote = read_progress(local_out / name), read_progress(out / name)
         for column in ("env_steps", "mean_episode_reward", "mean_episode_seconds"):
-            assert [r[column] for r in remote] == [r[column] for r in local], (name, column)
+            np.testing.assert_array_equal([r[column] for r in remote],  # nan: no episode ended
+                                          [r[column] for r in local], err_msg=f"{name} {column}")
     for name in ("reference", "ferl-seed0", "plain-seed1"):
         local = json.loads((local_out / name / "evaluation.json").read_text())["episodes"]
         remote = json.loads((out / name / "evaluation.json").read_text())["episodes"]

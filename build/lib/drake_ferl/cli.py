@@ -22,6 +22,11 @@ class UsageError(ValueError):
     """A bad command-line argument or input file; reported with exit status 2."""
 
 
+def raise_keyboard_interrupt(signum, frame):
+    """A signal handler that turns SIGTERM (or an inherited-ignored SIGINT) into Ctrl-C."""
+    raise KeyboardInterrupt
+
+
 def describe(doc: str) -> str:
     """A command's ``--help`` description: the first paragraph of its module docstring, whole
     (a first line alone can stop mid-sentence), without reST markup."""

@@ -69,6 +69,20 @@ def sample_pushes(rng: np.random.Generator, perturbation: PerturbationConfig, pe
     return sorted(pushes, key=lambda p: p.time)
 
 
+def _warn_if_pushes_set_but_off(perturbation: PerturbationConfig | None) -> None:
+    """Push settings given without ``enabled=True`` push nothing: say so, once."""
+    if perturbation is None or perturbation.enabled:
+        return
+    defaults = PerturbationConfig()
+    changed = [f.name for f in dataclasses.fields(PerturbationConfig)
+               if getattr(perturbation, f.name) != getattr(defaults, f.name)]
+    if changed:
+        import warnings
+
+        warnings.warn(f"perturbation sets {', '.join(changed)} but not enabled=True: this env "
+                      f"pushes nothing", stacklevel=3)
+
+
 def _as_config(cls, value, name):
     if value is None or isinstance(value, cls):
         return value
@@ -109,6 +123,7 @@ class KHR3HVEnv(gym.Env):
         if isinstance(perturbation, bool):
             perturbation = PerturbationConfig(enabled=perturbation)
         perturbation = _as_config(PerturbationConfig, perturbation, "perturbation")
+        _warn_if_pushes_set_but_off(perturbation)
         config = with_overrides(env_config or EnvConfig(), task=task, include_phase=include_phase,
                                 reward=reward, episode_seconds=episode_seconds,
                                 perturbation=perturbation)

@@ -61,7 +61,14 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_ferl.cli import UsageError, check_output_dir, describe, run_main, write_json
+from drake_ferl.cli import (
+    UsageError,
+    check_output_dir,
+    describe,
+    raise_keyboard_interrupt,
+    run_main,
+    write_json,
+)
 from drake_ferl.config import (
     ConfigError,
     GaitConfig,
@@ -487,7 +494,14 @@ def run_local(tasks: Sequence[Task], settings: MonteCarloConfig,
             for future in as_completed(futures):
                 on_record(future.result())
         except BaseException:
+            # Stop the workers too: shutdown alone lets the running trials finish, and a
+            # parent killed meanwhile leaves them orphaned.
+            workers = list(getattr(pool, "_processes", {}).values())
             pool.shutdown(wait=False, cancel_futures=True)
+            for worker in workers:
+                worker.terminate()
+            for worker in workers:
+                worker.join(timeout=10)
             raise
         pool.shutdown(wait=True)
 
@@ -769,6 +783,10 @@ def _montecarlo(args: argparse.Namespace) -> int:
         writer.write(record)
         bar.update(1)
 
+    # Ctrl-C and SIGTERM stop the run cleanly, even in a process started in the background by
+    # a shell script, which inherits SIGINT ignored.
+    previous = {s: signal.signal(s, raise_keyboard_interrupt)
+                for s in (signal.SIGINT, signal.SIGTERM)}
     try:
         if settings.backend == "ray":
             run_ray(tasks, settings, on_record, args.address)
@@ -782,10 +800,13 @@ def _montecarlo(args: argparse.Namespace) -> int:
         _finish(args.out, settings)
         return 130
     finally:
+        for number, handler in previous.items():
+            signal.signal(number, handler)
         bar.close()
         writer.close()
     _finish(args.out, settings)
     return 0
+
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -16,6 +16,7 @@ import numpy as np
 
 from drake_ferl.cli import UsageError, check_writable, describe, run_main, write_csv, write_json
 from drake_ferl.config import (
+    EnvConfig,
     GaitConfig,
     Scenario,
     atomic_write_text,
@@ -23,6 +24,7 @@ from drake_ferl.config import (
     with_overrides,
 )
 from drake_ferl.diagram import build_diagram
+from drake_ferl.rewards import reward_function
 from drake_ferl.rollout import Rollout
 from drake_ferl.viewer import DEFAULT_MESHCAT_HOST, start_meshcat
 
@@ -109,8 +111,12 @@ def _play(args: argparse.Namespace) -> int:
         rollout.simulator.set_target_realtime_rate(1.0)
     if args.html:
         ferl.visualizer.StartRecording()
+    env = _scored_env(args, scenario)
     result = rollout.run(settings.seconds, record=bool(args.trace),
-                         stop_on_fall=settings.stop_on_fall)
+                         stop_on_fall=settings.stop_on_fall,
+                         reward=reward_function(env.reward, env.task),
+                         target_speed=env.target_speed, charge_falls=env.charge_falls,
+                         fall_charge_cap=env.fall_charge_cap)
     summary = {**result.summary(), "weight": scenario.control.weight,
                "reference": scenario.control.reference, "terrain": scenario.sim.terrain,
                "seed": settings.seed, "policy": str(args.policy) if args.policy else None,
@@ -131,6 +137,17 @@ def _play(args: argparse.Namespace) -> int:
         if path:
             print(f"wrote {path}")
     return 0
+
+
+def _scored_env(args: argparse.Namespace, scenario: Scenario) -> EnvConfig:
+    """The reward and episode rules the walk is scored by: the run's (as ``evaluate`` scores
+    it), or the task's defaults for the reference alone."""
+    task = "stairs" if scenario.sim.terrain == "stairs" else "walk"
+    if args.policy is None:
+        return with_overrides(EnvConfig(), task=task)
+    from drake_ferl.evaluate import run_env_config
+
+    return with_overrides(run_env_config(args.policy, perturb=False), task=task)
 
 
 def _wait_for_a_browser(meshcat) -> None:

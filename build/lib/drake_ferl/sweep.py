@@ -52,7 +52,7 @@ import threading
 import time
 from pathlib import Path
 
-from drake_ferl.cli import UsageError, describe, run_main, write_json
+from drake_ferl.cli import UsageError, describe, raise_keyboard_interrupt, run_main, write_json
 from drake_ferl.config import (
     ConfigError,
     GaitConfig,
@@ -616,7 +616,7 @@ def _sweep(args: argparse.Namespace) -> int:
                                                                 "status": job_state(j)})
                                           for j in jobs]})
 
-    previous = signal.signal(signal.SIGTERM, _raise_keyboard_interrupt)
+    previous = signal.signal(signal.SIGTERM, raise_keyboard_interrupt)
     interrupted = False
     try:
         with ProgressPoller(todo) as poller:
@@ -640,9 +640,6 @@ def _sweep(args: argparse.Namespace) -> int:
     print(f"sweep complete: {len(jobs)} runs in {args.out}")
     return 0
 
-
-def _raise_keyboard_interrupt(signum, frame):
-    raise KeyboardInterrupt
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import logging
+
 import numpy as np
 
 from drake_ferl.config import GROUND_SDF, SimConfig, StairsConfig
@@ -54,6 +56,19 @@ def stairs_sdf(stairs: StairsConfig) -> str:
 """
 
 
+class _DeformableHalfSpaceNote(logging.Filter):
+    """Drake logs a warning for every rigid half-space it registers: deformable contact would
+    ignore it. Nothing here is deformable, so each command printed it for nothing."""
+
+    TEXT = "half spaces are not currently supported for deformable contact"
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        return self.TEXT not in record.getMessage()
+
+
+_NOTE_FILTER = _DeformableHalfSpaceNote()
+
+
 def add_terrain(plant, sim: SimConfig, scene_graph=None, robot_body=None) -> None:
     """Add the ground (and for ``terrain: stairs`` the stairs) to ``plant``.
 
@@ -68,6 +83,9 @@ def add_terrain(plant, sim: SimConfig, scene_graph=None, robot_body=None) -> Non
     from pydrake.geometry import CollisionFilterDeclaration
     from pydrake.multibody.parsing import Parser
 
+    drake_log = logging.getLogger("drake")  # Drake's C++ log, forwarded to Python's logging
+    if _NOTE_FILTER not in drake_log.filters:
+        drake_log.addFilter(_NOTE_FILTER)
     Parser(plant).AddModels(str(GROUND_SDF))
     if sim.terrain != "stairs":
         return

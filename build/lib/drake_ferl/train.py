@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 
-from drake_ferl.cli import UsageError, describe, run_main, write_csv
+from drake_ferl.cli import UsageError, describe, raise_keyboard_interrupt, run_main, write_csv
 from drake_ferl.config import GaitConfig, TrainConfig, load_config, with_overrides
 from drake_ferl.policy_io import CONFIG_FILE, MODEL_FILE, NORMALIZATION_FILE
 from drake_ferl.runs import (
@@ -411,7 +411,7 @@ def train(config: TrainConfig, run_dir: Path, resume: bool = False) -> int:
     model.update_listeners.append(monitor.on_update_end)
     trained_before = model.num_timesteps
     monitor.apply_curricula()
-    previous = signal.signal(signal.SIGTERM, _raise_keyboard_interrupt)
+    previous = signal.signal(signal.SIGTERM, raise_keyboard_interrupt)
     interrupted = died = False
     try:
         model.learn(remaining, callback=monitor, reset_num_timesteps=not resume,
@@ -441,9 +441,6 @@ def train(config: TrainConfig, run_dir: Path, resume: bool = False) -> int:
           f"run folder {run_dir}")
     return 0
 
-
-def _raise_keyboard_interrupt(signum, frame):
-    raise KeyboardInterrupt
 
 
 def main(argv: list[str] | None = None) -> int:
