@@ -20,10 +20,15 @@ WALKER = PACKAGE_ROOT / "analysis" / "policies" / "ferl_walk_w0.2"
 def installed(tmp_path_factory) -> dict:
     """The environment of a Python that imports drake_ferl from a wheel installed into a
     temporary folder (its dependencies from this venv)."""
+    import shutil
+
     root = tmp_path_factory.mktemp("wheel")
+    had_build = (PACKAGE_ROOT / "build").exists()
     subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation",
                     "-q", "-w", str(root / "dist"), str(PACKAGE_ROOT)], check=True,
                    capture_output=True, cwd=root)
+    if not had_build:  # setuptools builds in the source tree; leave it as it was
+        shutil.rmtree(PACKAGE_ROOT / "build", ignore_errors=True)
     wheel = next((root / "dist").glob("drake_ferl-*.whl"))
     subprocess.run([sys.executable, "-m", "pip", "install", "--no-deps", "-q", "--target",
                     str(root / "site"), str(wheel)], check=True, capture_output=True, cwd=root)

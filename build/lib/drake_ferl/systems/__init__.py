@@ -1,1 +1,0 @@
-"""Drake LeafSystems of the FERL diagram, one per module."""
