@@ -64,13 +64,13 @@ def build_model(config: TrainConfig, venv, run_dir: Path):
     ppo = config.ppo
     layers = [ppo.hidden_units] * ppo.hidden_layers
     return RolloutPPO("MlpPolicy", venv, n_steps=config.n_steps, batch_size=ppo.batch_size,
-               learning_rate=ppo.learning_rate, ent_coef=ppo.ent_coef,
-               clip_range=ppo.clip_range, gae_lambda=ppo.gae_lambda, n_epochs=ppo.n_epochs,
-               gamma=ppo.gamma, target_kl=ppo.target_kl, seed=config.seed, device="cpu",
-               verbose=0,
-               tensorboard_log=str(run_dir / TENSORBOARD_DIR),
-               policy_kwargs={"net_arch": {"pi": layers, "vf": layers},
-                              "log_std_init": ppo.log_std_init})
+                      learning_rate=ppo.learning_rate, ent_coef=ppo.ent_coef,
+                      clip_range=ppo.clip_range, gae_lambda=ppo.gae_lambda, n_epochs=ppo.n_epochs,
+                      gamma=ppo.gamma, target_kl=ppo.target_kl, seed=config.seed, device="cpu",
+                      verbose=0,
+                      tensorboard_log=str(run_dir / TENSORBOARD_DIR),
+                      policy_kwargs={"net_arch": {"pi": layers, "vf": layers},
+                                     "log_std_init": ppo.log_std_init})
 
 
 def warm_start_files(config: TrainConfig) -> tuple[Path, Path]:
