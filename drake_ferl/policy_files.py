@@ -44,6 +44,15 @@ def policy_paths(folder: Path, steps: int | None = None) -> tuple[Path, Path]:
             folder / f"{statistics.stem}_{steps:09d}{statistics.suffix}")
 
 
+def normalize_observation(obs: np.ndarray, mean: np.ndarray, var: np.ndarray, clip: float,
+                          epsilon: float, enabled: bool = True) -> np.ndarray:
+    """VecNormalize's observation transform, float32 as VecNormalize returns it: the one copy,
+    used by training's rollout workers and by the loaded policy alike."""
+    if not enabled:
+        return np.asarray(obs, dtype=np.float32)
+    return np.clip((obs - mean) / np.sqrt(var + epsilon), -clip, clip).astype(np.float32)
+
+
 @dataclasses.dataclass(frozen=True)
 class Normalizer:
     """VecNormalize's observation transform: clip((obs - mean) / sqrt(var + eps), +-clip)."""
@@ -56,10 +65,8 @@ class Normalizer:
     enabled: bool = True
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
-        if not self.enabled:
-            return np.asarray(obs, dtype=np.float32)
-        return np.clip((obs - self.mean) / np.sqrt(self.var + self.epsilon), -self.clip,
-                       self.clip).astype(np.float32)
+        return normalize_observation(obs, self.mean, self.var, self.clip, self.epsilon,
+                                     self.enabled)
 
     def to_json(self) -> str:
         return json.dumps({"mean": self.mean.tolist(), "var": self.var.tolist(),

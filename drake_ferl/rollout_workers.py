@@ -35,6 +35,7 @@ from stable_baselines3.common.running_mean_std import RunningMeanStd
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv
 
 from drake_ferl.config import TrainConfig
+from drake_ferl.policy_files import normalize_observation
 
 LOG_SQRT_2PI = math.log(math.sqrt(2.0 * math.pi))
 
@@ -57,11 +58,9 @@ class Normalization:
         return rms
 
     def apply(self, obs: np.ndarray, rms: RunningMeanStd) -> np.ndarray:
-        """VecNormalize's transform, float32 as VecNormalize returns it."""
-        if not self.enabled:
-            return np.asarray(obs, dtype=np.float32)
-        return np.clip((obs - rms.mean) / np.sqrt(rms.var + self.epsilon), -self.clip,
-                       self.clip).astype(np.float32)
+        """VecNormalize's transform with the statistics ``rms``."""
+        return normalize_observation(obs, rms.mean, rms.var, self.clip, self.epsilon,
+                                     self.enabled)
 
 
 @dataclasses.dataclass
