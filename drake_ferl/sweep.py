@@ -324,14 +324,15 @@ def _stale(json_path: Path, run_dir: Path) -> bool:
 
 def plan(config: SweepConfig, out: Path, only: list[str] | None = None) -> list[Job]:
     """One Job per run of the grid (complete runs get a Job with nothing left to do)."""
-    known = {e.name for e in config.entries}
+    runs = expand(config)
+    known = {e.name for e in config.entries} | {run_name(e, s) for e, s in runs}
     for name in only or []:
         if name not in known:
-            raise UsageError(f"--only {name}: no such entry (the grid has: "
+            raise UsageError(f"--only {name}: no such entry or run (the grid has: "
                              f"{', '.join(e.name for e in config.entries)})")
     jobs = []
-    for entry, seed in expand(config):
-        if only and entry.name not in only:
+    for entry, seed in runs:
+        if only and entry.name not in only and run_name(entry, seed) not in only:
             continue
         run_dir = (out / run_name(entry, seed)).resolve()
         command = None
@@ -572,7 +573,8 @@ def _parser() -> argparse.ArgumentParser:
                    help="a SweepConfig YAML (default: the weight sweep)")
     p.add_argument("--out", type=Path, default=Path("runs/sweep"),
                    help="where the run folders go (default runs/sweep)")
-    p.add_argument("--only", nargs="+", metavar="NAME", help="run only these entries")
+    p.add_argument("--only", nargs="+", metavar="NAME",
+                   help="run only these entries (all their seeds) or runs (ENTRY-seedN)")
     p.add_argument("--timesteps", type=int, help=f"env steps per run (default {d.timesteps:,})")
     p.add_argument("--parallel", type=int, help=f"local runs at once (default {d.parallel})")
     p.add_argument("--backend", choices=BACKENDS, default="local")

@@ -188,6 +188,14 @@ def test_a_complete_sweep_runs_nothing_again(tiny_sweep, capsys):
     assert changed == []
 
 
+def test_only_selects_one_seed_of_an_entry_by_its_run_name(tmp_path):
+    grid = _write_grid(tmp_path / "grid.yaml", {"entries": [
+        {"name": "ferl", "weight": 0.2, "seeds": [0, 1, 2]}, {"name": "plain", "reference": False}]})
+    config = sweep.load_grid(grid)
+    names = [job.name for job in sweep.plan(config, tmp_path / "out", ["ferl-seed1", "plain"])]
+    assert names == ["plain-seed0", "ferl-seed1"]
+
+
 def test_a_folder_of_other_settings_is_refused(tiny_sweep, tmp_path, capsys):
     _, out = tiny_sweep
     other = _tiny_grid(tmp_path, weight=0.4)
