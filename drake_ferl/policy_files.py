@@ -3,8 +3,10 @@
 SB3's ``model.zip`` (its ``data`` entry) and VecNormalize's ``.pkl`` are pickles: opening one
 runs whatever code its author put in it. So beside them every run folder holds
 
-    policy.pt            the deterministic actor's weights only (a state dict of tensors),
-                         read with ``torch.load(..., weights_only=True)``
+    policy.pt            the policy's weights (SB3's ActorCriticPolicy state dict: actor,
+                         critic and log std, tensors only), read with
+                         ``torch.load(..., weights_only=True)``; the actor runs the policy,
+                         the critic lets ``train --init-from`` warm-start from the folder
     normalization.json   the observation statistics (mean, var, count, clip, epsilon)
 
 (``checkpoints/`` holds ``policy_<steps>.pt`` and ``normalization_<steps>.json`` beside each
@@ -73,6 +75,15 @@ class Normalizer:
                            "count": self.count, "clip": self.clip, "epsilon": self.epsilon,
                            "enabled": self.enabled}, indent=1) + "\n"
 
+    def apply_to(self, venv) -> None:
+        """Set a VecNormalize's observation statistics (and settings) to these."""
+        if venv.obs_rms.mean.shape != self.mean.shape:
+            raise RunFolderError(f"the statistics are of {self.mean.size} observations, the "
+                                 f"env has {venv.obs_rms.mean.size}")
+        venv.obs_rms.mean, venv.obs_rms.var = self.mean.copy(), self.var.copy()
+        venv.obs_rms.count = self.count
+        venv.clip_obs, venv.epsilon = self.clip, self.epsilon
+
     @classmethod
     def from_vec_normalize(cls, venv) -> Normalizer:
         rms = venv.obs_rms
@@ -139,26 +150,32 @@ class Actor:
 
     @classmethod
     def load(cls, path: Path) -> Actor:
-        import pickle
+        return cls.from_state_dict({k: v.numpy() for k, v in load_state_dict(path).items()},
+                                   str(path))
 
-        import torch
 
-        try:
-            state = torch.load(path, map_location="cpu", weights_only=True)
-        except (OSError, RuntimeError, EOFError, pickle.UnpicklingError, ValueError) as error:
-            raise RunFolderError(f"policy file {path} is unreadable: {error}") from None
-        if not isinstance(state, dict):
-            raise RunFolderError(f"policy file {path} holds a {type(state).__name__}, "
-                                  f"not a state dict")
-        return cls.from_state_dict({k: v.numpy() for k, v in state.items()}, str(path))
+def load_state_dict(path: Path) -> dict:
+    """The tensors of a policy file, read without unpickling any object."""
+    import pickle
+
+    import torch
+
+    try:
+        state = torch.load(path, map_location="cpu", weights_only=True)
+    except (OSError, RuntimeError, EOFError, pickle.UnpicklingError, ValueError) as error:
+        raise RunFolderError(f"policy file {path} is unreadable: {error}") from None
+    if not isinstance(state, dict) or not all(isinstance(v, torch.Tensor)
+                                              for v in state.values()):
+        raise RunFolderError(f"policy file {path} holds a {type(state).__name__}, "
+                              f"not a state dict of tensors")
+    return state
 
 
 def save_policy_files(policy, venv, policy_path: Path, statistics_path: Path) -> None:
-    """Write the actor of SB3 ``policy`` and ``venv``'s statistics, each atomically."""
+    """Write SB3 ``policy``'s weights and ``venv``'s statistics, each atomically."""
     import torch
 
-    state = {k: v.detach().cpu().clone() for k, v in policy.state_dict().items()
-             if k.startswith(ACTOR_PREFIXES)}
+    state = {k: v.detach().cpu().clone() for k, v in policy.state_dict().items()}
     tmp = policy_path.with_name(f".{policy_path.name}.tmp")
     torch.save(state, tmp)
     os.replace(tmp, policy_path)

@@ -74,34 +74,69 @@ def build_model(config: TrainConfig, venv, run_dir: Path):
 
 
 def warm_start_files(config: TrainConfig) -> tuple[Path, Path]:
-    """The model and the observation statistics that ``config.init_from`` names (a run
-    folder's ``model.zip``, or one model ``.zip`` with its statistics beside it), checked to fit
-    this run's observations and networks before anything is written."""
-    from stable_baselines3 import PPO
-
+    """The weights and the observation statistics that ``config.init_from`` names, checked to
+    fit this run's observations and networks before anything is written: a run folder's
+    ``model.zip`` and ``vecnormalize.pkl`` (SB3's pickles, opened only from folders one
+    trusts), or one model ``.zip`` with its statistics beside it, or a slim folder's
+    ``policy.pt`` and ``normalization.json`` (safe files; the optimiser's state starts fresh)."""
+    from drake_ferl.policy_files import policy_paths
     from drake_ferl.policy_io import normalization_path_for
     from drake_ferl.systems.observer import observation_size
 
     path = Path(config.init_from)
     model_path = path / MODEL_FILE if path.is_dir() else path
-    stats_path = normalization_path_for(model_path)
+    if path.is_dir() and not model_path.is_file() and policy_paths(path)[0].is_file():
+        model_path, stats_path = policy_paths(path)
+    else:
+        stats_path = normalization_path_for(model_path)
     for required in (model_path, stats_path):
         if not required.is_file():
             raise UsageError(f"init_from {config.init_from}: {required} does not exist")
-    try:
-        source = PPO.load(model_path, device="cpu")
-    except Exception as error:  # zip, pickle and torch errors alike
-        raise UsageError(f"init_from {config.init_from}: {model_path} is unreadable: {error}") from None
-    num_obs = int(np.prod(source.observation_space.shape))
+    state = _warm_start_weights(config, model_path)
+    first = state.get("mlp_extractor.policy_net.0.weight")
+    if first is None:
+        raise UsageError(f"init_from {config.init_from}: {model_path} holds no MlpPolicy")
+    num_obs = int(first.shape[1])
+    arch = {net: _hidden_widths(state, f"mlp_extractor.{net}_net.") for net in ("policy", "value")}
     expected = observation_size(config.env.include_phase)
     layers = [config.ppo.hidden_units] * config.ppo.hidden_layers
-    arch = source.policy_kwargs.get("net_arch")
-    if num_obs != expected or arch != {"pi": layers, "vf": layers}:
+    if num_obs != expected or arch != {"policy": layers, "value": layers}:
         raise UsageError(
             f"init_from {config.init_from} does not fit this run: its model takes {num_obs} "
-            f"observations with networks {arch}, this run has {expected} and "
-            f"{{'pi': {layers}, 'vf': {layers}}}")
+            f"observations with networks pi {arch['policy']}, vf {arch['value']}; this run "
+            f"has {expected} and {layers} for both")
     return model_path, stats_path
+
+
+def _hidden_widths(state: dict, prefix: str) -> list[int]:
+    """The widths of the hidden layers whose weights are ``prefix<index>.weight``."""
+    weights = sorted((int(k[len(prefix):].split(".")[0]), v) for k, v in state.items()
+                     if k.startswith(prefix) and k.endswith(".weight"))
+    return [int(v.shape[0]) for _, v in weights]
+
+
+def _warm_start_weights(config: TrainConfig, model_path: Path) -> dict:
+    """The policy state dict of a warm start's source (SB3 zip or safe policy file)."""
+    from drake_ferl.policy_files import RunFolderError, load_state_dict
+
+    if model_path.suffix == ".zip":
+        from stable_baselines3 import PPO
+
+        try:
+            return PPO.load(model_path, device="cpu").policy.state_dict()
+        except Exception as error:  # zip, pickle and torch errors alike
+            raise UsageError(f"init_from {config.init_from}: {model_path} is unreadable: "
+                             f"{error}") from None
+    try:
+        state = load_state_dict(model_path)
+    except RunFolderError as error:
+        raise UsageError(f"init_from {config.init_from}: {error}") from None
+    if not any(k.startswith("mlp_extractor.value_net.") for k in state):
+        raise UsageError(f"init_from {config.init_from}: {model_path} holds the actor only "
+                         "(written before 2026-12-17), and a warm start needs the critic too; "
+                         "rewrite it from the folder's model.zip with python -m "
+                         "drake_ferl.convert_run --overwrite")
+    return state
 
 
 def warm_start(config: TrainConfig, run_dir: Path):
@@ -109,13 +144,21 @@ def warm_start(config: TrainConfig, run_dir: Path):
     ``config.init_from``; everything else (rewards, pushes, PPO settings) is this run's."""
     from stable_baselines3.common.vec_env import VecNormalize
 
+    from drake_ferl.policy_files import Normalizer, RunFolderError, load_state_dict
+
     model_path, stats_path = warm_start_files(config)
     venv = build_vec_env(config)
     try:
-        loaded = VecNormalize.load(str(stats_path), venv.venv)
-        model = build_model(config, loaded, run_dir)
-        model.set_parameters(str(model_path), exact_match=True, device="cpu")
-    except (RuntimeError, ValueError, KeyError, AssertionError) as error:
+        if model_path.suffix == ".zip":
+            loaded = VecNormalize.load(str(stats_path), venv.venv)
+            model = build_model(config, loaded, run_dir)
+            model.set_parameters(str(model_path), exact_match=True, device="cpu")
+        else:
+            loaded = venv
+            Normalizer.load(stats_path).apply_to(loaded)
+            model = build_model(config, loaded, run_dir)
+            model.policy.load_state_dict(load_state_dict(model_path), strict=True)
+    except (RuntimeError, ValueError, KeyError, AssertionError, RunFolderError) as error:
         venv.close()
         raise UsageError(f"init_from {config.init_from}: it does not fit this run's "
                          f"observations or networks ({error})") from None

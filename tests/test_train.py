@@ -245,6 +245,50 @@ def test_warm_start_copies_the_weights_and_statistics(tmp_path, small_config):
         venv.close()
 
 
+def test_warm_start_from_a_slim_folder_copies_the_same_weights_without_unpickling(
+        tmp_path, small_config):
+    from drake_ferl import promote
+    from drake_ferl.policy_files import Normalizer
+
+    source = tmp_path / "source"
+    assert train.main(["--timesteps", "64", "--n-envs", "1", "--config", str(small_config),
+                       "--run-dir", str(source)]) == 0
+    slim = tmp_path / "slim"
+    promote.export_run(source, 64, slim, slim=True)
+    assert not (slim / "model.zip").exists() and not (slim / "vecnormalize.pkl").exists()
+
+    def started_from(folder):
+        config = train.resolve_config(train._parser().parse_args(
+            ["--config", str(small_config), "--n-envs", "1", "--init-from", str(folder)]))
+        venv, model = train.warm_start(config, tmp_path / "target")
+        venv.close()
+        return model.policy.state_dict(), Normalizer.from_vec_normalize(venv)
+
+    (full_weights, full_stats), (slim_weights, slim_stats) = started_from(source), started_from(slim)
+    assert full_weights.keys() == slim_weights.keys()
+    for name, value in full_weights.items():
+        assert np.array_equal(value.numpy(), slim_weights[name].numpy()), name
+    assert np.array_equal(full_stats.mean, slim_stats.mean)
+    assert np.array_equal(full_stats.var, slim_stats.var)
+    assert full_stats.count == slim_stats.count
+
+
+def test_warm_start_from_an_actor_only_policy_file_says_how_to_fix_it(
+        tmp_path, small_config, capsys):
+    import torch
+
+    source = tmp_path / "source"
+    assert train.main(["--timesteps", "64", "--n-envs", "1", "--config", str(small_config),
+                       "--run-dir", str(source)]) == 0
+    (source / "model.zip").unlink()
+    state = torch.load(source / "policy.pt", weights_only=True)
+    torch.save({k: v for k, v in state.items() if "value" not in k}, source / "policy.pt")
+    assert train.main(["--timesteps", "64", "--n-envs", "1", "--config", str(small_config),
+                       "--run-dir", str(tmp_path / "b"), "--init-from", str(source)]) == 2
+    assert "convert_run --overwrite" in capsys.readouterr().err
+    assert not (tmp_path / "b").exists()
+
+
 def test_warm_start_bad_sources_exit_2(tmp_path, small_config, capsys):
     argv = ["--timesteps", "64", "--n-envs", "1", "--config", str(small_config)]
     assert train.main([*argv, "--run-dir", str(tmp_path / "a"),
