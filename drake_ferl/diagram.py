@@ -156,8 +156,13 @@ def build_diagram(scenario: Scenario, *, action_source: str = "port",
     if meshcat is not None:
         from pydrake.geometry import MeshcatVisualizer, MeshcatVisualizerParams
 
-        visualizer = MeshcatVisualizer.AddToBuilder(
-            builder, scene_graph, meshcat, MeshcatVisualizerParams(publish_period=1 / 30))
+        from drake_ferl.systems.camera import TrunkCamera
+
+        params = MeshcatVisualizerParams(publish_period=1 / 30)
+        visualizer = MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat, params)
+        camera = builder.AddNamedSystem("trunk_camera", TrunkCamera(
+            meshcat, plant.GetBodyByName(TRUNK_BODY, model).index(), params.publish_period))
+        builder.Connect(plant.get_body_poses_output_port(), camera.body_poses_port)
     diagram = builder.Build()
     diagram.set_name("khr3hv_ferl")
     return FerlDiagram(

@@ -52,7 +52,6 @@ def evaluate_episodes(scenario: Scenario, env: EnvConfig, *, policy=None,
         from drake_ferl.viewer import start_meshcat
 
         meshcat = start_meshcat()
-        meshcat.SetCameraPose(camera_in_world=[1.0, -2.2, 0.7], target_in_world=[1.0, 0.0, 0.12])
     ferl = build_diagram(scenario, action_source="policy" if policy else "zero", policy=policy,
                          include_phase=include_phase,
                          include_pusher=env.perturbation.enabled, meshcat=meshcat)

@@ -366,8 +366,6 @@ def _gait_quality(args: argparse.Namespace) -> int:
             from drake_ferl.viewer import start_meshcat
 
             meshcat = start_meshcat()
-            meshcat.SetCameraPose(camera_in_world=[0.35, -0.95, 0.35],
-                                  target_in_world=[0.35, 0.0, 0.12])
         ferl = build_diagram(scenario, action_source="policy" if policy else "zero",
                              policy=policy, include_phase=include_phase, include_pusher=False,
                              meshcat=meshcat)

@@ -689,7 +689,6 @@ def _replay(args: argparse.Namespace, policies: list[PolicySpec], settings: Mont
         from drake_ferl.viewer import start_meshcat
 
         meshcat = start_meshcat()
-        meshcat.SetCameraPose(camera_in_world=[1.0, -2.2, 0.7], target_in_world=[1.0, 0.0, 0.12])
     simulation = build_simulation(policy, meshcat=meshcat)
     start = simulation.ferl.visualizer.StartRecording if meshcat is not None else None
     record = simulate_trial(simulation, policy, settings, args.replay, on_reset=start)

@@ -100,8 +100,6 @@ def _play(args: argparse.Namespace) -> int:
     meshcat = None
     if args.html or args.meshcat:
         meshcat = start_meshcat(args.meshcat_host)
-        # A 0.4 m robot is a speck from Meshcat's default camera: look at the first metre.
-        meshcat.SetCameraPose(camera_in_world=[0.35, -0.95, 0.35], target_in_world=[0.35, 0.0, 0.12])
     ferl = build_diagram(scenario, action_source="policy" if policy else "zero", policy=policy,
                          include_phase=include_phase, include_pusher=False, meshcat=meshcat)
     rollout = Rollout(ferl)

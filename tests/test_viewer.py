@@ -53,3 +53,34 @@ def test_play_meshcat_host_can_open_it(monkeypatch):
                         lambda meshcat: seen.update(a=listening_addresses(meshcat.port())))
     assert play.main(["--meshcat", "--meshcat-host", "0.0.0.0", "--seconds", "0.1"]) == 0
     assert seen["a"] == {"0.0.0.0"}
+
+
+def _meshcat_messages(html: str) -> list[dict]:
+    """The commands a static Meshcat page replays (base64 msgpack, as Drake embeds them)."""
+    import base64
+    import re
+
+    import msgpack
+
+    return [msgpack.unpackb(base64.b64decode(blob), strict_map_key=False) for blob in
+            re.findall(r'"data:application/octet-binary;base64,([A-Za-z0-9+/=]+)"', html)]
+
+
+def test_the_replay_camera_follows_the_trunk(tmp_path, capsys):
+    import json
+
+    html, summary = tmp_path / "walk.html", tmp_path / "walk.json"
+    assert play.main(["--seconds", "4", "--html", str(html), "--json", str(summary)]) == 0
+    walked = json.loads(summary.read_text())["distance_x"]
+    assert walked > 0.2  # the reference alone walks (about 0.1 m/s)
+    tracks = [track for message in _meshcat_messages(html.read_text())
+              if message.get("type") == "set_animation"
+              for animation in message["animations"] if animation["path"] == "/Cameras/default"
+              for track in animation["clip"]["tracks"] if track["name"] == ".position"]
+    assert len(tracks) == 1, "the replay has no camera track"
+    keys = tracks[0]["keys"]
+    times = [key["time"] for key in keys]
+    x = [key["value"][0] for key in keys]
+    assert times == sorted(times) and len(keys) > 50  # 30 frames a second for 4 s
+    assert x[0] < 0.02 and abs(x[-1] - walked) < 0.05  # from the start to where it got
+    assert all(key["value"][2] == 0.0 for key in keys)  # it keeps its height
