@@ -413,6 +413,10 @@ def from_dict[T](cls: type[T], data: Any, where: str = "") -> T:
     if unknown:
         raise ConfigError(f"unknown config field {prefix}{unknown[0]} "
                           f"(known: {', '.join(sorted(fields))})")
+    missing = [n for n, f in fields.items() if n not in data and f.default is dataclasses.MISSING
+               and f.default_factory is dataclasses.MISSING]
+    if missing:
+        raise ConfigError(f"config field {prefix}{missing[0]} is missing")
     kwargs = {}
     for name, value in data.items():
         kwargs[name] = _coerce(hints[name], value, f"{prefix}{name}")
