@@ -2,6 +2,9 @@
 # in analysis/policies/ferl_walk_w0.2) trained on with the paper's pushes on: once per gait
 # cycle, 10-300 N for one 5 ms step along a random world axis.
 # The scenario must be the source walker's: the weights were learned for that reference gait.
+# The shipped folder is slim (policy.pt, normalization.json): the warm start takes the actor,
+# the critic and the observation statistics from it; Adam's moments start fresh (the run
+# that made ferl_walk_push_w0.2 started from the full SB3 model, optimiser state included).
 # From the walker, the paper's full 10-300 N range left training episodes at about 1 s for
 # 113 k steps with no gain, so the pushes start at 10-50 N and their ceiling rises by 25 N after
 # every update in which half of the training episodes last the whole 25 s (push_curriculum).
