@@ -173,6 +173,17 @@ def build_diagram(scenario: Scenario, *, action_source: str = "port",
         observation_port=diagram.get_output_port(observation_port), visualizer=visualizer)
 
 
+def build_closed_loop(scenario: Scenario, policy: PolicyFn | None, *,
+                      include_phase: bool = False, include_pusher: bool = True,
+                      meshcat=None) -> FerlDiagram:
+    """The closed-loop diagram of a policy, or of the reference alone (zero actions) when
+    ``policy`` is None: the one place where that choice is made (evaluate, play,
+    gait_quality, push_ceiling and montecarlo all build through it)."""
+    return build_diagram(scenario, action_source="zero" if policy is None else "policy",
+                         policy=policy, include_phase=include_phase,
+                         include_pusher=include_pusher, meshcat=meshcat)
+
+
 def initial_joint_positions(ferl: FerlDiagram) -> np.ndarray:
     """Joint angles at t = 0: the reference's first pose (plain RL: the same crouch)."""
     return ferl.gait.joint_reference(0.0)

@@ -28,7 +28,7 @@ from drake_ferl.config import (
     load_config,
     with_overrides,
 )
-from drake_ferl.diagram import build_diagram
+from drake_ferl.diagram import build_closed_loop
 from drake_ferl.env import episode_pushes
 from drake_ferl.rewards import reward_function
 from drake_ferl.rollout import Rollout
@@ -52,9 +52,8 @@ def evaluate_episodes(scenario: Scenario, env: EnvConfig, *, policy=None,
         from drake_ferl.viewer import start_meshcat
 
         meshcat = start_meshcat()
-    ferl = build_diagram(scenario, action_source="policy" if policy else "zero", policy=policy,
-                         include_phase=include_phase,
-                         include_pusher=env.perturbation.enabled, meshcat=meshcat)
+    ferl = build_closed_loop(scenario, policy, include_phase=include_phase,
+                             include_pusher=env.perturbation.enabled, meshcat=meshcat)
     rollout = Rollout(ferl)
     reward = reward_function(env.reward, env.task)
     records = []
@@ -204,6 +203,54 @@ def sweep_checkpoints(run_dir: Path, env: EnvConfig, *, episodes: int, seed: int
                   f"{row['mean_vx']:>8.3f} {row['lateral_drift']:>9.3f} "
                   f"{row['max_lateral_drift']:>9.3f} {row['return']:>8.1f}", flush=True)
     return table
+
+
+REFERENCE_LABEL = "reference"
+
+
+@dataclasses.dataclass(frozen=True)
+class PolicyUnderTest:
+    """A policy that a command runs (or the reference alone), with what it runs in."""
+
+    label: str  # the run folder's name, or "reference"
+    scenario: Scenario  # the run's scenario, with its task's terrain
+    env: EnvConfig  # the run's env with pushes off (the reference: the task's defaults)
+    loaded: object | None = None  # policy_io.LoadedPolicy; None: the reference alone
+
+    @property
+    def act(self):
+        return None if self.loaded is None else self.loaded.act
+
+    @property
+    def include_phase(self) -> bool:
+        return False if self.loaded is None else self.loaded.include_phase
+
+
+def policies_under_test(run_dirs: list[Path], *, reference_only: bool,
+                        gait: Path | None = None, task: str = "walk") -> list[PolicyUnderTest]:
+    """The policies that ``RUN_DIR... [--reference-only [--gait G] [--task T]]`` name, each
+    folder read through the safe loader now, before any rollout; labels must be unique."""
+    from drake_ferl.policy_io import load_policy
+
+    if not run_dirs and not reference_only:
+        raise UsageError("give RUN_DIR(s), --reference-only, or both")
+    if gait is not None and not reference_only:
+        raise UsageError("--gait needs --reference-only (it sets the reference's gait)")
+    policies = []
+    if reference_only:
+        env = with_overrides(EnvConfig(), task=task)
+        policies.append(PolicyUnderTest(REFERENCE_LABEL,
+                                        scenario_for_task(reference_scenario(gait), task), env))
+    for run_dir in run_dirs:
+        loaded = load_policy(run_dir)
+        env = run_env_config(run_dir, perturb=False)
+        policies.append(PolicyUnderTest(Path(run_dir).resolve().name,
+                                        scenario_for_task(loaded.scenario, env.task), env, loaded))
+    labels = [p.label for p in policies]
+    repeated = sorted({n for n in labels if labels.count(n) > 1})
+    if repeated:
+        raise UsageError(f"two policies would both be labelled {repeated[0]!r}")
+    return policies
 
 
 def reference_scenario(gait: str | Path | None = None) -> Scenario:

@@ -40,9 +40,8 @@ import numpy as np
 
 from drake_ferl.cli import UsageError, run_main, write_csv, write_json
 from drake_ferl.config import atomic_write_text, with_overrides
-from drake_ferl.diagram import FerlDiagram, build_diagram
-from drake_ferl.evaluate import reference_scenario, run_env_config, scenario_for_task
-from drake_ferl.policy_io import load_policy
+from drake_ferl.diagram import FerlDiagram, build_closed_loop
+from drake_ferl.evaluate import policies_under_test
 from drake_ferl.robot import LEG_JOINTS, SIDES, joint_name
 from drake_ferl.rollout import Rollout, is_fallen, trunk_state
 from drake_ferl.systems.pusher import Push
@@ -324,28 +323,6 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
-def _policies(args: argparse.Namespace) -> list[tuple[str, object]]:
-    """(label, loader) pairs; a loader returns (scenario, policy or None, include_phase)."""
-    if not args.run_dirs and not args.reference_only:
-        raise UsageError("give RUN_DIR(s), --reference-only, or both")
-    if args.gait is not None and not args.reference_only:
-        raise UsageError("--gait needs --reference-only")
-    policies = []
-    if args.reference_only:
-        scenario = scenario_for_task(reference_scenario(args.gait), args.task)
-        policies.append(("reference", lambda s=scenario: (s, None, False)))
-    labels = {"reference"} if args.reference_only else set()
-    for run_dir in args.run_dirs:
-        label = run_dir.resolve().name
-        if label in labels:
-            raise UsageError(f"two policies would both be labelled {label!r}")
-        labels.add(label)
-        loaded = load_policy(run_dir)  # checks the folder now, before any rollout
-        scenario = scenario_for_task(loaded.scenario, run_env_config(run_dir, None).task)
-        policies.append((label, lambda s=scenario, p=loaded: (s, p.act, p.include_phase)))
-    return policies
-
-
 def _gait_quality(args: argparse.Namespace) -> int:
     from drake_ferl.snapshots import render_strip  # VTK: only when pictures are made
 
@@ -357,18 +334,19 @@ def _gait_quality(args: argparse.Namespace) -> int:
         raise UsageError(f"--frames must be >= 1, got {settings.frames}")
     if not 0 <= settings.html_seconds <= settings.seconds:
         raise UsageError(f"--html-seconds must be in [0, --seconds], got {settings.html_seconds}")
-    policies = _policies(args)
+    policies = policies_under_test(args.run_dirs, reference_only=args.reference_only,
+                                   gait=args.gait, task=args.task)
     summary = {"settings": dataclasses.asdict(settings), "policies": {}}
-    for label, load in policies:
-        scenario, policy, include_phase = load()
+    for under_test in policies:
+        label, scenario = under_test.label, under_test.scenario
+        policy, include_phase = under_test.act, under_test.include_phase
         meshcat = None
         if settings.html_seconds > 0:
             from drake_ferl.viewer import start_meshcat
 
             meshcat = start_meshcat()
-        ferl = build_diagram(scenario, action_source="policy" if policy else "zero",
-                             policy=policy, include_phase=include_phase, include_pusher=False,
-                             meshcat=meshcat)
+        ferl = build_closed_loop(scenario, policy, include_phase=include_phase,
+                                 include_pusher=False, meshcat=meshcat)
         folder = args.out / label
         rec = record_gait(ferl, settings.seconds, np.random.default_rng(settings.seed),
                           meshcat=meshcat, html=folder / "replay.html" if meshcat else None,

@@ -332,21 +332,20 @@ def policy_scenario(policy: PolicySpec) -> Scenario:
 
 def build_simulation(policy: PolicySpec, meshcat=None) -> TrialSimulation:
     """The closed-loop diagram (with a Pusher) of ``policy`` and a Rollout over it."""
-    from drake_ferl.diagram import build_diagram
+    from drake_ferl.diagram import build_closed_loop
     from drake_ferl.rollout import Rollout
 
     scenario = policy_scenario(policy)
-    if policy.run_dir is None:
-        ferl = build_diagram(scenario, action_source="zero", include_pusher=True, meshcat=meshcat)
-    else:
+    act, include_phase = None, False
+    if policy.run_dir is not None:
         import torch
 
         from drake_ferl.policy_io import load_policy
 
         torch.set_num_threads(1)  # the same arithmetic in every process
         loaded = load_policy(policy.run_dir)
-        ferl = build_diagram(scenario, action_source="policy", policy=loaded.act,
-                             include_phase=loaded.include_phase, include_pusher=True,
+        act, include_phase = loaded.act, loaded.include_phase
+    ferl = build_closed_loop(scenario, act, include_phase=include_phase, include_pusher=True,
                              meshcat=meshcat)
     return TrialSimulation(ferl, Rollout(ferl), scenario)
 

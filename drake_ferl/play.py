@@ -23,7 +23,7 @@ from drake_ferl.config import (
     load_config,
     with_overrides,
 )
-from drake_ferl.diagram import build_diagram
+from drake_ferl.diagram import build_closed_loop
 from drake_ferl.rewards import reward_function
 from drake_ferl.rollout import Rollout
 from drake_ferl.viewer import DEFAULT_MESHCAT_HOST, start_meshcat
@@ -100,8 +100,8 @@ def _play(args: argparse.Namespace) -> int:
     meshcat = None
     if args.html or args.meshcat:
         meshcat = start_meshcat(args.meshcat_host)
-    ferl = build_diagram(scenario, action_source="policy" if policy else "zero", policy=policy,
-                         include_phase=include_phase, include_pusher=False, meshcat=meshcat)
+    ferl = build_closed_loop(scenario, policy, include_phase=include_phase, include_pusher=False,
+                             meshcat=meshcat)
     rollout = Rollout(ferl)
     rollout.reset(np.random.default_rng(settings.seed))
     if args.meshcat:

@@ -32,19 +32,11 @@ import numpy as np
 from drake_ferl.cli import UsageError, describe, run_main, write_json
 from drake_ferl.config import (
     ConfigError,
-    EnvConfig,
     PerturbationConfig,
-    Scenario,
     atomic_write_bytes,
     with_overrides,
 )
-from drake_ferl.evaluate import (
-    EvaluateConfig,
-    evaluate_episodes,
-    reference_scenario,
-    run_env_config,
-    scenario_for_task,
-)
+from drake_ferl.evaluate import EvaluateConfig, evaluate_episodes, policies_under_test
 from drake_ferl.montecarlo import wilson_interval
 
 DEFAULT_CEILINGS = (25.0, 50.0, 100.0, 150.0, 200.0, 300.0)
@@ -67,29 +59,6 @@ class CeilingConfig:
         bad = [c for c in self.ceilings if c < self.force_min]
         if bad:
             raise ConfigError(f"--ceilings {bad[0]:g} is below --force-min {self.force_min:g}")
-
-
-def _policies(args: argparse.Namespace) -> list[tuple[str, Scenario, EnvConfig, object]]:
-    """(label, scenario, env, loaded policy or None) for each policy asked for."""
-    from drake_ferl.policy_io import load_policy
-
-    if not args.run_dirs and not args.reference_only:
-        raise UsageError("give RUN_DIR(s), --reference-only, or both")
-    policies = []
-    if args.reference_only:
-        policies.append(("reference", reference_scenario(args.gait), EnvConfig(), None))
-    elif args.gait is not None:
-        raise UsageError("--gait needs --reference-only")
-    for run_dir in args.run_dirs:
-        loaded = load_policy(run_dir)
-        env = run_env_config(run_dir, perturb=False)
-        policies.append((run_dir.resolve().name, scenario_for_task(loaded.scenario, env.task),
-                         env, loaded))
-    labels = [p[0] for p in policies]
-    repeated = sorted({n for n in labels if labels.count(n) > 1})
-    if repeated:
-        raise UsageError(f"two policies would both be labelled {repeated[0]!r}")
-    return policies
 
 
 def summarize(results: dict[str, dict[float, dict]]) -> dict:
@@ -140,9 +109,11 @@ def _run(args: argparse.Namespace) -> int:
         ("ceilings", tuple(args.ceilings) if args.ceilings else None),
         ("force_min", args.force_min), ("episodes", args.episodes), ("seed", args.seed))
         if v is not None})
-    policies = _policies(args)
+    policies = policies_under_test(args.run_dirs, reference_only=args.reference_only,
+                                   gait=args.gait)
     results: dict[str, dict[float, dict]] = {}
-    for label, scenario, base_env, loaded in policies:
+    for under_test in policies:
+        label, scenario, base_env = under_test.label, under_test.scenario, under_test.env
         results[label] = {}
         for ceiling in settings.ceilings:
             path = args.out / label / f"ceiling_{ceiling:g}.json"
@@ -160,8 +131,7 @@ def _run(args: argparse.Namespace) -> int:
                                           force_min=settings.force_min, force_max=ceiling)
             env = dataclasses.replace(base_env, perturbation=perturbation)
             summary = evaluate_episodes(
-                scenario, env, policy=loaded.act if loaded else None,
-                include_phase=loaded.include_phase if loaded else False,
+                scenario, env, policy=under_test.act, include_phase=under_test.include_phase,
                 episodes=settings.episodes, seed=settings.seed)
             write_json(path, summary)
             results[label][ceiling] = summary
