@@ -137,6 +137,13 @@ def _main(args: argparse.Namespace) -> int:
         raise UsageError(f"{len(labels)} labels for {len(args.run_dirs)} run folders")
     curves = [load_curve(run, label, args.metric, args.max_paper_steps)
               for run, label in zip(args.run_dirs, labels, strict=True)]
+    level = None
+    if args.level_of is not None:
+        named = {c.label: c for c in curves}
+        if args.level_of not in named:
+            raise UsageError(f"--level-of {args.level_of}: no such curve (the curves: "
+                             f"{', '.join(named)})")
+        level = float(np.nanmax(smooth(named[args.level_of].reward, args.window)))
     summary = {}
     for curve in curves:
         at, best = steps_to_fraction_of_max(curve, 0.95, args.window)
@@ -146,6 +153,10 @@ def _main(args: argparse.Namespace) -> int:
                                 "final_reward": final,
                                 "paper_steps_total": float(curve.paper_steps[-1]),
                                 "wall_minutes_total": float(curve.wall_seconds[-1] / 60)}
+        if level is not None:
+            summary[curve.label].update(level=level, level_of=args.level_of,
+                                        paper_steps_to_level=steps_to_reward(curve, level,
+                                                                             args.window))
         reach = f"{at / 1e6:.2f} M" if at is not None else "never"
         reach_final = f"{at_final / 1e6:.2f} M" if at_final is not None else "never"
         print(f"{curve.label}: 95 % of max ({best:.4g}) at {reach} paper steps; 95 % of final "
@@ -170,6 +181,9 @@ def main(argv: list[str] | None = None) -> int:
                    help="what to plot and measure (default: the episode reward)")
     p.add_argument("--max-paper-steps", type=float,
                    help="cut every curve at this many paper steps (a common budget)")
+    p.add_argument("--level-of", metavar="LABEL",
+                   help="also the paper steps at which each curve first reaches the best "
+                        "smoothed reward of curve LABEL (the paper's III-B on one level)")
     p.add_argument("--out", type=Path, help="write the plot (PNG)")
     p.add_argument("--json", type=Path, help="write the efficiency figures")
     return run_main(_main, p, argv)

@@ -76,3 +76,27 @@ def test_95_percent_of_final():
     curve = _curve([10, 120, 80, 100])  # final 100; 120 >= 95 first, at the second update
     at, final = steps_to_fraction_of_final(curve, 0.95, window=1)
     assert final == 100 and at == 2 * 81920.0
+
+
+def _progress(folder, rewards):
+    folder.mkdir()
+    header = ("env_steps,simulated_seconds,paper_steps,wall_seconds,episodes,mean_episode_reward,"
+              "mean_episode_seconds,mean_forward_speed,full_length_fraction")
+    rows = [f"{k * 20480},{k * 409.6},{k * 81920},{k * 30},5,{r},3,0.2,0" for k, r in
+            enumerate(rewards, start=1)]
+    (folder / "progress.csv").write_text("\n".join([header, *rows]) + "\n")
+    return folder
+
+
+def test_level_of_one_curve_is_reached_by_the_others(tmp_path, capsys):
+    fast = _progress(tmp_path / "fast", [50, 120, 300, 900])
+    slow = _progress(tmp_path / "slow", [10, 60, 100, 110])  # its best, unsmoothed: 110
+    summary = tmp_path / "s.json"
+    assert curves.main([str(fast), str(slow), "--window", "1", "--level-of", "slow",
+                        "--json", str(summary)]) == 0
+    data = json.loads(summary.read_text())
+    assert data["fast"]["level"] == 110 and data["fast"]["level_of"] == "slow"
+    assert data["fast"]["paper_steps_to_level"] == 2 * 81920  # 120 >= 110 at the second update
+    assert data["slow"]["paper_steps_to_level"] == 4 * 81920
+    assert curves.main([str(fast), "--level-of", "nobody"]) == 2
+    assert "--level-of nobody: no such curve" in capsys.readouterr().err
