@@ -34,7 +34,8 @@ if [ ! -x .venv/bin/python ] || ! is_py312 .venv/bin/python; then
 fi
 
 stamp=".venv/.drake_ferl-installed"
-extras="dev,ray"  # the tests start a real local Ray instance (montecarlo --backend ray)
+extras="dev,ray,onnx"  # the tests start a real local Ray instance (montecarlo --backend ray)
+                       # and check the ONNX export with onnxruntime
 want="$(sha256sum pyproject.toml | cut -d' ' -f1) $extras"
 if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$want" ]; then
   echo "setup: .venv is up to date (pyproject.toml unchanged); skipping install"

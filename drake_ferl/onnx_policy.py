@@ -1,0 +1,163 @@
+"""A trained policy as one ONNX file, and that file run through onnxruntime.
+
+The graph maps Table II's raw observation to the deterministic action in [-1, 1], with
+VecNormalize's observation transform folded in:
+
+    observation [batch, n] -> (x - mean) / sqrt(var + eps) -> clip(+-c)
+        -> (Gemm -> Tanh) per hidden layer -> Gemm -> clip(-1, 1) -> action [batch, 10]
+
+so the file alone is the policy. Its metadata holds what turns the action into servo
+commands, ``q_cmd = clip(q_ref + w * span * action, lower, upper)`` (plain RL: about the zero
+pose, with w = 1), and the scenario it was trained in (gait, control period, physics step), so
+a robot-side runtime needs the file and the gait only. The graph is written node by node from
+the safe policy files (``policy_files.Actor``, ``Normalizer``), not traced from torch, so the
+export depends on no exporter's version.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from pathlib import Path
+
+import numpy as np
+
+from drake_ferl.config import ConfigError, Scenario, from_dict
+from drake_ferl.policy_files import Actor, Normalizer, RunFolderError
+
+OPSET = 17
+IR_VERSION = 8  # onnxruntime 1.10 and later read it; newer IRs add nothing this graph uses
+FORMAT = "drake_ferl.policy/1"
+INPUT, OUTPUT = "observation", "action"
+
+
+def policy_graph(actor: Actor, normalizer: Normalizer, metadata: dict[str, str]):
+    """The ONNX model (an ``onnx.ModelProto``) of ``normalizer`` then ``actor``."""
+    import onnx
+    from onnx import TensorProto, helper, numpy_helper
+
+    def constant(name: str, value) -> onnx.TensorProto:
+        return numpy_helper.from_array(np.asarray(value, dtype=np.float32), name)
+
+    n_obs, n_act = actor.num_observations, actor.num_actions
+    initializers, nodes = [], []
+    x = INPUT
+    if normalizer.enabled:
+        std = np.sqrt(normalizer.var + normalizer.epsilon)
+        initializers += [constant("obs_mean", normalizer.mean), constant("obs_std", std),
+                         constant("obs_clip_low", -normalizer.clip),
+                         constant("obs_clip_high", normalizer.clip)]
+        nodes += [helper.make_node("Sub", [x, "obs_mean"], ["obs_centred"]),
+                  helper.make_node("Div", ["obs_centred", "obs_std"], ["obs_scaled"]),
+                  helper.make_node("Clip", ["obs_scaled", "obs_clip_low", "obs_clip_high"],
+                                   ["obs_normalised"])]
+        x = "obs_normalised"
+    for i, (weight, bias) in enumerate(actor.layers):
+        initializers += [constant(f"layer{i}_weight", weight), constant(f"layer{i}_bias", bias)]
+        out = f"layer{i}_linear"
+        nodes.append(helper.make_node("Gemm", [x, f"layer{i}_weight", f"layer{i}_bias"], [out],
+                                      transB=1))
+        if i < len(actor.layers) - 1:
+            nodes.append(helper.make_node("Tanh", [out], [f"layer{i}_tanh"]))
+            x = f"layer{i}_tanh"
+        else:
+            x = out
+    initializers += [constant("action_low", -1.0), constant("action_high", 1.0)]
+    nodes.append(helper.make_node("Clip", [x, "action_low", "action_high"], [OUTPUT]))
+    graph = helper.make_graph(
+        nodes, "drake_ferl_policy",
+        [helper.make_tensor_value_info(INPUT, TensorProto.FLOAT, ["batch", n_obs])],
+        [helper.make_tensor_value_info(OUTPUT, TensorProto.FLOAT, ["batch", n_act])],
+        initializers)
+    model = helper.make_model(graph, opset_imports=[helper.make_opsetid("", OPSET)],
+                              producer_name="drake_ferl")
+    model.ir_version = IR_VERSION
+    helper.set_model_props(model, {"format": FORMAT, **metadata})
+    onnx.checker.check_model(model, full_check=True)
+    return model
+
+
+def policy_metadata(scenario: Scenario, *, span: np.ndarray, lower: np.ndarray,
+                    upper: np.ndarray, joint_names: list[str], include_phase: bool,
+                    source: str) -> dict[str, str]:
+    """The file's metadata: every value a string (ONNX metadata is string to string)."""
+    control = scenario.control
+    return {
+        "command": ("q_cmd = clip(q_ref(t) + weight * span * action, joint_lower, joint_upper)"
+                    if control.reference else
+                    "q_cmd = clip(span * action, joint_lower, joint_upper) (plain RL: no "
+                    "reference, weight 1, about the zero pose)"),
+        "weight": repr(float(control.weight) if control.reference else 1.0),
+        "reference": json.dumps(bool(control.reference)),
+        "joint_names": json.dumps(joint_names),
+        "span_rad": json.dumps([float(s) for s in span]),
+        "joint_lower_rad": json.dumps([float(v) for v in lower]),
+        "joint_upper_rad": json.dumps([float(v) for v in upper]),
+        "control_period_s": repr(float(scenario.sim.control_period)),
+        "physics_step_s": repr(float(scenario.sim.time_step)),
+        "include_phase": json.dumps(bool(include_phase)),
+        "gait": json.dumps(dataclasses.asdict(scenario.gait)),
+        "scenario": json.dumps(dataclasses.asdict(scenario), default=str),
+        "source": source,
+    }
+
+
+@dataclasses.dataclass
+class OnnxPolicy:
+    """An exported policy run by onnxruntime: call it on one raw observation (or a batch)."""
+
+    path: Path
+    session: object
+    metadata: dict[str, str]
+    num_observations: int
+    num_actions: int
+
+    @classmethod
+    def load(cls, path: str | Path, num_observations: int | None = None,
+             num_actions: int | None = None) -> OnnxPolicy:
+        """Open ``path``; refuse a file that is not a drake_ferl policy of the given shape."""
+        import onnxruntime as ort
+
+        path = Path(path)
+        if not path.is_file():
+            raise RunFolderError(f"ONNX file {path} does not exist")
+        options = ort.SessionOptions()
+        options.intra_op_num_threads = options.inter_op_num_threads = 1
+        try:
+            session = ort.InferenceSession(str(path), options,
+                                           providers=["CPUExecutionProvider"])
+        except Exception as error:  # onnxruntime raises its own (Fail, InvalidGraph, ...)
+            raise RunFolderError(f"ONNX file {path} is unreadable: {error}") from None
+        (given,), (taken,) = session.get_inputs(), session.get_outputs()
+        shapes = (given.shape, taken.shape)
+        if len(given.shape) != 2 or len(taken.shape) != 2 or not all(
+                isinstance(s[1], int) for s in shapes):
+            raise RunFolderError(f"ONNX file {path}: input {given.shape} and output "
+                                 f"{taken.shape} must be [batch, n]")
+        n_obs, n_act = given.shape[1], taken.shape[1]
+        for name, found, wanted in (("observations", n_obs, num_observations),
+                                    ("actions", n_act, num_actions)):
+            if wanted is not None and found != wanted:
+                raise RunFolderError(f"ONNX file {path} takes {n_obs} observations and gives "
+                                     f"{n_act} actions; this robot has {wanted} {name}")
+        metadata = dict(session.get_modelmeta().custom_metadata_map)
+        return cls(path, session, metadata, n_obs, n_act)
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        x = np.asarray(obs, dtype=np.float32)
+        single = x.ndim == 1
+        out = self.session.run(None, {self.session.get_inputs()[0].name:
+                                      x[None] if single else x})[0]
+        return np.asarray(out[0] if single else out, dtype=float)
+
+    def scenario(self) -> Scenario:
+        """The scenario the policy was trained in, from the file's metadata."""
+        try:
+            return from_dict(Scenario, json.loads(self.metadata["scenario"]), "scenario")
+        except (KeyError, ValueError, ConfigError) as error:
+            raise RunFolderError(f"ONNX file {self.path} has no usable scenario metadata "
+                                 f"({error})") from None
+
+    @property
+    def include_phase(self) -> bool:
+        return bool(json.loads(self.metadata.get("include_phase", "false")))

@@ -1,0 +1,122 @@
+"""python -m drake_ferl.export: the ONNX file against SB3's own torch policy, closed loop in
+Drake against the safe policy files, its metadata against the SDF, and bad input."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import onnx  # the onnx extra, which scripts/setup.sh installs
+import pytest
+
+from drake_ferl import export
+from drake_ferl.onnx_policy import OnnxPolicy
+from drake_ferl.policy_files import RunFolderError
+
+WALKER = Path(__file__).resolve().parents[1] / "analysis" / "policies" / "ferl_walk_w0.2"
+
+
+@pytest.fixture(scope="module")
+def exported(tmp_path_factory):
+    path = tmp_path_factory.mktemp("export") / "walker.onnx"
+    policy, loaded = export.export_policy(WALKER, path)
+    return path, policy, loaded
+
+
+def _sb3_torch_policy(folder: Path):
+    """SB3's MlpPolicy with the folder's weights, and VecNormalize's formula written out."""
+    import gymnasium as gym
+    import torch
+    from stable_baselines3.common.policies import ActorCriticPolicy
+
+    state = torch.load(folder / "policy.pt", weights_only=True)
+    stats = json.loads((folder / "normalization.json").read_text())
+    hidden = [int(state[f"mlp_extractor.policy_net.{2 * i}.weight"].shape[0]) for i in range(3)]
+    n_obs = int(state["mlp_extractor.policy_net.0.weight"].shape[1])
+    policy = ActorCriticPolicy(gym.spaces.Box(-np.inf, np.inf, (n_obs,), np.float32),
+                               gym.spaces.Box(-1.0, 1.0, (10,), np.float32), lambda _: 3e-4,
+                               net_arch={"pi": hidden, "vf": hidden})
+    policy.load_state_dict(state)
+    mean, var = np.array(stats["mean"]), np.array(stats["var"])
+
+    def act(obs: np.ndarray) -> np.ndarray:
+        x = np.clip((obs - mean) / np.sqrt(var + stats["epsilon"]), -stats["clip"], stats["clip"])
+        action, _ = policy.predict(x.astype(np.float32), deterministic=True)
+        return action
+
+    return act
+
+
+def test_the_file_passes_the_checker_and_holds_what_rebuilds_the_command(exported):
+    from drake_ferl.robot import load_robot
+
+    path, policy, loaded = exported
+    onnx.checker.check_model(onnx.load(str(path)), full_check=True)
+    meta = policy.metadata
+    robot = load_robot(loaded.scenario.sim.sdf_path)
+    assert json.loads(meta["joint_names"]) == list(robot.joint_names)
+    assert np.allclose(json.loads(meta["span_rad"]),
+                       loaded.scenario.control.span_fraction * (robot.upper - robot.lower))
+    assert float(meta["weight"]) == loaded.scenario.control.weight == 0.2
+    assert float(meta["control_period_s"]) == 0.02 and float(meta["physics_step_s"]) == 0.005
+    assert json.loads(meta["gait"])["period"] == loaded.scenario.gait.period
+    assert policy.scenario() == loaded.scenario
+    assert (policy.num_observations, policy.num_actions) == (20, 10)
+
+
+def test_onnxruntime_gives_sb3s_torch_actions_on_a_rollouts_observations(exported):
+    _, policy, loaded = exported
+    observations = export.rollout_observations(loaded.act, loaded.scenario, False, 1000, 1000)
+    assert observations.shape == (1000, 20) and np.ptp(observations[:, 0]) > 0
+    torch_act = _sb3_torch_policy(WALKER)
+    expected = np.array([torch_act(o) for o in observations])
+    assert np.max(np.abs(policy(observations) - expected)) <= 1e-5
+    assert np.max(np.abs(expected)) > 0.1  # the policy does act, not only the clip
+
+
+def test_the_onnx_policy_closed_loop_reproduces_the_torch_one(exported):
+    from drake_ferl.diagram import build_closed_loop
+    from drake_ferl.rollout import Rollout
+
+    _, policy, loaded = exported
+    results = []
+    for act in (loaded.act, policy):
+        rollout = Rollout(build_closed_loop(loaded.scenario, act, include_pusher=False))
+        rollout.reset(np.random.default_rng(1000))
+        results.append(rollout.run(10.0, stop_on_fall=True))
+    torch_run, onnx_run = results
+    assert torch_run.fell == onnx_run.fell is False
+    assert torch_run.distance_x > 1.0  # it walks (0.28 m/s)
+    assert abs(torch_run.distance_x - onnx_run.distance_x) < 1e-3
+
+
+def test_angles_are_the_commanded_joint_angles_at_50_hz(tmp_path, capsys):
+    out, angles = tmp_path / "w.onnx", tmp_path / "q.csv"
+    assert export.main([str(WALKER), "--onnx", str(out), "--angles", str(angles),
+                        "--seconds", "1"]) == 0
+    table = np.genfromtxt(angles, delimiter=",", names=True)
+    assert len(table) == 51 and np.allclose(np.diff(table["time"]), 0.02)
+    assert "left_knee_pitch_rad" in table.dtype.names
+    assert 0.5 < table["left_knee_pitch_rad"][0] < 2.0  # the crouched reference pose
+    assert "agrees with the policy files" in capsys.readouterr().out
+
+
+def test_bad_input_exits_2_and_leaves_no_file(tmp_path, capsys):
+    assert export.main([str(tmp_path / "none"), "--onnx", str(tmp_path / "x.onnx")]) == 2
+    assert "does not exist" in capsys.readouterr().err and not (tmp_path / "x.onnx").exists()
+    assert export.main([str(WALKER), "--onnx", str(tmp_path), "--seconds", "1"]) == 2
+    assert "is a directory" in capsys.readouterr().err
+    assert export.main([str(WALKER), "--onnx", str(tmp_path / "y.onnx"), "--seconds", "nan"]) == 2
+    assert "--seconds must be a positive number, got nan" in capsys.readouterr().err
+    assert not (tmp_path / "y.onnx").exists()
+
+
+def test_a_file_of_the_wrong_shape_or_not_onnx_is_refused(tmp_path, exported):
+    path, _, _ = exported
+    with pytest.raises(RunFolderError, match="this robot has 22 observations"):
+        OnnxPolicy.load(path, num_observations=22)
+    junk = tmp_path / "junk.onnx"
+    junk.write_bytes(b"not a model")
+    with pytest.raises(RunFolderError, match="is unreadable"):
+        OnnxPolicy.load(junk)
