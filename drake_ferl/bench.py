@@ -13,7 +13,10 @@ It reports the real-time factor (simulated seconds per wall-clock second) of
   (40,960 env steps), timed from the process's start to its end, in env steps per second; with
   ``--baseline-tree DIR`` the same run of the code in DIR (a ``git worktree`` of an older
   commit) in the same rounds; and two such runs side by side with one worker each (the
-  sweep's layout), in env steps per second of both together.
+  sweep's layout), in env steps per second of both together;
+- policy inference per control step (one observation) of each shipped policy: the safe numpy
+  actor that every command runs, SB3's torch MlpPolicy, and the exported ONNX file in
+  onnxruntime, with the ONNX file's size.
 Timing belongs here, never in the tests.
 """
 
@@ -43,6 +46,8 @@ class BenchConfig:
     train_timesteps: int = 40_960  # env steps of each timed training run (two updates)
     train: bool = True  # also time real training runs
     baseline_tree: str | None = None  # a source tree of older code, timed beside this one
+    inference: bool = True  # also time policy inference (numpy, torch, onnxruntime)
+    inference_calls: int = 2000  # single-observation calls per timing
 
 
 def _env_steps_per_second(scenario: Scenario, seconds: float) -> float:
@@ -248,6 +253,55 @@ def _bare_plant_rtf(scenario: Scenario, seconds: float) -> float:
     return seconds / (time.perf_counter() - start)
 
 
+def _best_call_seconds(fn, x: np.ndarray, calls: int, repeats: int = 3) -> float:
+    best = float("inf")
+    for _ in range(repeats):
+        start = time.perf_counter()
+        for _ in range(calls):
+            fn(x)
+        best = min(best, (time.perf_counter() - start) / calls)
+    return best
+
+
+def policy_inference(calls: int) -> dict:
+    """Per-observation inference time [us] of each shipped policy in numpy, SB3's torch and
+    onnxruntime (torch and onnxruntime on one thread, as in a rollout), and its ONNX size."""
+    import gymnasium as gym
+    import torch
+    from stable_baselines3.common.policies import ActorCriticPolicy
+
+    from drake_ferl.config import PACKAGE_ROOT
+    from drake_ferl.export import export_policy
+    from drake_ferl.policy_files import load_state_dict
+
+    torch.set_num_threads(1)
+    out = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for folder in sorted((PACKAGE_ROOT / "analysis" / "policies").iterdir()):
+            if not (folder / "policy.pt").is_file():
+                continue
+            onnx_path = Path(tmp) / f"{folder.name}.onnx"
+            onnx_policy, loaded = export_policy(folder, onnx_path)
+            state = load_state_dict(folder / "policy.pt")
+            hidden = [loaded.normalizer.mean.size] + [w.shape[0] for w, _ in loaded.actor.layers]
+            sb3 = ActorCriticPolicy(
+                gym.spaces.Box(-np.inf, np.inf, (hidden[0],), np.float32),
+                gym.spaces.Box(-1.0, 1.0, (loaded.actor.num_actions,), np.float32),
+                lambda _: 3e-4, net_arch={"pi": hidden[1:-1], "vf": hidden[1:-1]})
+            sb3.load_state_dict(state)
+
+            def torch_act(obs, sb3=sb3, loaded=loaded):
+                return sb3.predict(loaded.normalizer(obs), deterministic=True)[0]
+
+            x = np.zeros(hidden[0], dtype=np.float32)
+            out[folder.name] = {
+                "numpy_us": 1e6 * _best_call_seconds(loaded.act, x, calls),
+                "torch_sb3_us": 1e6 * _best_call_seconds(torch_act, x, calls),
+                "onnxruntime_us": 1e6 * _best_call_seconds(onnx_policy, x, calls),
+                "onnx_bytes": onnx_path.stat().st_size}
+    return out
+
+
 def measure(config: BenchConfig, scenario: Scenario, baseline_commit: str | None = None) -> dict:
     """Real-time factors, measured in ``repeats`` interleaved rounds.
 
@@ -308,6 +362,8 @@ def measure(config: BenchConfig, scenario: Scenario, baseline_commit: str | None
             results["train_speedup_over_baseline"] = best_ratio(
                 "train_steps_per_second", "baseline_train_steps_per_second")
     results["rounds"] = rounds
+    if config.inference:
+        results["policy_inference"] = policy_inference(config.inference_calls)
     if config.ppo_update:
         results["ppo_update_seconds_1_thread"] = _ppo_update_seconds(1)
         results["ppo_update_seconds_2_threads"] = _ppo_update_seconds(2)
@@ -330,6 +386,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--n-envs", type=int, help=f"vector-env workers (default {BenchConfig.n_envs})")
     p.add_argument("--no-ppo", action="store_true", help="skip the PPO update timing")
     p.add_argument("--no-train", action="store_true", help="skip the training runs")
+    p.add_argument("--no-inference", action="store_true", help="skip the policy inference timing")
     p.add_argument("--train-timesteps", type=int,
                    help=f"env steps of each timed training run (default {BenchConfig.train_timesteps:,})")
     p.add_argument("--baseline-tree", metavar="DIR",
@@ -343,6 +400,7 @@ def _bench(args: argparse.Namespace) -> int:
     config = with_overrides(BenchConfig(), seconds=args.seconds, repeats=args.repeats,
                             n_envs=args.n_envs, ppo_update=False if args.no_ppo else None,
                             train=False if args.no_train else None,
+                            inference=False if args.no_inference else None,
                             train_timesteps=args.train_timesteps,
                             baseline_tree=args.baseline_tree)
     if config.seconds <= 0 or config.repeats < 1 or config.n_envs < 1:
@@ -372,6 +430,10 @@ def _bench(args: argparse.Namespace) -> int:
     print(f"  SubprocVecEnv, {results['vec_env_n']} envs:    {results['vec_env_steps_per_second']:6.0f} "
           f"steps/s = {results['vec_env_rtf']:5.1f} x real time in all "
           f"({results['vec_env_speedup_over_env']:.2f} x one env)")
+    for name, row in results.get("policy_inference", {}).items():
+        print(f"  inference per control step, {name}: numpy {row['numpy_us']:.0f} us, SB3 torch "
+              f"{row['torch_sb3_us']:.0f} us, onnxruntime {row['onnxruntime_us']:.0f} us "
+              f"(ONNX file {row['onnx_bytes'] / 1e6:.2f} MB)")
     if config.ppo_update:
         print(f"  PPO update at Table I sizes: {results['ppo_update_seconds_1_thread']:.2f} s "
               f"(1 torch thread), {results['ppo_update_seconds_2_threads']:.2f} s (2 threads)")
