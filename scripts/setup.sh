@@ -34,8 +34,9 @@ if [ ! -x .venv/bin/python ] || ! is_py312 .venv/bin/python; then
 fi
 
 stamp=".venv/.drake_ferl-installed"
-extras="dev,ray,onnx"  # the tests start a real local Ray instance (montecarlo --backend ray)
-                       # and check the ONNX export with onnxruntime
+extras="dev,ray,onnx,mujoco"  # the tests start a real local Ray instance (montecarlo
+                              # --backend ray), check the ONNX export with onnxruntime and
+                              # the generated MuJoCo model against Drake's plant
 want="$(sha256sum pyproject.toml | cut -d' ' -f1) $extras"
 if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$want" ]; then
   echo "setup: .venv is up to date (pyproject.toml unchanged); skipping install"
