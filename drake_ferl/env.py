@@ -37,8 +37,7 @@ from drake_ferl.config import (
     with_overrides,
 )
 from drake_ferl.diagram import build_diagram
-from drake_ferl.rewards import fall_charge, reward_function
-from drake_ferl.rollout import Rollout, is_fallen, reward_state, trunk_state
+from drake_ferl.rollout import Rollout, episode_rules, episode_step
 from drake_ferl.systems.observer import observation_bound
 from drake_ferl.systems.pusher import Push
 
@@ -134,7 +133,6 @@ class KHR3HVEnv(gym.Env):
         gait = _as_config(GaitConfig, gait, "gait") or base.gait
         self.scenario = dataclasses.replace(base, sim=sim, control=control, gait=gait)
         self.config = config
-        self._reward = reward_function(config.reward, config.task)
         self._meshcat = None
         if render_mode == "human":
             from drake_ferl.viewer import start_meshcat
@@ -149,7 +147,7 @@ class KHR3HVEnv(gym.Env):
         self.action_space = gym.spaces.Box(-1.0, 1.0, (self.ferl.robot.num_joints,), np.float32)
         self.control_period = sim.control_period
         self._episode_steps = int(round(config.episode_seconds / sim.control_period))
-        self._goal_x = config.goal_x(sim)
+        self._rules = episode_rules(config, sim)
         self._steps = 0
         self._pushes: list[Push] = []
         self._last_obs = np.zeros(size, np.float32)
@@ -207,36 +205,28 @@ class KHR3HVEnv(gym.Env):
             np.asarray(action, dtype=np.float64))
         t_start = self._context.get_time()
         t_next = (self._steps + 1) * self.control_period
+        outcome = episode_step(self.ferl, self._simulator, t_next, self._rules,
+                               self._episode_steps - self._steps - 1)
+        state = outcome.state
         info: dict[str, Any] = {}
-        try:
-            self._simulator.AdvanceTo(t_next)
-        except RuntimeError as error:  # e.g. the contact solver failing to converge
+        if outcome.simulator_error is not None:  # e.g. the contact solver failing to converge
             # The same keys as a normal step: the training Monitor reads info["x"] at the end
             # of every episode, so a missing key here would crash training after all.
-            state = trunk_state(self.ferl, self._context)
-            info.update(simulator_error=str(error), time=self._context.get_time(),
+            info.update(simulator_error=outcome.simulator_error, time=self._context.get_time(),
                         reward_terms={}, fell=False, reached_goal=False,
                         x=float(state.position[0]), y=float(state.position[1]),
                         vx=float(state.velocity[0]), push_impulse=0.0)
             return self._last_obs, 0.0, False, True, info
         self._steps += 1
-        plant_state = self.ferl.plant.GetPositionsAndVelocities(self._plant_context)
-        state = trunk_state(self.ferl, self._context, plant_state)
-        terms = self._reward(reward_state(state, self.config.target_speed))
-        fell = is_fallen(self.ferl, state)
-        if fell and self.config.charge_falls:
-            terms.update(fall_charge(terms, self._episode_steps - self._steps,
-                                     self.config.fall_charge_cap))
-        reached_goal = (not fell and self._goal_x is not None
-                        and float(state.position[0]) >= self._goal_x)
-        terminated = fell or reached_goal
+        terminated = outcome.fell or outcome.reached_goal
         truncated = (not terminated) and t_next >= self.config.episode_seconds - 1e-9
-        self._last_obs = self._observe(plant_state)
-        info.update(time=t_next, reward_terms=terms, fell=fell, reached_goal=reached_goal,
+        self._last_obs = self._observe(outcome.plant_state)
+        info.update(time=t_next, reward_terms=outcome.terms, fell=outcome.fell,
+                    reached_goal=outcome.reached_goal,
                     x=float(state.position[0]), y=float(state.position[1]),
                     vx=float(state.velocity[0]),
                     push_impulse=self._impulse_between(t_start, t_next))
-        return self._last_obs, float(sum(terms.values())), terminated, truncated, info
+        return self._last_obs, float(sum(outcome.terms.values())), terminated, truncated, info
 
     def render(self):
         return None  # "human": the MeshcatVisualizer publishes as the simulation runs

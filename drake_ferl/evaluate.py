@@ -30,8 +30,7 @@ from drake_ferl.config import (
 )
 from drake_ferl.diagram import build_closed_loop
 from drake_ferl.env import episode_pushes
-from drake_ferl.rewards import reward_function
-from drake_ferl.rollout import Rollout
+from drake_ferl.rollout import Rollout, episode_rules
 from drake_ferl.terrain import ground_height
 
 EPISODE_KEYS = ("survival_time", "fell", "distance_x", "lateral_drift", "mean_vx", "return")
@@ -55,7 +54,7 @@ def evaluate_episodes(scenario: Scenario, env: EnvConfig, *, policy=None,
     ferl = build_closed_loop(scenario, policy, include_phase=include_phase,
                              include_pusher=env.perturbation.enabled, meshcat=meshcat)
     rollout = Rollout(ferl)
-    reward = reward_function(env.reward, env.task)
+    rules = episode_rules(env, scenario.sim)
     records = []
     for i in range(episodes):
         rng = np.random.default_rng(seed + i)
@@ -63,10 +62,7 @@ def evaluate_episodes(scenario: Scenario, env: EnvConfig, *, policy=None,
         rollout.reset(rng, pushes)
         if meshcat is not None and i == 0:
             ferl.visualizer.StartRecording()
-        result = rollout.run(env.episode_seconds, stop_on_fall=True, reward=reward,
-                             target_speed=env.target_speed, goal_x=env.goal_x(scenario.sim),
-                             charge_falls=env.charge_falls,
-                             fall_charge_cap=env.fall_charge_cap)
+        result = rollout.run(env.episode_seconds, stop_on_fall=True, rules=rules)
         if meshcat is not None and i == 0:
             ferl.visualizer.StopRecording()
             ferl.visualizer.PublishRecording()
@@ -84,7 +80,8 @@ def evaluate_episodes(scenario: Scenario, env: EnvConfig, *, policy=None,
             "fell": result.fell, "distance_x": result.distance_x,
             "lateral_drift": result.lateral_drift, "mean_vx": result.mean_vx,
             "return": result.episode_return, "reward_terms": result.reward_terms,
-            "pushes": len(pushes), "impulse_total": float(sum(p.impulse for p in pushes))})
+            "pushes": len(pushes), "impulse_total": float(sum(p.impulse for p in pushes)),
+            **({"simulator_error": result.simulator_error} if result.simulator_error else {})})
     mean = {k: float(np.mean([r[k] for r in records])) for k in EPISODE_KEYS}
     terms = sorted({t for r in records for t in r["reward_terms"]})
     mean["reward_terms"] = {t: float(np.mean([r["reward_terms"].get(t, 0.0) for r in records]))

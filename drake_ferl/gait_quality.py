@@ -43,7 +43,7 @@ from drake_ferl.config import atomic_write_text, with_overrides
 from drake_ferl.diagram import FerlDiagram, build_closed_loop
 from drake_ferl.evaluate import policies_under_test
 from drake_ferl.robot import LEG_JOINTS, SIDES, joint_name
-from drake_ferl.rollout import Rollout, is_fallen, trunk_state
+from drake_ferl.rollout import UNSCORED, Rollout, episode_step, trunk_state
 from drake_ferl.systems.pusher import Push
 from drake_ferl.terrain import ground_height
 
@@ -73,6 +73,7 @@ class GaitRecording:
     start_time: float  # start of the metrics window (one cycle after the ramp)
     effort_limit: np.ndarray  # (10,)
     joint_names: tuple[str, ...]
+    simulator_error: str | None = None  # the recording ended at a step Drake could not simulate
 
 
 class _FootProbe:
@@ -142,11 +143,17 @@ def record_gait(ferl: FerlDiagram, seconds: float, rng: np.random.Generator,
     if meshcat is not None:
         ferl.visualizer.StartRecording()
     fall_time = None
+    simulator_error = None
+    state = trunk_state(ferl, rollout.context)
     for k in range(steps + 1):
-        if k > 0:
-            rollout.simulator.AdvanceTo(k * h)
+        fell = False
+        if k > 0:  # one plant step at a time, judged as every episode step is
+            outcome = episode_step(ferl, rollout.simulator, k * h, UNSCORED, steps - k)
+            if outcome.simulator_error is not None:
+                simulator_error = outcome.simulator_error
+                break
+            state, fell = outcome.state, outcome.fell
         positions = plant.GetPositions(plant_context)
-        state = trunk_state(ferl, rollout.context)
         lowest = probe.lowest_points(plant_context)
         rows["time"].append(rollout.context.get_time())
         rows["q"].append(positions[q_index])
@@ -158,7 +165,7 @@ def record_gait(ferl: FerlDiagram, seconds: float, rng: np.random.Generator,
         rows["sole"].append(lowest[:, 2] - ground_height(lowest[:, 0], sim))
         rows["force"].append(probe.normal_forces(plant_context))
         rows["positions"].append(positions)
-        if k > 0 and is_fallen(ferl, state):
+        if fell:
             fall_time = rollout.context.get_time()
             break
         if meshcat is not None and html_seconds is not None and k * h >= html_seconds - 1e-9:
@@ -178,7 +185,8 @@ def record_gait(ferl: FerlDiagram, seconds: float, rng: np.random.Generator,
         foot_force=np.array(rows["force"]), plant_positions=np.array(rows["positions"]),
         fall_time=fall_time, control_period=sim.control_period,
         start_time=gait.periodic_from() + gait.config.period,
-        effort_limit=ferl.robot.effort_limit, joint_names=ferl.robot.joint_names)
+        effort_limit=ferl.robot.effort_limit, joint_names=ferl.robot.joint_names,
+        simulator_error=simulator_error)
 
 
 # --- metrics --------------------------------------------------------------------------------
@@ -209,9 +217,11 @@ def gait_metrics(rec: GaitRecording, period: float) -> dict:
     end = rec.fall_time if rec.fall_time is not None else rec.time[-1]
     window = (rec.time >= rec.start_time - 1e-9) & (rec.time <= end + 1e-9)
     seconds = float(end - rec.start_time)
-    out: dict = {"survived": rec.fall_time is None, "fall_time": rec.fall_time,
-                 "window": [float(rec.start_time), float(end)],
+    out: dict = {"survived": rec.fall_time is None and rec.simulator_error is None,
+                 "fall_time": rec.fall_time, "window": [float(rec.start_time), float(end)],
                  "valid": bool(seconds >= 2 * period and window.sum() > 10)}
+    if rec.simulator_error is not None:
+        out["simulator_error"] = rec.simulator_error
     if not out["valid"]:
         return out
     h = float(np.median(np.diff(rec.time)))

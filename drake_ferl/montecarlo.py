@@ -385,12 +385,11 @@ def simulate_trial(simulation: TrialSimulation, policy: PolicySpec, settings: Mo
         "impulse_total": float(sum(s.push.impulse for s in sampled)),
         "horizon": settings.horizon, "recover_tilt": settings.recover_tilt,
     }
-    try:
-        result = simulation.rollout.run(settings.horizon, stop_on_fall=True, record=True)
-    except RuntimeError as error:  # e.g. the contact solver failing under a huge push
+    result = simulation.rollout.run(settings.horizon, stop_on_fall=True, record=True)
+    if result.simulator_error is not None:  # e.g. the contact solver failing under a huge push
         record.update(survived=None, fell=None, fall_time=None, recover_time=None,
                       peak_tilt=None, distance_x=None, lateral_drift=None,
-                      simulator_error=str(error).splitlines()[0] if str(error) else repr(error))
+                      simulator_error=result.simulator_error)
         return record
     trace = result.trace
     from drake_ferl.rollout import trace_tilt

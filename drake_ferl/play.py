@@ -24,8 +24,7 @@ from drake_ferl.config import (
     with_overrides,
 )
 from drake_ferl.diagram import build_closed_loop
-from drake_ferl.rewards import reward_function
-from drake_ferl.rollout import Rollout
+from drake_ferl.rollout import Rollout, episode_rules
 from drake_ferl.viewer import DEFAULT_MESHCAT_HOST, start_meshcat
 
 CONNECT_WAIT_SECONDS = 30.0  # --meshcat: how long to wait for a browser before starting
@@ -109,12 +108,11 @@ def _play(args: argparse.Namespace) -> int:
         rollout.simulator.set_target_realtime_rate(1.0)
     if args.html:
         ferl.visualizer.StartRecording()
-    env = _scored_env(args, scenario)
+    # scored as evaluate scores it, but a replay does not stop at the stairs' top
+    rules = dataclasses.replace(episode_rules(_scored_env(args, scenario), scenario.sim),
+                                goal_x=None)
     result = rollout.run(settings.seconds, record=bool(args.trace),
-                         stop_on_fall=settings.stop_on_fall,
-                         reward=reward_function(env.reward, env.task),
-                         target_speed=env.target_speed, charge_falls=env.charge_falls,
-                         fall_charge_cap=env.fall_charge_cap)
+                         stop_on_fall=settings.stop_on_fall, rules=rules)
     summary = {**result.summary(), "weight": scenario.control.weight,
                "reference": scenario.control.reference, "terrain": scenario.sim.terrain,
                "seed": settings.seed, "policy": str(args.policy) if args.policy else None,

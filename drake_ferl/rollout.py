@@ -15,6 +15,7 @@ from pydrake.common.eigen_geometry import Quaternion
 from pydrake.math import RotationMatrix
 from pydrake.systems.analysis import Simulator
 
+from drake_ferl.config import EnvConfig, SimConfig
 from drake_ferl.diagram import FerlDiagram, set_initial_state
 from drake_ferl.rewards import RewardFn, RewardState, fall_charge
 from drake_ferl.systems.pusher import Push
@@ -99,6 +100,72 @@ def is_fallen(ferl: FerlDiagram, state: TrunkState) -> bool:
     return bool(height < fall.min_height or state.tilt > fall.max_tilt)
 
 
+@dataclasses.dataclass(frozen=True)
+class EpisodeRules:
+    """How an episode is scored and when it ends early: a reward of Table III (or none) and
+    the task's episode rules (``EnvConfig``: goal, fall charge)."""
+
+    reward: RewardFn | None = None
+    target_speed: float = 0.0  # m/s, the speed the reward asks for
+    goal_x: float | None = None  # m, reaching it ends the episode (the stairs' top)
+    charge_falls: bool = False  # a fall pays the living reward of the steps it cuts off
+    fall_charge_cap: int | None = None  # ... of at most this many steps
+
+
+UNSCORED = EpisodeRules()
+
+
+def episode_rules(env: EnvConfig, sim: SimConfig) -> EpisodeRules:
+    """The rules of ``env``'s episodes on ``sim``'s terrain, as the Gymnasium env plays them."""
+    from drake_ferl.rewards import reward_function
+
+    return EpisodeRules(reward_function(env.reward, env.task), env.target_speed, env.goal_x(sim),
+                        env.charge_falls, env.fall_charge_cap)
+
+
+@dataclasses.dataclass(frozen=True)
+class StepOutcome:
+    """What one control step did: the state it ended in, its reward terms, fall and goal."""
+
+    state: TrunkState
+    plant_state: np.ndarray | None  # [q; v] after the step (None after a simulator error)
+    terms: dict[str, float]
+    fell: bool
+    reached_goal: bool
+    simulator_error: str | None = None  # the step could not be simulated (nothing else holds)
+
+
+def simulator_error_text(error: RuntimeError) -> str:
+    """The first line of a simulator error (Drake's can run to pages)."""
+    return str(error).splitlines()[0] if str(error) else repr(error)
+
+
+def episode_step(ferl: FerlDiagram, simulator: Simulator, t_next: float, rules: EpisodeRules,
+                 steps_left: int) -> StepOutcome:
+    """Advance ``simulator`` to ``t_next`` and judge the step: the one episode step of the
+    Gymnasium env, of every rollout and of gait_quality's recording.
+
+    ``steps_left``: the episode's steps after this one (what a fall charges, with
+    ``rules.charge_falls``). A simulator error (say the contact solver failing to converge)
+    is returned, not raised; every caller ends its episode there.
+    """
+    context = simulator.get_mutable_context()
+    try:
+        simulator.AdvanceTo(t_next)
+    except RuntimeError as error:
+        return StepOutcome(trunk_state(ferl, context), None, {}, False, False,
+                           simulator_error_text(error))
+    plant_state = ferl.plant.GetPositionsAndVelocities(ferl.plant.GetMyContextFromRoot(context))
+    state = trunk_state(ferl, context, plant_state)
+    terms = {} if rules.reward is None else rules.reward(reward_state(state, rules.target_speed))
+    fell = is_fallen(ferl, state)
+    if fell and rules.reward is not None and rules.charge_falls:
+        terms.update(fall_charge(terms, steps_left, rules.fall_charge_cap))
+    reached_goal = (not fell and rules.goal_x is not None
+                    and float(state.position[0]) >= rules.goal_x)
+    return StepOutcome(state, plant_state, terms, fell, reached_goal)
+
+
 @dataclasses.dataclass
 class RolloutResult:
     """What one rollout did. Distances are measured up to the fall, or to the end."""
@@ -115,9 +182,11 @@ class RolloutResult:
     episode_return: float = 0.0  # sum of the step rewards (when a reward was given)
     reward_terms: dict[str, float] = dataclasses.field(default_factory=dict)  # sums per term
     trace: dict[str, np.ndarray] | None = None
+    simulator_error: str | None = None  # the rollout ended at a step that could not be simulated
 
     def summary(self) -> dict:
-        return {k: v for k, v in dataclasses.asdict(self).items() if k != "trace"}
+        return {k: v for k, v in dataclasses.asdict(self).items()
+                if k != "trace" and not (k == "simulator_error" and v is None)}
 
 
 class Rollout:
@@ -141,14 +210,13 @@ class Rollout:
         self.simulator.Initialize()
 
     def run(self, seconds: float, *, record: bool = False, stop_on_fall: bool = False,
-            reward: RewardFn | None = None, target_speed: float = 0.0,
-            goal_x: float | None = None, charge_falls: bool = False,
-            fall_charge_cap: int | None = None) -> RolloutResult:
-        """Simulate from the current (reset) state for ``seconds``; with ``reward``, sum the
-        step rewards as the env would (up to and including the step that falls, with the
-        env's ``fall`` term when ``charge_falls``, of at most ``fall_charge_cap`` steps). With
-        ``goal_x``, stop when the trunk gets there before any fall, as the env's episode does
-        (``EnvConfig.goal_x``)."""
+            rules: EpisodeRules = UNSCORED) -> RolloutResult:
+        """Simulate from the current (reset) state for ``seconds``, control step by control
+        step (``episode_step``, as the env steps); with ``rules.reward``, sum the step rewards
+        as the env would (up to and including the step that falls, with the env's ``fall``
+        term when ``rules.charge_falls``). With ``rules.goal_x``, stop when the trunk gets
+        there before any fall, as the env's episode does. A simulator error ends the rollout
+        (``RolloutResult.simulator_error``)."""
         ferl = self.ferl
         period = ferl.scenario.sim.control_period
         steps = int(round(seconds / period))
@@ -162,17 +230,19 @@ class Rollout:
             rows.append(self._row(state))
         terms: dict[str, float] = {}
         reached_goal = False
+        error = None
         for k in range(1, steps + 1):
-            self.simulator.AdvanceTo(k * period)
-            state = trunk_state(ferl, self.context)
+            outcome = episode_step(ferl, self.simulator, k * period,
+                                   rules if fall_time is None else UNSCORED, steps - k)
+            state = outcome.state
+            if outcome.simulator_error is not None:
+                error = outcome.simulator_error
+                break
             if record:
                 rows.append(self._row(state))
-            falls_now = fall_time is None and is_fallen(ferl, state)
-            if reward is not None and fall_time is None:
-                step_terms = reward(reward_state(state, target_speed))
-                if falls_now and charge_falls:
-                    step_terms.update(fall_charge(step_terms, steps - k, fall_charge_cap))
-                for name, value in step_terms.items():
+            falls_now = fall_time is None and outcome.fell
+            if fall_time is None:
+                for name, value in outcome.terms.items():
                     terms[name] = terms.get(name, 0.0) + value
             if falls_now:
                 fall_time, at_fall = k * period, state
@@ -180,7 +250,7 @@ class Rollout:
                     break
             if fall_time is None:
                 max_x = max(max_x, float(state.position[0]))
-                if goal_x is not None and max_x >= goal_x:
+                if outcome.reached_goal:
                     reached_goal = True
                     break
         end = at_fall or state
@@ -202,7 +272,8 @@ class Rollout:
             reached_goal=reached_goal,
             episode_return=float(sum(terms.values())),
             reward_terms=terms,
-            trace=trace)
+            trace=trace,
+            simulator_error=error)
 
     def trace_columns(self) -> list[str]:
         names = self.ferl.robot.joint_names

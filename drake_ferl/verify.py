@@ -32,7 +32,8 @@ TABLE_END = "<!-- end of headline figures -->"
 FAILED = 1
 
 # How each tool is told where to write its JSON, and which file then holds it.
-OUTPUTS = {"evaluate": ("--json", "out.json", ""), "gait_quality": ("--out", "out", "gait_quality.json"),
+OUTPUTS = {"evaluate": ("--json", "out.json", ""), "curves": ("--json", "out.json", ""),
+           "gait_quality": ("--out", "out", "gait_quality.json"),
            "push_ceiling": ("--out", "out", "summary.json"),
            "montecarlo": ("--out", "out", "summary.json")}
 
@@ -92,8 +93,9 @@ def run_command(command: str, workdir: Path) -> dict:
 
 
 def pick(data: dict, keys: tuple[str, ...]) -> float:
+    """The number at ``keys`` in a JSON document (a key of a list is its index)."""
     for key in keys:
-        data = data[key]
+        data = data[int(key)] if isinstance(data, list) else data[key]
     return float(data)
 
 

@@ -10,7 +10,7 @@ import pytest
 from pydrake.math import RigidTransform, RollPitchYaw
 
 import drake_ferl  # noqa: F401  (registers the env ids)
-from drake_ferl.config import PerturbationConfig
+from drake_ferl.config import PerturbationConfig, Scenario
 from drake_ferl.env import KHR3HVEnv
 from drake_ferl.rewards import paper_stairs, paper_walk
 from drake_ferl.rollout import reward_state, trunk_state
@@ -197,20 +197,29 @@ def test_default_episode_is_the_papers_25_seconds(env):
     assert round(env.config.episode_seconds / 0.005) == 5000
 
 
-def test_simulator_failure_truncates_with_a_flag(env):
-    class Failing:
-        def AdvanceTo(self, t):  # noqa: N802 (Drake's name)
-            raise RuntimeError("SAP did not converge")
+class FailingSimulator:
+    """A simulator whose every step fails, as SAP's does when it cannot converge."""
 
+    def __init__(self, real) -> None:
+        self.real = real
+
+    def AdvanceTo(self, t):  # noqa: N802 (Drake's name)
+        raise RuntimeError("SAP did not converge\n(and pages of detail)")
+
+    def get_mutable_context(self):
+        return self.real.get_mutable_context()
+
+
+def test_simulator_failure_truncates_with_a_flag(env):
     env.reset(seed=0)
     real = env._simulator
-    env._simulator = Failing()
+    env._simulator = FailingSimulator(real)
     try:
         obs, reward, terminated, truncated, info = env.step(np.zeros(10))
     finally:
         env._simulator = real
     assert truncated and not terminated and reward == 0.0
-    assert "SAP did not converge" in info["simulator_error"]
+    assert info["simulator_error"] == "SAP did not converge"  # its first line
     assert obs.shape == (20,)
     assert {"x", "y", "vx", "time", "reward_terms"} <= set(info)  # what training reads
 
@@ -218,14 +227,10 @@ def test_simulator_failure_truncates_with_a_flag(env):
 def test_simulator_failure_does_not_crash_the_training_monitor():
     from stable_baselines3.common.monitor import Monitor
 
-    class Failing:
-        def AdvanceTo(self, t):  # noqa: N802 (Drake's name)
-            raise RuntimeError("SAP did not converge")
-
     env = KHR3HVEnv(weight=0.2)
     monitored = Monitor(env, info_keywords=("x",))
     monitored.reset(seed=0)
-    env._simulator = Failing()
+    env._simulator = FailingSimulator(env._simulator)
     *_, truncated, info = monitored.step(np.zeros(10))
     assert truncated and "x" in info["episode"]
 
@@ -336,3 +341,15 @@ def test_push_settings_without_enabled_warn_that_nothing_pushes(perturbation):
     with pytest.warns(UserWarning, match="sets force_max but not enabled=True"):
         env = KHR3HVEnv(perturbation=perturbation)
     assert env.reset(seed=0)[1]["pushes"] == []
+
+
+def test_a_simulator_failure_ends_a_rollout_the_same_way():
+    from drake_ferl.diagram import build_closed_loop
+    from drake_ferl.rollout import Rollout
+
+    rollout = Rollout(build_closed_loop(Scenario(), None, include_pusher=False))
+    rollout.reset(np.random.default_rng(0))
+    rollout.simulator = FailingSimulator(rollout.simulator)
+    result = rollout.run(1.0, stop_on_fall=True)
+    assert result.simulator_error == "SAP did not converge" and not result.fell
+    assert result.summary()["simulator_error"] == "SAP did not converge"
