@@ -11,14 +11,13 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import io
 import sys
 from pathlib import Path
 
 import numpy as np
 
 from drake_ferl.cli import UsageError, describe, run_main, write_json
-from drake_ferl.config import atomic_write_bytes
+from drake_ferl.figures import save_png
 from drake_ferl.runs import PROGRESS_FILE
 
 # --metric: the progress.csv column each curve shows, and its axis label. Rewards of runs with
@@ -163,9 +162,7 @@ def _main(args: argparse.Namespace) -> int:
               f"({final:.4g}) at {reach_final}; {curve.paper_steps[-1] / 1e6:.2f} M steps, "
               f"{curve.wall_seconds[-1] / 60:.1f} min")
     if args.out:
-        buffer = io.BytesIO()
-        plot(curves, args.window, METRICS[args.metric][1]).savefig(buffer, format="png", dpi=110)
-        atomic_write_bytes(args.out, buffer.getvalue())
+        save_png(plot(curves, args.window, METRICS[args.metric][1]), args.out)
         print(f"wrote {args.out}")
     if args.json:
         write_json(args.json, summary)

@@ -47,7 +47,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import io
 import sys
 import time as _time
 from collections.abc import Sequence
@@ -57,7 +56,8 @@ from typing import Any
 import numpy as np
 
 from drake_ferl.cli import UsageError, check_output_dir, check_writable, run_main, write_json
-from drake_ferl.config import GaitConfig, atomic_write_bytes, load_config, to_dict
+from drake_ferl.config import GaitConfig, load_config, to_dict
+from drake_ferl.figures import save_png
 from drake_ferl.gait import FootPaths, SinusoidalGait
 from drake_ferl.kinematics import leg_ik
 from drake_ferl.robot import SIDES, LegGeometry, RobotModel, load_robot
@@ -638,11 +638,8 @@ def plot_report(report: FeasibilityReport, out_dir: str | Path) -> list[Path]:
     figures["kinematics.png"] = _plot_kinematics(plt, report, robot, title)
     written = []
     for name, fig in figures.items():
-        buffer = io.BytesIO()
-        fig.savefig(buffer, format="png", dpi=110)
-        plt.close(fig)
         path = out_dir / name
-        atomic_write_bytes(path, buffer.getvalue())
+        save_png(fig, path)
         written.append(path)
     return written
 

@@ -48,7 +48,6 @@ from __future__ import annotations
 import argparse
 import contextlib
 import dataclasses
-import io
 import json
 import math
 import multiprocessing
@@ -74,11 +73,11 @@ from drake_ferl.config import (
     GaitConfig,
     PerturbationConfig,
     Scenario,
-    atomic_write_bytes,
     atomic_write_text,
     from_dict,
     with_overrides,
 )
+from drake_ferl.figures import save_png
 from drake_ferl.ray_backend import THREAD_VARIABLES, check_ray, run_ray_tasks
 from drake_ferl.systems.pusher import Push
 
@@ -525,12 +524,6 @@ def _errorbars(ax, x: np.ndarray, rows: list[dict], label: str, **style) -> None
     ax.errorbar(np.asarray(x)[keep], p, yerr=yerr, capsize=3, label=label, **style)
 
 
-def _save(fig, path: Path) -> None:
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=120)
-    atomic_write_bytes(path, buffer.getvalue())
-
-
 def write_plots(summary: dict, out: Path) -> list[Path]:
     """Survival against impulse (one figure, every policy) and against phase and direction."""
     from matplotlib.figure import Figure  # Agg canvas, no pyplot state
@@ -550,7 +543,7 @@ def write_plots(summary: dict, out: Path) -> list[Path]:
     ax.grid(alpha=0.3)
     if policies:
         ax.legend()
-    _save(fig, out / IMPULSE_PLOT)
+    save_png(fig, out / IMPULSE_PLOT)
 
     fig = Figure(figsize=(11, 4.5), layout="constrained")
     ax_phase, ax_dir = fig.subplots(1, 2)
@@ -571,7 +564,7 @@ def write_plots(summary: dict, out: Path) -> list[Path]:
         a.grid(alpha=0.3)
     if policies:
         ax_phase.legend()
-    _save(fig, out / PHASE_DIRECTION_PLOT)
+    save_png(fig, out / PHASE_DIRECTION_PLOT)
     return [out / IMPULSE_PLOT, out / PHASE_DIRECTION_PLOT]
 
 

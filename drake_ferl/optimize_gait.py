@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import io
 import math
 import shlex
 import sys
@@ -29,7 +28,8 @@ from pathlib import Path
 import yaml
 
 from drake_ferl.cli import UsageError, describe, run_main, write_json
-from drake_ferl.config import GaitConfig, atomic_write_bytes, atomic_write_text, load_config, to_dict
+from drake_ferl.config import GaitConfig, atomic_write_text, load_config, to_dict
+from drake_ferl.figures import save_png
 from drake_ferl.gait_optimizer import (
     FREE_PARAMETERS,
     GaitBounds,
@@ -178,10 +178,7 @@ def plot_sweep(results: Sequence[OptimizationResult], path: str | Path) -> None:
     fig.suptitle("Optimised reference gaits: margins traded for speed\n(filled: feasible by every "
                  "check; open red: infeasible, the best found)")
     fig.tight_layout()
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=110)
-    plt.close(fig)
-    atomic_write_bytes(path, buffer.getvalue())
+    save_png(fig, path)
 
 
 # --- command line ----------------------------------------------------------------------------

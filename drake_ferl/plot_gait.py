@@ -7,14 +7,14 @@ the trunk sway, and the resulting joint references over two cycles after the sta
 from __future__ import annotations
 
 import argparse
-import io
 import sys
 from pathlib import Path
 
 import numpy as np
 
 from drake_ferl.cli import describe, run_main
-from drake_ferl.config import GaitConfig, atomic_write_bytes, load_config
+from drake_ferl.config import GaitConfig, load_config
+from drake_ferl.figures import save_png
 from drake_ferl.gait import SinusoidalGait
 from drake_ferl.robot import load_robot
 
@@ -60,9 +60,7 @@ def plot(gait: SinusoidalGait, cycles: int = 2):
 def _main(args: argparse.Namespace) -> int:
     config = load_config(GaitConfig, args.gait) if args.gait else GaitConfig()
     fig = plot(SinusoidalGait(config, load_robot()))
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=110)
-    atomic_write_bytes(args.out, buffer.getvalue())
+    save_png(fig, args.out)
     print(f"wrote {args.out}")
     return 0
 

@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import io
 import json
 import sys
 from pathlib import Path
@@ -33,10 +32,10 @@ from drake_ferl.cli import UsageError, describe, run_main, write_json
 from drake_ferl.config import (
     ConfigError,
     PerturbationConfig,
-    atomic_write_bytes,
     with_overrides,
 )
 from drake_ferl.evaluate import EvaluateConfig, evaluate_episodes, policies_under_test
+from drake_ferl.figures import save_png
 from drake_ferl.montecarlo import wilson_interval
 
 DEFAULT_CEILINGS = (25.0, 50.0, 100.0, 150.0, 200.0, 300.0)
@@ -141,10 +140,7 @@ def _run(args: argparse.Namespace) -> int:
     table = summarize(results)
     write_json(args.out / "summary.json", {"settings": dataclasses.asdict(settings),
                                            "policies": table})
-    buffer = io.BytesIO()
-    fig = plot(table, settings.force_min)
-    fig.savefig(buffer, format="png", dpi=110)
-    atomic_write_bytes(args.out / "survival_vs_ceiling.png", buffer.getvalue())
+    save_png(plot(table, settings.force_min), args.out / "survival_vs_ceiling.png")
     print(f"wrote {args.out}/summary.json and survival_vs_ceiling.png")
     return 0
 

@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from drake_ferl.config import SimConfig
+from drake_ferl.figures import save_png
 from drake_ferl.robot import TRUNK_BODY, add_robot
 from drake_ferl.terrain import add_terrain
 
@@ -116,8 +117,4 @@ def render_strip(sim: SimConfig, positions: Sequence[np.ndarray], times: Sequenc
     if title:
         fig.suptitle(title, fontsize=10)
     fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.stem}.tmp.png")
-    fig.savefig(tmp, dpi=100)
-    plt.close(fig)
-    tmp.replace(path)
+    save_png(fig, path)

@@ -37,7 +37,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import io
 import json
 import math
 import shutil
@@ -47,7 +46,7 @@ from pathlib import Path
 import numpy as np
 
 from drake_ferl.cli import UsageError, describe, run_main, write_json
-from drake_ferl.config import atomic_write_bytes, atomic_write_text
+from drake_ferl.config import atomic_write_text
 from drake_ferl.curves import (
     METRICS,
     load_curve,
@@ -55,6 +54,7 @@ from drake_ferl.curves import (
     steps_to_fraction_of_max,
     steps_to_reward,
 )
+from drake_ferl.figures import save_png
 from drake_ferl.gait_quality import SUMMARY_FILE as GAIT_SUMMARY
 from drake_ferl.runs import PROGRESS_FILE, read_state
 from drake_ferl.sweep import (
@@ -297,15 +297,6 @@ def plot_strips(strips: list[tuple[str, Path]]):
     return fig
 
 
-def _save(fig, path: Path) -> None:
-    import matplotlib.pyplot as plt
-
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=100)
-    plt.close(fig)
-    atomic_write_bytes(path, buffer.getvalue())
-
-
 # --- tables ---------------------------------------------------------------------------------
 
 TABLE = (  # (column, header, format); paper steps are shown in millions
@@ -405,17 +396,17 @@ def _report(args: argparse.Namespace) -> int:
         reference = next((runs[0] for e, runs in entries if not e.train and e.task == task), None)
         evaluation = reference and (reference.evaluation_push if perturb else reference.evaluation)
         title = f"Learning curves, {task}" + (", trained with the paper's pushes" if perturb else "")
-        _save(plot_learning_curves(group, evaluation["mean"]["return"] if evaluation else None,
+        save_png(plot_learning_curves(group, evaluation["mean"]["return"] if evaluation else None,
                                    title, baseline=figure_baseline(rows, group)), args.out / name)
         figures.append(name)
         if any(r.goal_curve is not None for _, runs in group for r in runs):
             goal_name = name.removesuffix(".png") + GOAL_FIGURE_SUFFIX
-            _save(plot_learning_curves(group, None, title, curve_of=lambda run: run.goal_curve,
+            save_png(plot_learning_curves(group, None, title, curve_of=lambda run: run.goal_curve,
                                        ylabel=METRICS["reached_goal"][1]), args.out / goal_name)
             figures.append(goal_name)
         if any(r.rise_curve is not None for _, runs in group for r in runs):
             rise_name = name.removesuffix(".png") + RISE_FIGURE_SUFFIX
-            _save(plot_learning_curves(group, None, title, curve_of=lambda run: run.rise_curve,
+            save_png(plot_learning_curves(group, None, title, curve_of=lambda run: run.rise_curve,
                                        ylabel=METRICS["stairs_rise"][1]), args.out / rise_name)
             figures.append(rise_name)
     strips = []
@@ -431,7 +422,7 @@ def _report(args: argparse.Namespace) -> int:
                 shutil.copyfile(first.gait_folder / source, gait_out / f"{entry.name}{suffix}")
         strips.append((entry.name, gait_out / f"{entry.name}.png"))
     if strips:
-        _save(plot_strips(strips), args.out / "gait_strips.png")
+        save_png(plot_strips(strips), args.out / "gait_strips.png")
     atomic_write_text(args.out / "efficiency.md", markdown_table(rows))
     atomic_write_text(args.out / "efficiency.csv", csv_table(rows))
     write_json(args.out / "report.json", {
