@@ -12,7 +12,8 @@ plain RL (3 seeds), each trained for the paper's budget of 4 M paper-equivalent 
 ``drake_ferl/configs/sweep_paper.yaml`` adds the other experiments to it: training with
 pushes (III-C) and the stairs task (III-D), for FERL w = 0.2 and plain RL.
 
-Every run is a folder ``OUT/<entry>-seed<k>`` made by ``python -m drake_ferl.train`` (the
+Every run is a folder ``OUT/<entry>-seed<k>`` made by ``python -m drake_ferl.train --config
+OUT/configs/<entry>-seed<k>.yaml`` (the TrainConfig the sweep builds from the grid; the
 reference alone: ``OUT/<entry>``; every command's output goes to ``OUT/logs/<run>.log``), then
 evaluated by ``python -m drake_ferl.evaluate`` on flat ground (``evaluation.json``) and with
 the paper's pushes (``evaluation_push.json``), and measured by ``python -m
@@ -52,11 +53,14 @@ import threading
 import time
 from pathlib import Path
 
+import yaml
+
 from drake_ferl.cli import UsageError, describe, raise_keyboard_interrupt, run_main, write_json
 from drake_ferl.config import (
     ConfigError,
     GaitConfig,
     TrainConfig,
+    atomic_write_text,
     load_config,
     resolve_sdf,
     to_dict,
@@ -65,7 +69,7 @@ from drake_ferl.config import (
 from drake_ferl.evaluate import EvaluateConfig
 from drake_ferl.policy_io import CONFIG_FILE, MODEL_FILE
 from drake_ferl.runs import read_state
-from drake_ferl.train import config_from_command, read_progress
+from drake_ferl.train import read_progress
 
 BACKENDS = ("local", "ray")
 TASKS = ("walk", "stairs")
@@ -74,6 +78,7 @@ PUSH_EVALUATION_FILE = "evaluation_push.json"
 GAIT_DIR = "gait"  # python -m drake_ferl.gait_quality: metrics, snapshot strip, Meshcat replay
 LOG_DIR = "logs"  # OUT/logs/<run>.log: each run's command output (not in the run folder,
 # which train must find empty or absent)
+TRAIN_CONFIG_DIR = "configs"  # OUT/configs/<run>.yaml: the TrainConfig each training reads
 STATUS_FILE = "sweep.json"
 PYTHON = "{python}"  # replaced by the interpreter of whichever process runs the command
 PAPER_BUDGET_ENV_STEPS = 1_000_000  # 4 M paper steps of 5 ms = 1 M env steps of 20 ms
@@ -167,6 +172,7 @@ class Job:
     steps_target: int  # env steps the run will have trained (0: untrained reference)
     log: str  # absolute path of the output log
     crash_retries: int = 0  # resumes after a crash of the training (SweepConfig.crash_retries)
+    train_config: tuple[str, str] | None = None  # (path, YAML): what train_command's --config reads
 
 
 def expand(config: SweepConfig) -> list[tuple[SweepEntry, int | None]]:
@@ -190,21 +196,32 @@ def _resolved(path: str | None) -> str | None:
     return None if path is None else str(Path(path).resolve())
 
 
-def train_command(config: SweepConfig, entry: SweepEntry, seed: int, run_dir: Path) -> list[str]:
-    command = [PYTHON, "-m", "drake_ferl.train", "--run-dir", str(run_dir), "--seed", str(seed),
-               "--timesteps", str(config.timesteps), "--workers", str(config.workers),
-               "--task", entry.task]
-    command += ["--weight", f"{entry.weight:g}"] if entry.reference else ["--no-reference"]
-    if config.n_envs is not None:
-        command += ["--n-envs", str(config.n_envs)]
-    if entry.perturb:
-        command.append("--perturb")
-    config_file = entry_config_file(config, entry)
-    if config_file:
-        command += ["--config", _resolved(config_file)]
-    if config.gait:
-        command += ["--gait", _resolved(config.gait)]
-    return command
+def train_config_path(run_dir: Path) -> Path:
+    """Where the sweep writes the TrainConfig that a run's training reads (``--config``)."""
+    return run_dir.parent / TRAIN_CONFIG_DIR / f"{run_dir.name}.yaml"
+
+
+def train_command(run_dir: Path) -> list[str]:
+    """The training of a run folder, from the TrainConfig the sweep wrote for it."""
+    return [PYTHON, "-m", "drake_ferl.train", "--config", str(train_config_path(run_dir)),
+            "--run-dir", str(run_dir)]
+
+
+def entry_train_config(config: SweepConfig, entry: SweepEntry, seed: int) -> TrainConfig:
+    """What the entry's run with ``seed`` trains with: its YAML (the entry's or the grid's
+    base_config), then the grid's settings, as train's flags (--task, --weight or
+    --no-reference, --perturb, --gait, budget and layout) would apply them."""
+    base = expected_train_config(config, entry)
+    scenario = base.scenario
+    control = (with_overrides(scenario.control, weight=entry.weight) if entry.reference
+               else with_overrides(scenario.control, reference=False))
+    gait = load_config(GaitConfig, config.gait) if config.gait else scenario.gait
+    perturbation = (with_overrides(base.env.perturbation, enabled=True) if entry.perturb
+                    else base.env.perturbation)
+    env = with_overrides(base.env, task=entry.task, perturbation=perturbation)
+    return with_overrides(
+        base, scenario=dataclasses.replace(scenario, control=control, gait=gait), env=env,
+        timesteps=config.timesteps, n_envs=config.n_envs, workers=config.workers, seed=seed)
 
 
 def entry_config_file(config: SweepConfig, entry: SweepEntry) -> str | None:
@@ -285,14 +302,6 @@ def differing_settings(made: TrainConfig, wanted: TrainConfig) -> list[tuple[str
             and not _same_setting(name, made_flat.get(name), wanted_flat.get(name))]
 
 
-def entry_train_config(config: SweepConfig, entry: SweepEntry, seed: int,
-                       run_dir: Path) -> TrainConfig:
-    """The TrainConfig that the entry's training command gives: train's own parser and
-    resolution applied to that command, so the two cannot drift apart."""
-    command = train_command(config, entry, seed, run_dir)
-    return config_from_command(command[3:])  # the arguments after python -m drake_ferl.train
-
-
 def check_run_folder(run_dir: Path, config: SweepConfig, entry: SweepEntry, seed: int) -> None:
     """Refuse a run folder that another grid made: the sweep never overwrites one, and never
     resumes or adopts a run trained with any other setting (PPO, rewards, gait, ...)."""
@@ -305,7 +314,7 @@ def check_run_folder(run_dir: Path, config: SweepConfig, entry: SweepEntry, seed
         made = load_config(TrainConfig, run_dir / CONFIG_FILE)
     except ConfigError as error:
         raise UsageError(f"{run_dir} has an unreadable {CONFIG_FILE}: {error}") from None
-    differ = differing_settings(made, entry_train_config(config, entry, seed, run_dir))
+    differ = differing_settings(made, entry_train_config(config, entry, seed))
     if differ:
         detail = ", ".join(f"{name} {found!r} (the grid: {wanted!r})"
                            for name, found, wanted in differ[:SHOWN_DIFFERENCES])
@@ -335,12 +344,15 @@ def plan(config: SweepConfig, out: Path, only: list[str] | None = None) -> list[
         if only and entry.name not in only and run_name(entry, seed) not in only:
             continue
         run_dir = (out / run_name(entry, seed)).resolve()
-        command = None
+        command = train_config = None
         if seed is not None:
             check_run_folder(run_dir, config, entry, seed)
             steps = trained_steps(run_dir)
             if steps == 0:
-                command = train_command(config, entry, seed, run_dir)
+                command = train_command(run_dir)
+                train_config = (str(train_config_path(run_dir)),
+                                yaml.safe_dump(to_dict(entry_train_config(config, entry, seed)),
+                                               sort_keys=False))
                 if run_dir.exists():  # a folder whose first checkpoint never came
                     command.append("--force")
             elif steps < config.timesteps or not read_state(run_dir).get("finished", False):
@@ -352,7 +364,7 @@ def plan(config: SweepConfig, out: Path, only: list[str] | None = None) -> list[
                         None if command is None else tuple(command), evaluations,
                         0 if seed is None else config.timesteps,
                         str((out / LOG_DIR / f"{run_name(entry, seed)}.log").resolve()),
-                        config.crash_retries))
+                        config.crash_retries, train_config))
     return jobs
 
 
@@ -456,6 +468,9 @@ def execute(job: Job) -> dict:
     result = {"name": job.name, "run_dir": job.run_dir, "log": job.log, "status": "complete"}
     steps = [("train", job.train_command)] if job.train_command else []
     steps += [(f"evaluate {name}", command) for name, command in job.evaluations]
+    if job.train_config is not None and job.train_command is not None:
+        path, text = job.train_config
+        atomic_write_text(path, text)
     for what, command in steps:
         if what == "train":
             code, retries = _train_with_retries(job, log)

@@ -15,7 +15,7 @@ import pytest
 import yaml
 
 from drake_ferl import sweep
-from drake_ferl.config import Scenario
+from drake_ferl.config import Scenario, TrainConfig, from_dict
 from drake_ferl.runs import PAPER_TIME_STEP, read_state
 from drake_ferl.train import read_progress
 
@@ -442,8 +442,12 @@ def test_an_entry_config_is_used_and_a_folder_of_other_rules_refused(tiny_sweep,
     grid["entries"][1]["config"] = str(rules)
     config = sweep.load_grid(_write_grid(tmp_path / "rules_grid.yaml", grid))
     entry = config.entries[1]
-    command = sweep.train_command(config, entry, 0, tmp_path / "run")
-    assert command[command.index("--config") + 1] == str(rules.resolve())
+    trained = sweep.entry_train_config(config, entry, 0)
+    assert not trained.env.charge_falls and trained.ppo.normalize_rewards  # rules.yaml's
+    (job,) = [j for j in sweep.plan(config, tmp_path / "fresh") if j.name == "ferl-seed0"]
+    path, text = job.train_config
+    assert job.train_command[job.train_command.index("--config") + 1] == path
+    assert from_dict(TrainConfig, yaml.safe_load(text)) == trained  # the YAML the child reads
     assert sweep.main(["--grid", str(tmp_path / "rules_grid.yaml"), "--out", str(out),
                        "--status"]) == 2
     error = capsys.readouterr().err
@@ -460,7 +464,7 @@ def _paper_grid_folder(tmp_path: Path, entry_name: str, **changes):
     entries = {e.name: e for e in paper.entries}
     run = tmp_path / entry_name
     run.mkdir(parents=True)
-    made = sweep.entry_train_config(paper, entries[entry_name], 0, run)
+    made = sweep.entry_train_config(paper, entries[entry_name], 0)
     for dotted, value in changes.items():
         *parents, field = dotted.split(".")
         owner = made
@@ -479,7 +483,7 @@ def test_a_stairs_folder_trained_without_the_curriculum_is_refused(tmp_path):
     paper, entries, run = _paper_grid_folder(tmp_path, "ferl-w0.2-stairs")
     sweep.check_run_folder(run, paper, entries["ferl-w0.2-stairs"], 0)  # its own entry: fine
     made = load_config(TrainConfig, run / "config.yaml")
-    wanted = sweep.entry_train_config(paper, entries["ferl-w0.2-stairs-curriculum"], 0, run)
+    wanted = sweep.entry_train_config(paper, entries["ferl-w0.2-stairs-curriculum"], 0)
     assert ("stairs_curriculum.enabled", False, True) in sweep.differing_settings(made, wanted)
     with pytest.raises(UsageError, match="was made with other settings"):
         sweep.check_run_folder(run, paper, entries["ferl-w0.2-stairs-curriculum"], 0)
