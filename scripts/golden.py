@@ -5,7 +5,8 @@
 
 The set (issue 16): ``evaluate`` of the shipped walker over 3 seeds, ``montecarlo`` records of
 12 trials (walker and reference), ``feasibility`` of the default gait, and the progress.csv of
-a 2-update ``train`` run without its wall-clock column. Run ``record`` at the commit before a
+a 2-update ``train`` run without its wall-clock column (and the feasibility report without its
+``seconds``, the time the pass took). Run ``record`` at the commit before a
 change and again after it, from the same folder, so that paths recorded inside the files are
 the same; ``compare`` then says which files differ.
 """
@@ -14,6 +15,7 @@ from __future__ import annotations
 
 import csv
 import io
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -48,12 +50,15 @@ def record(out: Path) -> int:
     writer.writeheader()
     writer.writerows(rows)
     (out / "progress_without_wall.csv").write_text(buffer.getvalue())
+    report = json.loads((out / "feasibility.json").read_text())
+    report.pop("seconds")  # how long the pass took: wall clock, like progress.csv's column
+    (out / "feasibility_without_wall.json").write_text(json.dumps(report, indent=1) + "\n")
     return 0
 
 
 def golden_files(folder: Path) -> list[Path]:
     return [folder / "evaluate.json", folder / "montecarlo" / "records.jsonl",
-            folder / "feasibility.json", folder / "progress_without_wall.csv"]
+            folder / "feasibility_without_wall.json", folder / "progress_without_wall.csv"]
 
 
 def compare(old: Path, new: Path) -> int:
