@@ -55,9 +55,9 @@ from typing import Any
 
 import numpy as np
 
+from drake_ferl.checks import CheckResult, describe, describes, worst_at
 from drake_ferl.cli import UsageError, check_output_dir, check_writable, run_main, write_json
 from drake_ferl.config import GaitConfig, load_config, to_dict
-from drake_ferl.figures import save_png
 from drake_ferl.gait import FootPaths, SinusoidalGait
 from drake_ferl.kinematics import leg_ik
 from drake_ferl.robot import SIDES, LegGeometry, RobotModel, load_robot
@@ -71,28 +71,6 @@ ZMP_MODELS = ("multibody", "cart_table")
 SUPPORTS = ("contacts", "outline")
 DEFAULT_SAMPLES = 400
 MIN_SAMPLES = 40
-
-
-@dataclasses.dataclass(frozen=True)
-class CheckResult:
-    """The verdict of one check, its worst margin and where in the cycle it occurs."""
-
-    name: str
-    feasible: bool
-    worst_margin: float | None  # in ``unit``; None when the check could not be evaluated
-    unit: str
-    worst_time: float | None  # s into the sampled cycle
-    worst_phase: float | None  # the same as a fraction of the period, in [0, 1)
-    where: str  # the gait phase there, and the joint or foot concerned
-    evaluated: bool = True
-    extra: dict[str, Any] = dataclasses.field(default_factory=dict)
-
-    def to_dict(self) -> dict[str, Any]:
-        data = {"feasible": self.feasible, "worst_margin": self.worst_margin, "unit": self.unit,
-                "worst_time": self.worst_time, "worst_phase": self.worst_phase,
-                "where": self.where, "evaluated": self.evaluated}
-        data.update(self.extra)
-        return data
 
 
 @dataclasses.dataclass(frozen=True)
@@ -174,7 +152,7 @@ class FeasibilityReport:
         ]
         for name, check in self.checks.items():
             verdict = "PASS" if check.feasible else "FAIL"
-            lines.append(f"  {name:<12} {verdict}  {_describe(check)}")
+            lines.append(f"  {name:<12} {verdict}  {describe(check)}")
         lines.append("overall: " + ("FEASIBLE" if self.feasible
                                     else f"INFEASIBLE ({', '.join(self.failed)})"))
         lines.append(f"({self.seconds:.2f} s)")
@@ -203,38 +181,50 @@ def _json_safe(value: Any) -> Any:
     return value
 
 
-def _describe(check: CheckResult) -> str:
-    if not check.evaluated:
-        return f"not evaluated: {check.where}"
+@describes("reach")
+def _describe_reach(check: CheckResult) -> str:
     x = check.extra
-    if check.name == "walks_alone":
-        return (f"{x['survived']} of {x['rollouts']} rollouts of {x['seconds']:g} s stay up "
-                f"(w = 0, seeds {x['seeds']}); tilt margin {x['worst_margin_deg']:.1f} deg "
-                f"to the {x['max_tilt_deg']:.0f} deg fall threshold ({check.where}, "
-                f"{check.worst_time:.2f} s); mean distance {x['mean_distance_x']:.2f} m")
-    at = f"at {check.worst_time:.3f} s (phase {check.worst_phase:.3f}, {check.where})"
-    if check.name == "reach":
-        text = f"reach margin {check.worst_margin:.1f} mm {at}"
-        if x["unreachable_samples"]:
-            text += f"; {x['unreachable_samples']} of {x['samples']} ankle targets out of reach"
-        return text
-    if check.name == "kinematics":
-        return (f"joint-limit margin {check.worst_margin:.3f} rad ({x['worst_margin_deg']:.1f} deg) "
-                f"{at}")
-    if check.name == "joint_rates":
-        return (f"margin {check.worst_margin:.2f} rad/s (|qdot| {x['peak']:.2f} of "
-                f"{x['limit']:.2f}) {at}")
-    if check.name == "balance":
-        text = (f"ZMP margin {check.worst_margin:.1f} mm {at}; {x['outside_samples']} samples "
-                f"outside; {x['other_model'].replace('_', '-')} ZMP "
-                f"{x['other_model_worst_margin']:.1f} mm")
-        if x["no_zmp_samples"]:
-            text += f"; no ZMP at {x['no_zmp_samples']} samples (the ground would have to pull)"
-        return text
-    if check.name == "effort":
-        return (f"torque margin {check.worst_margin:.3f} N m (|tau| {x['peak']:.3f} of "
-                f"{x['limit']:.3f}) {at}")
-    text = (f"min normal force {check.worst_margin:.2f} N {at}; friction needed "
+    text = f"reach margin {check.worst_margin:.1f} mm {worst_at(check)}"
+    if x["unreachable_samples"]:
+        text += f"; {x['unreachable_samples']} of {x['samples']} ankle targets out of reach"
+    return text
+
+
+@describes("kinematics")
+def _describe_kinematics(check: CheckResult) -> str:
+    return (f"joint-limit margin {check.worst_margin:.3f} rad "
+            f"({check.extra['worst_margin_deg']:.1f} deg) {worst_at(check)}")
+
+
+@describes("joint_rates")
+def _describe_joint_rates(check: CheckResult) -> str:
+    x = check.extra
+    return (f"margin {check.worst_margin:.2f} rad/s (|qdot| {x['peak']:.2f} of "
+            f"{x['limit']:.2f}) {worst_at(check)}")
+
+
+@describes("balance")
+def _describe_balance(check: CheckResult) -> str:
+    x = check.extra
+    text = (f"ZMP margin {check.worst_margin:.1f} mm {worst_at(check)}; {x['outside_samples']} "
+            f"samples outside; {x['other_model'].replace('_', '-')} ZMP "
+            f"{x['other_model_worst_margin']:.1f} mm")
+    if x["no_zmp_samples"]:
+        text += f"; no ZMP at {x['no_zmp_samples']} samples (the ground would have to pull)"
+    return text
+
+
+@describes("effort")
+def _describe_effort(check: CheckResult) -> str:
+    x = check.extra
+    return (f"torque margin {check.worst_margin:.3f} N m (|tau| {x['peak']:.3f} of "
+            f"{x['limit']:.3f}) {worst_at(check)}")
+
+
+@describes("contact")
+def _describe_contact(check: CheckResult) -> str:
+    x = check.extra
+    text = (f"min normal force {check.worst_margin:.2f} N {worst_at(check)}; friction needed "
             f"{x['max_friction_ratio']:.2f} (sole mu {x['sole_friction']:.2f}")
     if x["max_friction_ratio"] > x["sole_friction"]:
         text += f", exceeded at {x['max_friction_ratio_time']:.3f} s: the sole would slip; "
@@ -615,134 +605,7 @@ def _contact(wrench, normal, loaded, stance, model, where) -> CheckResult:
     })
 
 
-# --- plots -----------------------------------------------------------------------------------
 
-def plot_report(report: FeasibilityReport, out_dir: str | Path) -> list[Path]:
-    """Write zmp.png (ZMP against the support polygon), torque.png (torques against the
-    limit, and the normal forces) and kinematics.png (joint angles and rates against their
-    limits) into ``out_dir``. Returns the files written."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    out_dir = Path(out_dir)
-    tr, c = report.trace, report.config
-    robot = report.robot if report.robot is not None else load_robot()
-    title = (f"period {c.period} s, step {c.step_length} m, lift {c.step_height} m, "
-             f"sway {c.sway_amplitude} m")
-    figures = {}
-    if tr.zmp is not None:
-        figures["zmp.png"] = _plot_zmp(plt, report, title)
-        figures["torque.png"] = _plot_torque(plt, report, robot, title)
-    figures["kinematics.png"] = _plot_kinematics(plt, report, robot, title)
-    written = []
-    for name, fig in figures.items():
-        path = out_dir / name
-        save_png(fig, path)
-        written.append(path)
-    return written
-
-
-def _shade_phases(ax, report: FeasibilityReport) -> None:
-    tr = report.trace
-    both = tr.stance.all(axis=1).astype(int)
-    edges = np.flatnonzero(np.diff(np.concatenate([[0], both, [0]])))
-    dt = report.config.period / report.samples
-    for a, b in zip(edges[::2], edges[1::2], strict=True):
-        ax.axvspan(tr.time[a], tr.time[b - 1] + dt, color="0.92", zorder=0)
-
-
-def _plot_zmp(plt, report: FeasibilityReport, title: str):
-    tr = report.trace
-    fig, (top, bottom) = plt.subplots(2, 1, figsize=(9, 9), gridspec_kw={"height_ratios": [3, 2]})
-    drawn = set()
-    for i in range(report.samples):
-        for k in np.flatnonzero(tr.stance[i]):
-            key = tuple(np.round(tr.sole_points[i, k, :, :2].ravel(), 5))
-            if key in drawn:
-                continue
-            drawn.add(key)
-            hull = convex_hull(tr.sole_points[i, k, :, :2])
-            top.fill(*np.append(hull, hull[:1], axis=0).T, color=("C0" if k == 0 else "C3"),
-                     alpha=0.15, lw=1)
-    top.plot(tr.zmp[:, 0], tr.zmp[:, 1], "k-", lw=1.5, label="ZMP (multibody)")
-    top.plot(tr.zmp_cart_table[:, 0], tr.zmp_cart_table[:, 1], "--", color="0.4", lw=1,
-             label="ZMP (cart-table)")
-    top.plot(tr.com[:, 0], tr.com[:, 1], ":", color="C2", lw=1.5, label="CoM ground projection")
-    i = int(np.nanargmin(tr.balance_margin))
-    top.plot(*(tr.zmp if report.zmp_model == "multibody" else tr.zmp_cart_table)[i], "rx", ms=10,
-             mew=2, label=f"worst: {1e3 * tr.balance_margin[i]:.1f} mm at {tr.time[i]:.3f} s")
-    top.set_aspect("equal")
-    top.set_xlabel("world x (forward) [m]")
-    top.set_ylabel("world y (left) [m]")
-    top.legend(loc="upper left", fontsize=8)
-    top.set_title(f"ZMP against the soles on the ground (blue: left, red: right)\n{title}")
-    bottom.plot(tr.time, 1e3 * tr.balance_margin, "k-",
-                label=f"margin of the {report.zmp_model.replace('_', '-')} ZMP")
-    bottom.axhline(0.0, color="r", lw=1)
-    bottom.set_xlabel("time in the cycle [s] (grey: double support; 0 = left touchdown)")
-    bottom.set_ylabel("ZMP margin to the support\npolygon's edge [mm] (+ inside)")
-    bottom.legend(loc="lower right", fontsize=8)
-    _shade_phases(bottom, report)
-    bottom.grid(alpha=0.3)
-    fig.tight_layout()
-    return fig
-
-
-def _plot_torque(plt, report: FeasibilityReport, robot: RobotModel, title: str):
-    tr = report.trace
-    fig, axes = plt.subplots(3, 1, figsize=(9, 10), sharex=True)
-    for ax, side in zip(axes[:2], SIDES, strict=True):
-        cols = robot.leg_slice(side)
-        for j in range(cols.start, cols.stop):
-            ax.plot(tr.time, tr.torque[:, j], label=robot.joint_names[j].removeprefix(f"{side}_"))
-        limit = robot.effort_limit[cols].min()
-        for sign in (-1, 1):
-            ax.axhline(sign * limit, color="r", lw=1)
-        ax.set_ylabel(f"{side} leg torque [N m]")
-        ax.legend(loc="upper right", fontsize=7, ncol=3)
-        ax.set_ylim(-1.15 * max(limit, np.abs(tr.torque).max()), 1.15 * max(limit, np.abs(tr.torque).max()))
-    axes[0].set_title(f"Inverse-dynamics joint torques against the servo limit (red)\n{title}")
-    for k, side in enumerate(SIDES):
-        axes[2].plot(tr.time, tr.normal_force[:, k], label=f"{side} sole")
-    axes[2].plot(tr.time, tr.normal_force.sum(axis=1), "k--", lw=1, label="total")
-    axes[2].axhline(0.0, color="r", lw=1)
-    axes[2].set_ylabel("normal force [N]")
-    axes[2].legend(loc="upper right", fontsize=8)
-    axes[2].set_xlabel("time in the cycle [s] (grey: double support; 0 = left touchdown)")
-    for ax in axes:
-        _shade_phases(ax, report)
-        ax.grid(alpha=0.3)
-    fig.tight_layout()
-    return fig
-
-
-def _plot_kinematics(plt, report: FeasibilityReport, robot: RobotModel, title: str):
-    tr = report.trace
-    fig, axes = plt.subplots(2, 1, figsize=(9, 8), sharex=True)
-    for j in range(5):  # the left leg; the right is its mirror half a cycle later
-        line, = axes[0].plot(tr.time, np.degrees(tr.q[:, j]),
-                             label=robot.joint_names[j].removeprefix("left_"))
-        for bound in (robot.lower[j], robot.upper[j]):
-            axes[0].axhline(np.degrees(bound), color=line.get_color(), lw=0.8, ls=":")
-        if tr.qdot is not None:
-            axes[1].plot(tr.time, tr.qdot[:, j], color=line.get_color())
-    axes[0].set_ylabel("left-leg q_ref [deg]\n(dotted: joint limits)")
-    axes[0].legend(loc="upper right", fontsize=7, ncol=3)
-    axes[0].set_title(f"Joint references and rates against the SDF limits\n{title}")
-    for sign in (-1, 1):
-        axes[1].axhline(sign * robot.velocity_limit.min(), color="r", lw=1)
-    axes[1].set_ylabel("left-leg qdot_ref [rad/s]\n(red: velocity limit)")
-    axes[1].set_xlabel("time in the cycle [s] (grey: double support; 0 = left touchdown)")
-    for ax in axes:
-        _shade_phases(ax, report)
-        ax.grid(alpha=0.3)
-    fig.tight_layout()
-    return fig
-
-
-# --- command line ----------------------------------------------------------------------------
 
 def _main(args: argparse.Namespace) -> int:
     # outputs first: a verdict printed and then a traceback would read as "not feasible"
@@ -768,6 +631,8 @@ def _main(args: argparse.Namespace) -> int:
         write_json(args.json, data)
         print(f"wrote {args.json}")
     if args.plots:
+        from drake_ferl.feasibility_plots import plot_report  # matplotlib: only when asked
+
         for path in plot_report(report, args.plots):
             print(f"wrote {path}")
     return 0 if report.feasible else 1

@@ -20,6 +20,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from drake_ferl.checks import CheckResult, describes
 from drake_ferl.config import GaitConfig, Scenario
 
 DEFAULT_SECONDS = 10.0  # simulated per rollout: about 13 cycles of the default gait after its ramp
@@ -72,8 +73,6 @@ def rollout_reference(gait: GaitConfig, seconds: float = DEFAULT_SECONDS,
 def walk_alone_check(gait: GaitConfig, seconds: float = DEFAULT_SECONDS,
                      seeds: Sequence[int] = DEFAULT_SEEDS, scenario: Scenario | None = None):
     """The ``walks_alone`` CheckResult of a gait (see the module docstring)."""
-    from drake_ferl.feasibility import CheckResult
-
     base = scenario or Scenario()
     rollouts = rollout_reference(gait, seconds, seeds, base)
     max_tilt = base.fall.max_tilt
@@ -96,3 +95,12 @@ def walk_alone_check(gait: GaitConfig, seconds: float = DEFAULT_SECONDS,
                "max_tilt_deg": float(np.degrees(max_tilt)),
                "mean_distance_x": float(np.mean([r.distance_x for r in rollouts])),
                "per_seed": [dataclasses.asdict(r) for r in rollouts]})
+
+
+@describes(CHECK_NAME)
+def describe_walk_alone(check: CheckResult) -> str:
+    x = check.extra
+    return (f"{x['survived']} of {x['rollouts']} rollouts of {x['seconds']:g} s stay up "
+            f"(w = 0, seeds {x['seeds']}); tilt margin {x['worst_margin_deg']:.1f} deg "
+            f"to the {x['max_tilt_deg']:.0f} deg fall threshold ({check.where}, "
+            f"{check.worst_time:.2f} s); mean distance {x['mean_distance_x']:.2f} m")
