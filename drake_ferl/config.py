@@ -1,8 +1,19 @@
-"""Every tunable of drake_ferl, as plain dataclasses with one default each.
+"""The configs of the simulation and of training, as plain dataclasses with one default each.
+
+This module holds what a scenario and a training run are made of (``Scenario``: robot, gait,
+control, fall rule; ``EnvConfig``; ``PPOConfig``; ``TrainConfig``) and the YAML plumbing. A
+command's own settings live beside it (``EvaluateConfig`` in evaluate, ``SweepConfig`` in
+sweep, ``MonteCarloConfig`` in montecarlo, ...), each a dataclass loaded the same way.
 
 Configs load from YAML (``load_config``) and are validated on creation, so that a bad value
-is reported by name before any simulation starts. They are never mutated after creation:
-``with_overrides`` returns a changed copy.
+is reported by name before any simulation starts. The package's code does not change a config
+after creation: ``with_overrides`` returns a changed copy. (They are not frozen dataclasses,
+so that a test can build an odd one field by field.)
+
+Why ``from_dict`` and not Drake's ``yaml_load_typed``: that needs every class declared with
+its ``__fields__`` schema, reports a bad value in Drake's wording rather than by the dotted
+field name (``ppo.learning_rate must be > 0``) that the CLIs print, and does not run the
+dataclasses' own checks.
 
 Coordinates: Drake is z-up with x forward and y left. The paper's Table III writes heights as
 p_y because Unity is y-up; here "height" is always world z and "forward" world x.
