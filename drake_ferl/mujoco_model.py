@@ -80,12 +80,26 @@ def build_plant(sdf_path: Path, time_step: float):
     return plant, scene_graph, model
 
 
+def stable_armature(kp: float, time_step: float) -> float:
+    """The smallest joint armature [kg m^2] at which a PD servo of stiffness ``kp`` stays
+    stable over one ``time_step`` in MuJoCo: omega h < 2 with omega = sqrt(kp / I).
+
+    MuJoCo's implicit integrators treat damping implicitly but stiffness explicitly, and the
+    KHR-3HV's distal links are light (the foot about 1e-5 kg m^2 about its roll axis), so
+    without it the servo (20 N m/rad) oscillates at 5 ms and the robot hops on the spot.
+    Drake's SAP integrates the PD implicitly in position as well and needs none. The armature
+    stands in for the servo's reflected rotor inertia, which the SDF does not model (the
+    maker gives no gear ratio), and is a difference between the two engines' models."""
+    return kp * time_step ** 2 / 4.0
+
+
 def mjcf(sdf_path: str | Path | None = None, *, time_step: float | None = None,
-         ground_friction: float | None = None) -> str:
+         ground_friction: float | None = None, armature: float | None = None) -> str:
     """The MJCF text of the robot on a flat ground plane (z = 0).
 
     ``time_step`` defaults to SimConfig's plant step; ``ground_friction`` to the dynamic
-    friction of the ground SDF that the Drake scenes use."""
+    friction of the ground SDF that the Drake scenes use; ``armature`` (per joint) to
+    ``stable_armature`` of the stiffest servo at that step."""
     from pydrake.geometry import Role
     from pydrake.multibody.tree import RevoluteJoint
 
@@ -111,6 +125,8 @@ def mjcf(sdf_path: str | Path | None = None, *, time_step: float | None = None,
         children.setdefault(int(joint.parent_body().index()), []).append(joint.child_body())
         joint_of[int(joint.child_body().index())] = joint
     gains = servo_gains(plant, model)
+    if armature is None:
+        armature = stable_armature(max(g.kp for g in gains.values()), time_step)
     pairs: list[str] = []
 
     def geoms(body, indent: str) -> list[str]:
@@ -166,7 +182,7 @@ def mjcf(sdf_path: str | Path | None = None, *, time_step: float | None = None,
             lines.append(f'{indent}  <joint name={quoteattr(joint.name())} type="hinge" '
                          f'pos="{_num(X_CM.translation())}" axis="{_num(axis)}" '
                          f'range="{_num([joint.position_lower_limit(), joint.position_upper_limit()])}" '
-                         f'limited="true"/>')
+                         f'limited="true" armature="{_num(armature)}"/>')
         lines.append(inertial(body, indent + "  "))
         lines += geoms(body, indent + "  ")
         for child in children.get(int(body.index()), []):

@@ -156,7 +156,14 @@ def episode_step(ferl: FerlDiagram, simulator: Simulator, t_next: float, rules: 
         return StepOutcome(trunk_state(ferl, context), None, {}, False, False,
                            simulator_error_text(error))
     plant_state = ferl.plant.GetPositionsAndVelocities(ferl.plant.GetMyContextFromRoot(context))
-    state = trunk_state(ferl, context, plant_state)
+    return judge_step(ferl, plant_state, rules, steps_left)
+
+
+def judge_step(ferl: FerlDiagram, plant_state: np.ndarray, rules: EpisodeRules,
+               steps_left: int) -> StepOutcome:
+    """The reward terms, fall (with its charge) and goal of a step that ended in
+    ``plant_state`` ([q; v] in the plant's order), whichever engine simulated it."""
+    state = trunk_state(ferl, None, plant_state)
     terms = {} if rules.reward is None else rules.reward(reward_state(state, rules.target_speed))
     fell = is_fallen(ferl, state)
     if fell and rules.reward is not None and rules.charge_falls:

@@ -1,0 +1,290 @@
+"""``python -m drake_ferl.sim2sim RUN_DIR... [--reference-only] --engine mujoco``: the same
+policy, reference gait and episodes in a second simulator, beside Drake's.
+
+MuJoCo runs the model that ``mujoco_model`` generates from the SDF, at the scenario's plant
+step (5 ms), and the controller runs exactly as in the Drake diagram:
+
+- every control period (20 ms) at t_k: q_ref(t_k), v_ref(t_k) of the gait; Table II's
+  observation of the state at t_k (``ObservationSystem.observe``, on the state mapped to
+  Drake's order); the policy's action; q_cmd = clip(q_ref + w S a) (``WeightedAdder.command``);
+- that command reaches the servos one plant step later, as in the diagram, where the plant
+  step starting at t_k still sees the command of t_(k-1);
+- the servo is the generated PD actuator (Drake's gains and effort clamp);
+- pushes: the episode's schedule (``env.episode_pushes``, drawn from the same seed first) as a
+  force at the trunk's centre of mass (``xfrc_applied``), active over [time, time + duration);
+- the initial state is the Drake diagram's for the same seed (``set_initial_state``), copied;
+- each control step is judged by ``rollout.judge_step``: the same fall test, reward terms,
+  fall charge and goal as the env and ``evaluate``.
+
+The JSON holds, per engine, what ``evaluate`` writes (the same per-episode keys, the same
+seeds), so the two engines' rows can be compared episode by episode.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from drake_ferl.cli import UsageError, check_writable, describe, run_main, write_json
+from drake_ferl.config import EnvConfig, Scenario
+from drake_ferl.diagram import FerlDiagram, build_closed_loop, set_initial_state
+from drake_ferl.env import episode_pushes
+from drake_ferl.evaluate import (
+    EPISODE_KEYS,
+    EvaluateConfig,
+    evaluate_episodes,
+    policies_under_test,
+    with_pushes,
+)
+from drake_ferl.robot import TRUNK_BODY
+from drake_ferl.rollout import UNSCORED, EpisodeRules, episode_rules, judge_step, trunk_state
+
+ENGINES = ("mujoco",)
+
+
+@dataclasses.dataclass
+class StateMap:
+    """Index maps between Drake's plant state [q; v] and MuJoCo's (qpos, qvel)."""
+
+    drake_q_joint: np.ndarray  # Drake q indices of the 10 joints, in MuJoCo's joint order
+    drake_v_joint: np.ndarray
+    mj_q_joint: np.ndarray  # MuJoCo qpos indices of the same joints
+    mj_v_joint: np.ndarray
+    drake_q_base: slice  # [qw qx qy qz x y z]
+    drake_v_base: slice  # [w_W; v_W]
+    mj_q_base: int  # qpos address of the free joint: [x y z qw qx qy qz]
+    mj_v_base: int  # qvel address: [v_W; w_body]
+
+    @classmethod
+    def build(cls, ferl: FerlDiagram, mj) -> StateMap:
+        import mujoco
+
+        plant, nq = ferl.plant, ferl.plant.num_positions()
+        dq, dv, mq, mv = [], [], [], []
+        for name in ferl.robot.joint_names:
+            joint = plant.GetJointByName(name, ferl.model)
+            index = mujoco.mj_name2id(mj, mujoco.mjtObj.mjOBJ_JOINT, name)
+            dq.append(joint.position_start())
+            dv.append(nq + joint.velocity_start())
+            mq.append(mj.jnt_qposadr[index])
+            mv.append(mj.jnt_dofadr[index])
+        free = mujoco.mj_name2id(mj, mujoco.mjtObj.mjOBJ_JOINT, TRUNK_BODY)
+        q_slice, v_slice = ferl.trunk_state_slices  # both index the full [q; v]
+        return cls(np.array(dq), np.array(dv), np.array(mq), np.array(mv), q_slice, v_slice,
+                   int(mj.jnt_qposadr[free]), int(mj.jnt_dofadr[free]))
+
+    def to_mujoco(self, plant_state: np.ndarray, data) -> None:
+        from pydrake.common.eigen_geometry import Quaternion
+        from pydrake.math import RotationMatrix
+
+        q = plant_state[self.drake_q_base]
+        v = plant_state[self.drake_v_base]
+        data.qpos[self.mj_q_base:self.mj_q_base + 3] = q[4:7]
+        data.qpos[self.mj_q_base + 3:self.mj_q_base + 7] = q[:4]
+        R_WB = RotationMatrix(Quaternion(q[:4] / np.linalg.norm(q[:4]))).matrix()
+        data.qvel[self.mj_v_base:self.mj_v_base + 3] = v[3:6]
+        data.qvel[self.mj_v_base + 3:self.mj_v_base + 6] = R_WB.T @ v[:3]
+        data.qpos[self.mj_q_joint] = plant_state[self.drake_q_joint]
+        data.qvel[self.mj_v_joint] = plant_state[self.drake_v_joint]
+
+    def to_drake(self, data, size: int) -> np.ndarray:
+        from pydrake.common.eigen_geometry import Quaternion
+        from pydrake.math import RotationMatrix
+
+        state = np.zeros(size)
+        quaternion = np.array(data.qpos[self.mj_q_base + 3:self.mj_q_base + 7])
+        state[self.drake_q_base] = np.concatenate(
+            [quaternion, data.qpos[self.mj_q_base:self.mj_q_base + 3]])
+        R_WB = RotationMatrix(Quaternion(quaternion / np.linalg.norm(quaternion))).matrix()
+        omega_body = np.array(data.qvel[self.mj_v_base + 3:self.mj_v_base + 6])
+        state[self.drake_v_base] = np.concatenate(
+            [R_WB @ omega_body, data.qvel[self.mj_v_base:self.mj_v_base + 3]])
+        state[self.drake_q_joint] = data.qpos[self.mj_q_joint]
+        state[self.drake_v_joint] = data.qvel[self.mj_v_joint]
+        return state
+
+
+class MujocoEpisodes:
+    """Episodes of one policy (or the reference alone) in MuJoCo."""
+
+    def __init__(self, scenario: Scenario, policy=None, include_phase: bool = False) -> None:
+        import mujoco
+
+        from drake_ferl.mujoco_model import mjcf, servo_gains
+
+        self.scenario = scenario
+        self.policy = policy
+        self.include_phase = include_phase
+        # The Drake diagram supplies the initial state and the controller's parts, not the
+        # simulation: its plant is never stepped here.
+        self.ferl = build_closed_loop(scenario, None, include_pusher=False)
+        self.context = self.ferl.diagram.CreateDefaultContext()
+        self.model = mujoco.MjModel.from_xml_string(mjcf(scenario.sim.sdf_path,
+                                                         time_step=scenario.sim.time_step))
+        self.data = mujoco.MjData(self.model)
+        self.map = StateMap.build(self.ferl, self.model)
+        gains = servo_gains(self.ferl.plant, self.ferl.model)
+        order = [mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_ACTUATOR, i)
+                 for i in range(self.model.nu)]
+        names = list(self.ferl.robot.joint_names)
+        self.actuator_joint = np.array([names.index(n) for n in order])  # our joint per actuator
+        self.kd_over_kp = np.array([gains[n].kd / gains[n].kp for n in order])
+        self.trunk = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, TRUNK_BODY)
+        self.size = self.ferl.plant.num_positions() + self.ferl.plant.num_velocities()
+
+    def _command(self, t: float, plant_state: np.ndarray, action: np.ndarray) -> np.ndarray:
+        """The servos' control (MuJoCo's actuator order) for q_cmd, v_cmd at time t."""
+        n = self.ferl.robot.num_joints
+        if self.ferl.reference is not None:
+            q_ref, v_ref = self.ferl.gait.reference_and_rates(np.array([t]))
+            q_ref, v_ref = q_ref[0], v_ref[0]
+        else:
+            q_ref, v_ref = np.zeros(n), np.zeros(n)
+        q_cmd = self.ferl.adder.command(q_ref, action)
+        i = self.actuator_joint
+        return q_cmd[i] + self.kd_over_kp * v_ref[i]
+
+    def _observe(self, t: float, plant_state: np.ndarray) -> np.ndarray:
+        obs = self.ferl.observer.observe(plant_state)
+        if self.include_phase:
+            angle = 2.0 * math.pi * t / self.scenario.gait.period
+            obs = np.concatenate([obs, [math.sin(angle), math.cos(angle)]])
+        return obs
+
+    def run(self, seconds: float, rng: np.random.Generator, pushes, rules: EpisodeRules,
+            stop_on_fall: bool = True) -> dict:
+        """One episode; returns evaluate's per-episode keys."""
+        import mujoco
+
+        set_initial_state(self.ferl, self.context, rng)
+        plant_context = self.ferl.plant.GetMyContextFromRoot(self.context)
+        state0 = self.ferl.plant.GetPositionsAndVelocities(plant_context)
+        mujoco.mj_resetData(self.model, self.data)
+        self.map.to_mujoco(state0, self.data)
+        mujoco.mj_forward(self.model, self.data)
+        h, period = self.scenario.sim.time_step, self.scenario.sim.control_period
+        per_control = int(round(period / h))
+        steps = int(round(seconds / period))
+        n = self.ferl.robot.num_joints
+        start = trunk_state(self.ferl, None, state0)
+        ctrl = self._command(0.0, state0, np.zeros(n))  # before the first update, as in Drake
+        terms: dict[str, float] = {}
+        fall_time, end, max_x, reached = None, start, float(start.position[0]), False
+        plant_state = state0
+        for k in range(steps):
+            t_k = k * period
+            action = np.zeros(n)
+            if self.policy is not None:
+                action = np.clip(self.policy(self._observe(t_k, plant_state)), -1.0, 1.0)
+            new_ctrl = self._command(t_k, plant_state, action)
+            for j in range(per_control):
+                t = t_k + j * h
+                self.data.ctrl[:] = ctrl
+                self.data.xfrc_applied[self.trunk, :] = 0.0
+                for push in pushes:
+                    if push.time <= t + 1e-12 < push.time + push.duration:
+                        self.data.xfrc_applied[self.trunk, :3] += push.force
+                mujoco.mj_step(self.model, self.data)
+                if j == 0:
+                    ctrl = new_ctrl  # from the plant step after t_k on
+            plant_state = self.map.to_drake(self.data, self.size)
+            outcome = judge_step(self.ferl, plant_state, rules if fall_time is None else UNSCORED,
+                                 steps - k - 1)
+            end = outcome.state
+            for name, value in outcome.terms.items():
+                terms[name] = terms.get(name, 0.0) + value
+            if outcome.fell and fall_time is None:
+                fall_time = (k + 1) * period
+                if stop_on_fall:
+                    break
+            if fall_time is None:
+                max_x = max(max_x, float(end.position[0]))
+                if outcome.reached_goal:
+                    reached = True
+                    break
+        t_end = fall_time if fall_time is not None else (k + 1) * period
+        distance = float(end.position[0] - start.position[0])
+        return {"survival_time": t_end, "fell": fall_time is not None, "distance_x": distance,
+                "lateral_drift": float(abs(end.position[1] - start.position[1])),
+                "mean_vx": distance / t_end if t_end > 0 else 0.0,
+                "return": float(sum(terms.values())), "reward_terms": terms,
+                "reached_goal": reached, "max_x": max_x}
+
+
+def mujoco_episodes(scenario: Scenario, env: EnvConfig, *, policy=None, include_phase=False,
+                    episodes: int, seed: int) -> dict:
+    """``evaluate_episodes`` in MuJoCo: the same seeds, pushes and summary keys."""
+    runner = MujocoEpisodes(scenario, policy, include_phase)
+    rules = episode_rules(env, scenario.sim)
+    records = []
+    for i in range(episodes):
+        rng = np.random.default_rng(seed + i)
+        pushes = episode_pushes(rng, env, scenario.gait.period)
+        result = runner.run(env.episode_seconds, rng, pushes, rules)
+        records.append({"seed": seed + i, **result, "pushes": len(pushes),
+                        "impulse_total": float(sum(p.impulse for p in pushes))})
+    mean = {k: float(np.mean([r[k] for r in records])) for k in EPISODE_KEYS}
+    mean["survived_fraction"] = float(np.mean([not r["fell"] for r in records]))
+    return {"episodes": records, "mean": mean,
+            "settings": {"episodes": episodes, "seed": seed, "engine": "mujoco",
+                         "episode_seconds": env.episode_seconds,
+                         "perturbation": dataclasses.asdict(env.perturbation),
+                         "weight": scenario.control.weight}}
+
+
+def _parser() -> argparse.ArgumentParser:
+    d = EvaluateConfig()
+    p = argparse.ArgumentParser(prog="python -m drake_ferl.sim2sim", description=describe(__doc__))
+    p.add_argument("run_dirs", type=Path, nargs="*", metavar="RUN_DIR")
+    p.add_argument("--reference-only", action="store_true", help="also the reference alone")
+    p.add_argument("--gait", type=Path, metavar="FILE.yaml", help="with --reference-only: the gait")
+    p.add_argument("--engine", default="mujoco", help=f"the second simulator ({', '.join(ENGINES)})")
+    p.add_argument("--episodes", type=int, default=d.episodes, help=f"default {d.episodes}")
+    p.add_argument("--seed", type=int, default=d.seed, help=f"first episode's seed (default {d.seed})")
+    p.add_argument("--perturb", action="store_true", help="the paper's pushes on")
+    p.add_argument("--force-range", type=float, nargs=2, metavar=("MIN", "MAX"),
+                   help="pushes of this range [N] (implies --perturb)")
+    p.add_argument("--json", type=Path, required=True, help="both engines' episodes")
+    return p
+
+
+def _sim2sim(args: argparse.Namespace) -> int:
+    if args.engine not in ENGINES:
+        raise UsageError(f"--engine {args.engine}: unknown (known: {', '.join(ENGINES)})")
+    if args.episodes < 1 or args.seed < 0:
+        raise UsageError(f"--episodes must be >= 1 and --seed >= 0, got {args.episodes}, "
+                         f"{args.seed}")
+    check_writable(args.json)
+    policies = policies_under_test(args.run_dirs, reference_only=args.reference_only,
+                                   gait=args.gait)
+    out = {"policies": {}}
+    print(f"{'policy':<28} {'engine':<7} {'stay up':>7} {'vx [m/s]':>9} {'drift [m]':>9}")
+    for under_test in policies:
+        env = with_pushes(under_test.env, args.perturb, args.force_range)
+        rows = {}
+        for engine, run in (("drake", evaluate_episodes), ("mujoco", mujoco_episodes)):
+            summary = run(under_test.scenario, env, policy=under_test.act,
+                          include_phase=under_test.include_phase, episodes=args.episodes,
+                          seed=args.seed)
+            rows[engine] = summary
+            m = summary["mean"]
+            print(f"{under_test.label:<28} {engine:<7} "
+                  f"{round(m['survived_fraction'] * args.episodes):>3}/{args.episodes:<3} "
+                  f"{m['mean_vx']:>9.3f} {m['lateral_drift']:>9.3f}")
+        out["policies"][under_test.label] = rows
+    write_json(args.json, out)
+    print(f"wrote {args.json}")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    return run_main(_sim2sim, _parser(), argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

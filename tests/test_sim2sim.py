@@ -1,0 +1,83 @@
+"""python -m drake_ferl.sim2sim: the state maps between the engines, the controller against the
+Drake diagram's, the episodes' JSON and bad input."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import mujoco  # the mujoco extra, which scripts/setup.sh installs
+import numpy as np
+import pytest
+
+from drake_ferl import sim2sim
+from drake_ferl.config import Scenario
+from drake_ferl.diagram import build_closed_loop, set_initial_state
+from drake_ferl.rollout import Rollout
+
+WALKER = Path(__file__).resolve().parents[1] / "analysis" / "policies" / "ferl_walk_w0.2"
+
+
+@pytest.fixture(scope="module")
+def runner():
+    return sim2sim.MujocoEpisodes(Scenario())
+
+
+def test_a_state_goes_to_mujoco_and_back_unchanged_and_means_the_same_pose(runner):
+    set_initial_state(runner.ferl, runner.context, np.random.default_rng(3))
+    plant = runner.ferl.plant
+    plant_context = plant.GetMyContextFromRoot(runner.context)
+    state = plant.GetPositionsAndVelocities(plant_context)
+    state[runner.map.drake_v_base] = [0.3, -0.2, 0.1, 0.05, 0.02, -0.01]  # w_W, v_W
+    runner.map.to_mujoco(state, runner.data)
+    assert np.allclose(runner.map.to_drake(runner.data, runner.size), state, atol=1e-12)
+    mujoco.mj_forward(runner.model, runner.data)
+    plant.SetPositionsAndVelocities(plant_context, state)
+    trunk = mujoco.mj_name2id(runner.model, mujoco.mjtObj.mjOBJ_BODY, "trunk")
+    # MuJoCo's body velocity (cvel: [w; v] at the subtree CoM, world axes): its angular part
+    assert np.allclose(runner.data.cvel[trunk][:3], state[runner.map.drake_v_base][:3])
+    for side in ("left", "right"):
+        body = plant.GetBodyByName(f"{side}_foot")
+        index = mujoco.mj_name2id(runner.model, mujoco.mjtObj.mjOBJ_BODY, body.name())
+        assert np.allclose(runner.data.xpos[index],
+                           plant.EvalBodyPoseInWorld(plant_context, body).translation(),
+                           atol=1e-12)
+
+
+def test_the_servo_commands_are_the_drake_diagrams(runner):
+    """At t = 0 (before any update) and after the first control update, the command that
+    MuJoCo's servos get is the Drake adder's desired state."""
+    ferl = build_closed_loop(Scenario(), None, include_pusher=False)
+    rollout = Rollout(ferl)
+    rollout.reset(np.random.default_rng(0))
+    adder_context = ferl.adder.GetMyContextFromRoot(rollout.context)
+    n = ferl.robot.num_joints
+    order = runner.actuator_joint
+    for t in (0.0, 0.02, 0.4):
+        if t > 0:
+            rollout.simulator.AdvanceTo(t + 1e-4)  # the update at t has happened
+        desired = ferl.adder.desired_state_port.Eval(adder_context)
+        q_d, v_d = desired[:n], desired[n:]
+        control = runner._command(t, None, np.zeros(n))
+        assert np.allclose(control, q_d[order] + runner.kd_over_kp * v_d[order], atol=1e-12)
+
+
+def test_both_engines_run_the_same_seeds_with_evaluates_keys(tmp_path, capsys):
+    out = tmp_path / "s.json"
+    assert sim2sim.main([str(WALKER), "--episodes", "1", "--json", str(out)]) == 0
+    data = json.loads(out.read_text())["policies"]["ferl_walk_w0.2"]
+    drake, mj = data["drake"], data["mujoco"]
+    assert [e["seed"] for e in drake["episodes"]] == [e["seed"] for e in mj["episodes"]] == [1000]
+    keys = {"survival_time", "fell", "distance_x", "lateral_drift", "mean_vx", "return"}
+    assert keys <= set(drake["episodes"][0]) and keys <= set(mj["episodes"][0])
+    assert mj["settings"]["engine"] == "mujoco"
+    assert mj["episodes"][0]["distance_x"] > 0.1  # it walks forward in MuJoCo too, for a while
+    assert "mujoco" in capsys.readouterr().out
+
+
+def test_bad_input_exits_2(tmp_path, capsys):
+    out = tmp_path / "s.json"
+    assert sim2sim.main(["--reference-only", "--engine", "bullet", "--json", str(out)]) == 2
+    assert "--engine bullet: unknown" in capsys.readouterr().err
+    assert sim2sim.main([str(tmp_path / "none"), "--json", str(out)]) == 2
+    assert "does not exist" in capsys.readouterr().err and not out.exists()
