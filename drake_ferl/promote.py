@@ -19,6 +19,7 @@ import sys
 from pathlib import Path
 
 from drake_ferl.cli import UsageError, describe, run_main, write_json
+from drake_ferl.config import atomic_write_text
 from drake_ferl.evaluate import run_env_config, sweep_checkpoints
 from drake_ferl.policy_files import policy_paths
 from drake_ferl.policy_io import (
@@ -61,6 +62,10 @@ def export_run(run_dir: Path, steps: int, out: Path, slim: bool = False) -> None
             tmp = target.with_name(f".{target.name}.tmp")
             shutil.copyfile(source, tmp)
             tmp.replace(target)
+    command = out / COMMAND_FILE
+    if command.is_file():  # this machine's paths, as the shipped folders record them: relative
+        here = f"{Path.cwd().resolve()}/"
+        atomic_write_text(command, command.read_text().replace(here, ""))
 
 
 def _parser() -> argparse.ArgumentParser:
