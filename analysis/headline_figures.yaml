@@ -1,0 +1,148 @@
+# The headline figures of README.md and REPORT.md, each with the command that measures it from
+# a shipped policy folder (python -m drake_ferl.<command>), the value REPORT.md states and the
+# interval that still bears its verdict out. `python -m drake_ferl.verify` re-runs them all;
+# REPORT.md shows this list as a table (`python -m drake_ferl.verify --table`).
+# Intervals: for a count of k in n episodes, the Wilson 95 % interval of k/n; for a speed,
+# +-5 %; for a drift or a gait measure, the bound that the verdict states.
+# Seeds: evaluate's 1000-1009 (push_ceiling's 1000-1019), which neither training (envs seeded
+# from 0 up) nor checkpoint selection (promote's validation seeds from 2000) used.
+date: "2026-12-17"
+commit: "d09632d"  # the code that measured them (the policies' own training commits: their git.txt)
+figures:
+  - claim: walker
+    what: "main job's walker (fast gait, FERL w = 0.2): share of 10 episodes of 25 s it stays up"
+    command: evaluate analysis/policies/ferl_walk_w0.2 --episodes 10
+    value: [mean, survived_fraction]
+    stated: 1.0
+    interval: [0.722, 1.0]
+    format: ".2f"
+  - claim: walker
+    what: "main job's walker: mean forward speed [m/s]"
+    command: evaluate analysis/policies/ferl_walk_w0.2 --episodes 10
+    value: [mean, mean_vx]
+    stated: 0.278
+    interval: [0.264, 0.292]
+  - claim: walker
+    what: "main job's walker: mean sideways drift over 25 s [m] (at most 0.5)"
+    command: evaluate analysis/policies/ferl_walk_w0.2 --episodes 10
+    value: [mean, lateral_drift]
+    stated: 0.217
+    interval: [0.0, 0.5]
+  - claim: III-C
+    what: "its pushed twin: share of 20 episodes that survive 25 s of pushes of 10-50 N once per cycle"
+    command: push_ceiling analysis/policies/ferl_walk_push_w0.2 analysis/policies/ferl_walk_w0.2 --reference-only --gait drake_ferl/configs/gait_fast.yaml --ceilings 50 --episodes 20
+    value: [policies, ferl_walk_push_w0.2, "0", p]
+    stated: 0.75
+    interval: [0.531, 0.888]
+    format: ".2f"
+  - claim: III-C
+    what: "its flat-trained twin, the same pushes"
+    command: push_ceiling analysis/policies/ferl_walk_push_w0.2 analysis/policies/ferl_walk_w0.2 --reference-only --gait drake_ferl/configs/gait_fast.yaml --ceilings 50 --episodes 20
+    value: [policies, ferl_walk_w0.2, "0", p]
+    stated: 0.35
+    interval: [0.181, 0.567]
+    format: ".2f"
+  - claim: III-C
+    what: "the fast gait alone, the same pushes"
+    command: push_ceiling analysis/policies/ferl_walk_push_w0.2 analysis/policies/ferl_walk_w0.2 --reference-only --gait drake_ferl/configs/gait_fast.yaml --ceilings 50 --episodes 20
+    value: [policies, reference, "0", p]
+    stated: 0.0
+    interval: [0.0, 0.161]
+    format: ".2f"
+  - claim: III-A
+    what: "FERL w = 0.2 (default gait, seed 0): correlation of the joints with the reference"
+    command: gait_quality analysis/policies/ferl_w0.2 analysis/policies/plain_rl --reference-only --html-seconds 0
+    value: [policies, ferl_w0.2, reference_correlation]
+    stated: 0.953
+    interval: [0.9, 1.0]
+  - claim: III-A
+    what: "FERL w = 0.2: share of the command's power above 5 Hz (shaking)"
+    command: gait_quality analysis/policies/ferl_w0.2 analysis/policies/plain_rl --reference-only --html-seconds 0
+    value: [policies, ferl_w0.2, command_high_frequency_fraction]
+    stated: 0.018
+    interval: [0.0, 0.05]
+  - claim: III-A
+    what: "FERL w = 0.2: share of the time a servo is at its torque limit"
+    command: gait_quality analysis/policies/ferl_w0.2 analysis/policies/plain_rl --reference-only --html-seconds 0
+    value: [policies, ferl_w0.2, torque_saturated_fraction]
+    stated: 0.0
+    interval: [0.0, 0.05]
+  - claim: III-A
+    what: "plain RL (seed 0): correlation of the joints with the reference"
+    command: gait_quality analysis/policies/ferl_w0.2 analysis/policies/plain_rl --reference-only --html-seconds 0
+    value: [policies, plain_rl, reference_correlation]
+    stated: -0.020
+    interval: [-0.3, 0.3]
+  - claim: III-A
+    what: "plain RL: share of the command's power above 5 Hz (shaking)"
+    command: gait_quality analysis/policies/ferl_w0.2 analysis/policies/plain_rl --reference-only --html-seconds 0
+    value: [policies, plain_rl, command_high_frequency_fraction]
+    stated: 0.662
+    interval: [0.3, 1.0]
+  - claim: III-A
+    what: "plain RL: share of the time a servo is at its torque limit"
+    command: gait_quality analysis/policies/ferl_w0.2 analysis/policies/plain_rl --reference-only --html-seconds 0
+    value: [policies, plain_rl, torque_saturated_fraction]
+    stated: 0.867
+    interval: [0.5, 1.0]
+  - claim: III-A
+    what: "FERL w = 0.2: share of 10 episodes of 25 s it stays up"
+    command: evaluate analysis/policies/ferl_w0.2 --episodes 10
+    value: [mean, survived_fraction]
+    stated: 1.0
+    interval: [0.722, 1.0]
+    format: ".2f"
+  - claim: III-A
+    what: "FERL w = 0.2: mean forward speed [m/s]"
+    command: evaluate analysis/policies/ferl_w0.2 --episodes 10
+    value: [mean, mean_vx]
+    stated: 0.139
+    interval: [0.132, 0.146]
+  - claim: III-A
+    what: "plain RL: share of 10 episodes of 25 s it stays up"
+    command: evaluate analysis/policies/plain_rl --episodes 10
+    value: [mean, survived_fraction]
+    stated: 1.0
+    interval: [0.722, 1.0]
+    format: ".2f"
+  - claim: III-A
+    what: "plain RL: mean forward speed [m/s] (it stands and shuffles)"
+    command: evaluate analysis/policies/plain_rl --episodes 10
+    value: [mean, mean_vx]
+    stated: 0.013
+    interval: [-0.05, 0.05]
+  - claim: III-B
+    what: "FERL w = 0.2: paper steps until its smoothed training reward passes plain RL's best (113.9)"
+    command: curves analysis/policies/ferl_w0.2 analysis/policies/plain_rl --level-of plain_rl
+    value: [ferl_w0.2, paper_steps_to_level]
+    stated: 81920
+    interval: [0, 1000000]
+    format: ".0f"
+  - claim: III-B
+    what: "plain RL: paper steps until it reaches its own best"
+    command: curves analysis/policies/ferl_w0.2 analysis/policies/plain_rl --level-of plain_rl
+    value: [plain_rl, paper_steps_to_level]
+    stated: 4014080
+    interval: [2000000, 4014080]
+    format: ".0f"
+  - claim: III-B
+    what: "FERL w = 0.2: paper steps to 95 % of its maximum (the paper: 0.9 M)"
+    command: curves analysis/policies/ferl_w0.2 analysis/policies/plain_rl --level-of plain_rl
+    value: [ferl_w0.2, paper_steps_to_95pct_of_max]
+    stated: 3768320
+    interval: [3000000, 4014080]
+    format: ".0f"
+  - claim: III-C
+    what: "FERL w = 0.2 (default gait): share of 20 episodes that survive 25 s of pushes of 10-75 N once per cycle"
+    command: push_ceiling analysis/policies/ferl_w0.2 --reference-only --ceilings 75 --episodes 20
+    value: [policies, ferl_w0.2, "0", p]
+    stated: 0.85
+    interval: [0.64, 0.948]
+    format: ".2f"
+  - claim: III-C
+    what: "the default gait alone, the same pushes"
+    command: push_ceiling analysis/policies/ferl_w0.2 --reference-only --ceilings 75 --episodes 20
+    value: [policies, reference, "0", p]
+    stated: 0.0
+    interval: [0.0, 0.161]
+    format: ".2f"
