@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from drake_ferl.config import SimConfig
-from drake_ferl.figures import save_png
+from drake_ferl.figures import FIGURE_DPI, save_png
 from drake_ferl.robot import TRUNK_BODY, add_robot
 from drake_ferl.terrain import add_terrain
 
@@ -107,8 +107,10 @@ def render_strip(sim: SimConfig, positions: Sequence[np.ndarray], times: Sequenc
 
     renderer = SnapshotRenderer(sim)
     frames = [renderer.render(p) for p in positions]
-    width, height = FRAME_SIZE
-    fig, axes = plt.subplots(1, len(frames), figsize=(len(frames) * width / 100, height / 100 + 0.5),
+    width, height = FRAME_SIZE  # the strip is sized in inches at the figures' dpi, so that
+    inch = FIGURE_DPI  # each frame keeps its rendered pixels
+    fig, axes = plt.subplots(1, len(frames),
+                             figsize=(len(frames) * width / inch, height / inch + 0.5),
                              squeeze=False)
     for ax, frame, t in zip(axes[0], frames, times, strict=True):
         ax.imshow(frame)
