@@ -250,6 +250,7 @@ def test_sigterm_checkpoints_the_trainings_and_the_same_command_resumes(tmp_path
     assert (run / "evaluation.json").is_file()
 
 
+@pytest.mark.slow  # about 90 s: a real Ray instance runs the tiny grid again
 def test_ray_backend_writes_the_same_runs(tiny_sweep, tmp_path):
     ray = pytest.importorskip("ray")
     grid, local_out = tiny_sweep
