@@ -137,7 +137,7 @@ class MujocoEpisodes:
         self.trunk = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, TRUNK_BODY)
         self.size = self.ferl.plant.num_positions() + self.ferl.plant.num_velocities()
 
-    def _command(self, t: float, plant_state: np.ndarray, action: np.ndarray) -> np.ndarray:
+    def _command(self, t: float, action: np.ndarray) -> np.ndarray:
         """The servos' control (MuJoCo's actuator order) for q_cmd, v_cmd at time t."""
         n = self.ferl.robot.num_joints
         if self.ferl.reference is not None:
@@ -172,7 +172,7 @@ class MujocoEpisodes:
         steps = int(round(seconds / period))
         n = self.ferl.robot.num_joints
         start = trunk_state(self.ferl, None, state0)
-        ctrl = self._command(0.0, state0, np.zeros(n))  # before the first update, as in Drake
+        ctrl = self._command(0.0, np.zeros(n))  # before the first update, as in Drake
         terms: dict[str, float] = {}
         fall_time, end, max_x, reached = None, start, float(start.position[0]), False
         plant_state = state0
@@ -181,7 +181,7 @@ class MujocoEpisodes:
             action = np.zeros(n)
             if self.policy is not None:
                 action = np.clip(self.policy(self._observe(t_k, plant_state)), -1.0, 1.0)
-            new_ctrl = self._command(t_k, plant_state, action)
+            new_ctrl = self._command(t_k, action)
             for j in range(per_control):
                 t = t_k + j * h
                 self.data.ctrl[:] = ctrl

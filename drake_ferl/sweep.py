@@ -69,7 +69,7 @@ from drake_ferl.config import (
 from drake_ferl.evaluate import EvaluateConfig
 from drake_ferl.policy_io import CONFIG_FILE, MODEL_FILE
 from drake_ferl.runs import read_state
-from drake_ferl.train import read_progress
+from drake_ferl.train import read_progress, with_training_settings
 
 BACKENDS = ("local", "ray")
 TASKS = ("walk", "stairs")
@@ -211,17 +211,12 @@ def entry_train_config(config: SweepConfig, entry: SweepEntry, seed: int) -> Tra
     """What the entry's run with ``seed`` trains with: its YAML (the entry's or the grid's
     base_config), then the grid's settings, as train's flags (--task, --weight or
     --no-reference, --perturb, --gait, budget and layout) would apply them."""
-    base = expected_train_config(config, entry)
-    scenario = base.scenario
-    control = (with_overrides(scenario.control, weight=entry.weight) if entry.reference
-               else with_overrides(scenario.control, reference=False))
-    gait = load_config(GaitConfig, config.gait) if config.gait else scenario.gait
-    perturbation = (with_overrides(base.env.perturbation, enabled=True) if entry.perturb
-                    else base.env.perturbation)
-    env = with_overrides(base.env, task=entry.task, perturbation=perturbation)
-    return with_overrides(
-        base, scenario=dataclasses.replace(scenario, control=control, gait=gait), env=env,
-        timesteps=config.timesteps, n_envs=config.n_envs, workers=config.workers, seed=seed)
+    return with_training_settings(
+        expected_train_config(config, entry),
+        weight=entry.weight if entry.reference else None,
+        reference=None if entry.reference else False, gait=config.gait, perturb=entry.perturb,
+        task=entry.task, timesteps=config.timesteps, n_envs=config.n_envs,
+        workers=config.workers, seed=seed)
 
 
 def entry_config_file(config: SweepConfig, entry: SweepEntry) -> str | None:

@@ -370,17 +370,30 @@ def resolve_config(args: argparse.Namespace) -> TrainConfig:
         raise UsageError(f"--weight must be in [0, 1], got {args.weight}")
     if args.timesteps is not None and args.timesteps <= 0:
         raise UsageError(f"--timesteps must be > 0, got {args.timesteps}")
+    return with_training_settings(
+        config, weight=args.weight, reference=False if args.no_reference else None,
+        gait=args.gait, perturb=args.perturb, task=args.task, timesteps=args.timesteps,
+        n_envs=args.n_envs, workers=args.workers, seed=args.seed, init_from=args.init_from)
+
+
+def with_training_settings(config: TrainConfig, *, weight: float | None = None,
+                           reference: bool | None = None, gait: str | Path | None = None,
+                           perturb: bool = False, task: str | None = None,
+                           timesteps: int | None = None, n_envs: int | None = None,
+                           workers: int | None = None, seed: int | None = None,
+                           init_from: str | None = None) -> TrainConfig:
+    """``config`` with train's flag-level settings applied (None: keep the config's): the one
+    place both ``train``'s flags and the sweep's grid entries go through."""
     scenario = config.scenario
-    control = with_overrides(scenario.control, weight=args.weight,
-                             reference=False if args.no_reference else None)
-    gait = load_config(GaitConfig, args.gait) if args.gait else scenario.gait
-    perturbation = (with_overrides(config.env.perturbation, enabled=True) if args.perturb
+    control = with_overrides(scenario.control, weight=weight, reference=reference)
+    gait_config = load_config(GaitConfig, gait) if gait else scenario.gait
+    perturbation = (with_overrides(config.env.perturbation, enabled=True) if perturb
                     else config.env.perturbation)
-    env = with_overrides(config.env, task=args.task, perturbation=perturbation)
+    env = with_overrides(config.env, task=task, perturbation=perturbation)
     return with_overrides(
-        config, scenario=dataclasses.replace(scenario, control=control, gait=gait), env=env,
-        timesteps=args.timesteps, n_envs=args.n_envs, workers=args.workers, seed=args.seed,
-        init_from=args.init_from)
+        config, scenario=dataclasses.replace(scenario, control=control, gait=gait_config),
+        env=env, timesteps=timesteps, n_envs=n_envs, workers=workers, seed=seed,
+        init_from=init_from)
 
 
 def config_from_command(argv: list[str]) -> TrainConfig:

@@ -58,7 +58,7 @@ def test_the_servo_commands_are_the_drake_diagrams(runner):
             rollout.simulator.AdvanceTo(t + 1e-4)  # the update at t has happened
         desired = ferl.adder.desired_state_port.Eval(adder_context)
         q_d, v_d = desired[:n], desired[n:]
-        control = runner._command(t, None, np.zeros(n))
+        control = runner._command(t, np.zeros(n))
         assert np.allclose(control, q_d[order] + runner.kd_over_kp * v_d[order], atol=1e-12)
 
 
