@@ -36,7 +36,7 @@ from drake_ferl.config import (
 )
 from drake_ferl.evaluate import EvaluateConfig, evaluate_episodes, policies_under_test
 from drake_ferl.figures import save_png
-from drake_ferl.montecarlo import wilson_interval
+from drake_ferl.statistics import survival_summary
 
 DEFAULT_CEILINGS = (25.0, 50.0, 100.0, 150.0, 200.0, 300.0)
 
@@ -67,9 +67,7 @@ def summarize(results: dict[str, dict[float, dict]]) -> dict:
         for ceiling in sorted(by_ceiling):
             episodes = by_ceiling[ceiling]["episodes"]
             survived = sum(not e["fell"] for e in episodes)
-            rows.append({"ceiling": ceiling, "n": len(episodes), "survived": survived,
-                         "p": survived / len(episodes),
-                         "ci95": wilson_interval(survived, len(episodes)),
+            rows.append({"ceiling": ceiling, **survival_summary(survived, len(episodes)),
                          "mean_survival_time": float(np.mean([e["survival_time"]
                                                               for e in episodes])),
                          "mean_vx": float(np.mean([e["mean_vx"] for e in episodes]))})

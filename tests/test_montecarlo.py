@@ -28,8 +28,8 @@ from drake_ferl.montecarlo import (
     run_trial,
     sample_trial,
     trial_rng,
-    wilson_interval,
 )
+from drake_ferl.statistics import wilson_interval
 
 POLICY_DIR = Path(__file__).resolve().parent.parent / "analysis" / "policies" / "ferl_walk_w0.2"
 TRIALS = 4

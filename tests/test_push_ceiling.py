@@ -7,7 +7,7 @@ import json
 import pytest
 
 from drake_ferl import push_ceiling
-from drake_ferl.montecarlo import wilson_interval
+from drake_ferl.statistics import wilson_interval
 
 
 def test_summary_counts_survivors_per_ceiling():
