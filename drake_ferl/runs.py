@@ -20,12 +20,16 @@ A run folder holds everything needed to reproduce, evaluate and resume a run:
 from __future__ import annotations
 
 import json
+import math
 import os
 import shlex
 import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
+
+from drake_ferl.cli import write_csv
 from drake_ferl.config import PACKAGE_ROOT, TrainConfig, atomic_write_text, save_yaml
 from drake_ferl.policy_files import policy_paths, save_policy_files
 from drake_ferl.policy_io import CONFIG_FILE, MODEL_FILE, NORMALIZATION_FILE
@@ -96,3 +100,23 @@ def save_model_and_statistics(model, venv, run_dir: Path, steps: int | None = No
         os.replace(tmp_stats, stats_path)
         os.replace(tmp_model, model_path)
     return targets[-1][0]
+
+
+PROGRESS_COLUMNS = ("env_steps", "simulated_seconds", "paper_steps", "wall_seconds", "episodes",
+                    "mean_episode_reward", "mean_episode_seconds", "mean_forward_speed",
+                    "full_length_fraction", "push_force_max", "reached_goal_fraction",
+                    "stairs_rise")
+
+
+def write_progress(run_dir: Path, rows: list[dict]) -> None:
+    write_csv(run_dir / PROGRESS_FILE, {c: [r[c] for r in rows] for c in PROGRESS_COLUMNS})
+
+
+def read_progress(run_dir: Path) -> list[dict]:
+    path = run_dir / PROGRESS_FILE
+    if not path.exists() or path.stat().st_size == 0:
+        return []
+    table = np.atleast_1d(np.genfromtxt(path, delimiter=",", names=True))
+    names = table.dtype.names  # a run from before a column existed gets nan in it
+    return [{c: float(row[c]) if c in names else math.nan for c in PROGRESS_COLUMNS}
+            for row in table]

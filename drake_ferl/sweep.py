@@ -68,8 +68,8 @@ from drake_ferl.config import (
 )
 from drake_ferl.evaluate import EvaluateConfig
 from drake_ferl.policy_io import CONFIG_FILE, MODEL_FILE
-from drake_ferl.runs import read_state
-from drake_ferl.train import read_progress, with_training_settings
+from drake_ferl.runs import read_progress, read_state
+from drake_ferl.train import with_training_settings
 
 BACKENDS = ("local", "ray")
 TASKS = ("walk", "stairs")

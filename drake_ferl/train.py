@@ -13,34 +13,24 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import math
 import shutil
 import signal
 import sys
-import time
 from pathlib import Path
 
-import numpy as np
-from stable_baselines3.common.callbacks import BaseCallback
-
-from drake_ferl.cli import UsageError, describe, raise_keyboard_interrupt, run_main, write_csv
+from drake_ferl.cli import UsageError, describe, raise_keyboard_interrupt, run_main
 from drake_ferl.config import GaitConfig, TrainConfig, load_config, with_overrides
 from drake_ferl.policy_io import CONFIG_FILE, MODEL_FILE, NORMALIZATION_FILE
 from drake_ferl.runs import (
     PAPER_TIME_STEP,
-    PROGRESS_FILE,
     TENSORBOARD_DIR,
     append_command,
+    read_progress,
     read_state,
-    save_model_and_statistics,
     write_run_metadata,
     write_state,
 )
-
-PROGRESS_COLUMNS = ("env_steps", "simulated_seconds", "paper_steps", "wall_seconds", "episodes",
-                    "mean_episode_reward", "mean_episode_seconds", "mean_forward_speed",
-                    "full_length_fraction", "push_force_max", "reached_goal_fraction",
-                    "stairs_rise")
+from drake_ferl.training_callbacks import training_callbacks
 
 
 def build_vec_env(config: TrainConfig, stats_path: Path | None = None):
@@ -168,176 +158,6 @@ def warm_start(config: TrainConfig, run_dir: Path):
     return loaded, model
 
 
-class TrainingMonitor(BaseCallback):
-    """Progress bar, learning-curve CSV per PPO update, and periodic checkpoints."""
-
-    def __init__(self, run_dir: Path, config: TrainConfig, venv, rows: list[dict],
-                 state: dict) -> None:
-        super().__init__()
-        self.run_dir, self.config, self.venv = run_dir, config, venv
-        self.rows = rows
-        self.wall_offset = float(state.get("wall_seconds", 0.0))
-        pushes, curriculum = config.env.perturbation, config.push_curriculum
-        self.push_force_max = math.nan  # the strongest push now sampled (nan: no pushes)
-        if curriculum.enabled:
-            self.push_force_max = float(state.get("push_force_max", curriculum.start_force_max))
-        elif pushes.enabled:
-            self.push_force_max = pushes.force_max
-        stairs = config.stairs_curriculum
-        self.stairs_rise = math.nan  # the step height now trained on (nan: flat ground)
-        if stairs.enabled:
-            self.stairs_rise = float(state.get("stairs_rise", stairs.start_rise))
-        elif config.env.task == "stairs":
-            self.stairs_rise = config.scenario.sim.stairs.rise
-        self.period = config.scenario.sim.control_period
-        self.has_goal = config.env.goal_x(config.scenario.sim) is not None
-        self.episodes: list[tuple[float, float, float, bool]] = []
-        self.recent: list[float] = []
-        self.next_checkpoint = 0
-        self.trained_steps = 0  # env steps of the updates done (set after each update)
-        self.bar = None
-        self.start_steps = 0
-        self.start_wall = 0.0
-
-    def _on_training_start(self) -> None:
-        from tqdm import tqdm
-
-        self.start_steps = self.trained_steps = self.num_timesteps = self.model.num_timesteps
-        self.start_wall = time.perf_counter()
-        every = self.config.checkpoint_every
-        self.next_checkpoint = (self.num_timesteps // every + 1) * every
-        self.bar = tqdm(total=self.config.timesteps, initial=self.num_timesteps,
-                        unit="step", dynamic_ncols=True,
-                        mininterval=0.5 if sys.stderr.isatty() else 30.0)
-
-    def apply_curricula(self) -> None:
-        """Give the envs the curricula's current push ceiling and step height. Called before
-        ``learn``, whose first reset then starts the first episode with them."""
-        if self.config.push_curriculum.enabled:
-            self.venv.env_method("set_push_force_max", self.push_force_max)
-        if self.config.stairs_curriculum.enabled:
-            self.venv.env_method("set_stairs_rise", self.stairs_rise)
-
-    def _on_rollout_start(self) -> None:
-        # One torch thread while the envs step (policy inference is tiny), all of them for
-        # the PPO update: two threads halve Table I's update time here.
-        import torch
-
-        torch.set_num_threads(1)
-
-    def wall(self) -> float:
-        return self.wall_offset + time.perf_counter() - self.start_wall
-
-    def _on_step(self) -> bool:
-        return True  # RolloutPPO reports once per rollout, in _on_rollout_end
-
-    def _on_rollout_end(self) -> None:
-        """Take in the rollout's finished episodes and move the bar; then the update."""
-        import torch
-
-        rollout = self.locals["rollout"]
-        for episode in rollout.episodes:
-            seconds = episode["l"] * self.period
-            self.episodes.append((episode["r"], seconds, episode["x"] / seconds,
-                                  episode["reached_goal"]))
-            self.recent = (self.recent + [episode["r"]])[-20:]
-        steps = self.model.num_timesteps
-        self.bar.update(steps - self.bar.n)
-        rate = (steps - self.start_steps) / max(
-            time.perf_counter() - self.start_wall, 1e-9)
-        reward = np.mean(self.recent) if self.recent else float("nan")
-        curriculum = (f", pushes <= {self.push_force_max:.0f} N"
-                      if self.config.push_curriculum.enabled else "")
-        if self.config.stairs_curriculum.enabled:
-            curriculum += f", rise {1000 * self.stairs_rise:.1f} mm"
-        self.bar.set_postfix_str(
-            f"sim {steps * self.period:,.0f} s, ep reward {reward:.0f}, "
-            f"{rate:,.0f} steps/s{curriculum}")
-        torch.set_num_threads(self.config.ppo.torch_threads)
-
-    def on_update_end(self) -> None:
-        """After each PPO update (``RolloutPPO.update_listeners``): the learning-curve row of
-        the rollout it trained on, the curricula, and the checkpoints, all counting the steps
-        trained on so far."""
-        steps = self.num_timesteps = self.trained_steps = self.model.num_timesteps
-        sim_s = steps * self.period
-        full = self.config.env.episode_seconds - 1e-6
-        goal = math.nan
-        if self.episodes:
-            rewards, seconds, speeds, reached = (np.array(c) for c in zip(*self.episodes,
-                                                                            strict=True))
-            row_stats = (len(rewards), rewards.mean(), seconds.mean(), speeds.mean(),
-                         float(np.mean(seconds >= full)))
-            if self.has_goal:
-                goal = float(np.mean(reached))
-        else:
-            row_stats = (0, math.nan, math.nan, math.nan, math.nan)
-        self.rows.append(dict(zip(PROGRESS_COLUMNS, (
-            steps, sim_s, sim_s / PAPER_TIME_STEP, self.wall(), *row_stats,
-            self.push_force_max, goal, self.stairs_rise), strict=True)))
-        self.episodes = []
-        self._advance_curriculum(row_stats[4])
-        self._advance_stairs(goal)
-        write_progress(self.run_dir, self.rows)
-        # Numbered, but not at the budget's end: train() saves that checkpoint after learn.
-        numbered = self.next_checkpoint <= steps < self.config.timesteps
-        if numbered:
-            while self.next_checkpoint <= steps:
-                self.next_checkpoint += self.config.checkpoint_every
-        self.checkpoint(numbered=numbered)
-
-    def _advance_curriculum(self, full_length_fraction: float) -> None:
-        """Raise the push ceiling by one step after an update the policy coped with."""
-        curriculum = self.config.push_curriculum
-        ceiling = self.config.env.perturbation.force_max
-        if (curriculum.enabled and full_length_fraction >= curriculum.promote_at
-                and self.push_force_max < ceiling):
-            self.push_force_max = min(self.push_force_max + curriculum.step, ceiling)
-            self.venv.env_method("set_push_force_max", self.push_force_max)
-
-    def _advance_stairs(self, reached_goal_fraction: float) -> None:
-        """Raise the steps by one increment after an update in which enough episodes climbed."""
-        curriculum = self.config.stairs_curriculum
-        ceiling = self.config.scenario.sim.stairs.rise
-        if (curriculum.enabled and reached_goal_fraction >= curriculum.promote_at
-                and self.stairs_rise < ceiling):
-            self.stairs_rise = min(self.stairs_rise + curriculum.step, ceiling)
-            self.venv.env_method("set_stairs_rise", self.stairs_rise)
-
-    def state(self, finished: bool) -> dict:
-        state = {"env_steps": self.num_timesteps, "wall_seconds": self.wall(),
-                 "finished": finished}
-        if self.config.push_curriculum.enabled:
-            state["push_force_max"] = self.push_force_max
-        if self.config.stairs_curriculum.enabled:
-            state["stairs_rise"] = self.stairs_rise
-        return state
-
-    def checkpoint(self, numbered: bool) -> Path:
-        path = save_model_and_statistics(
-            self.model, self.venv, self.run_dir,
-            self.num_timesteps if numbered else None)
-        write_state(self.run_dir, self.state(finished=False))
-        return path
-
-    def _on_training_end(self) -> None:
-        self.bar.close()
-
-
-def write_progress(run_dir: Path, rows: list[dict]) -> None:
-    write_csv(run_dir / PROGRESS_FILE, {c: [r[c] for r in rows] for c in PROGRESS_COLUMNS})
-
-
-def read_progress(run_dir: Path) -> list[dict]:
-    path = run_dir / PROGRESS_FILE
-    if not path.exists() or path.stat().st_size == 0:
-        return []
-    table = np.atleast_1d(np.genfromtxt(path, delimiter=",", names=True))
-    names = table.dtype.names  # a run from before a column existed gets nan in it
-    return [{c: float(row[c]) if c in names else math.nan for c in PROGRESS_COLUMNS}
-            for row in table]
-
-
 def _parser() -> argparse.ArgumentParser:
     d = TrainConfig()
     p = argparse.ArgumentParser(prog="python -m drake_ferl.train", description=describe(__doc__))
@@ -463,14 +283,14 @@ def train(config: TrainConfig, run_dir: Path, resume: bool = False) -> int:
         print(f"{run_dir} has already trained {done:,} of {config.timesteps:,} steps")
         venv.close()
         return 0
-    monitor = TrainingMonitor(run_dir, config, venv, rows, state)
-    model.update_listeners.append(monitor.on_update_end)
+    callbacks, curve, checkpoints = training_callbacks(run_dir, config, venv, rows, state)
+    model.update_listeners.append(callbacks.on_update_end)
     trained_before = model.num_timesteps
-    monitor.apply_curricula()
+    callbacks.before_learning()
     previous = signal.signal(signal.SIGTERM, raise_keyboard_interrupt)
     interrupted = died = False
     try:
-        model.learn(remaining, callback=monitor, reset_num_timesteps=not resume,
+        model.learn(remaining, callback=callbacks, reset_num_timesteps=not resume,
                     tb_log_name="ppo")
     except KeyboardInterrupt:
         interrupted = True
@@ -479,12 +299,11 @@ def train(config: TrainConfig, run_dir: Path, resume: bool = False) -> int:
         interrupted = died = True
     finally:
         signal.signal(signal.SIGTERM, previous)
-        if monitor.bar is not None:
-            monitor.bar.close()
+        curve.close()
     # A rollout cut off by the interrupt was never trained on: count only the updates' steps.
-    model.num_timesteps = monitor.num_timesteps = max(monitor.trained_steps, trained_before)
-    path = monitor.checkpoint(numbered=True)
-    write_state(run_dir, monitor.state(finished=not interrupted))
+    model.num_timesteps = checkpoints.num_timesteps = max(checkpoints.trained_steps, trained_before)
+    path = checkpoints.save(numbered=True)
+    write_state(run_dir, checkpoints.state(finished=not interrupted))
     venv.close()
     if interrupted:
         print(f"{'stopped' if died else 'interrupted'} at {model.num_timesteps:,} steps; "
@@ -493,7 +312,7 @@ def train(config: TrainConfig, run_dir: Path, resume: bool = False) -> int:
         return WORKER_DIED_EXIT if died else 130
     sim_s = model.num_timesteps * config.scenario.sim.control_period
     print(f"trained {model.num_timesteps:,} env steps ({sim_s:,.0f} s simulated, "
-          f"{sim_s / PAPER_TIME_STEP / 1e6:.2f} M paper steps) in {monitor.wall() / 60:.1f} min; "
+          f"{sim_s / PAPER_TIME_STEP / 1e6:.2f} M paper steps) in {curve.clock.seconds() / 60:.1f} min; "
           f"run folder {run_dir}")
     return 0
 

@@ -16,8 +16,7 @@ import yaml
 
 from drake_ferl import sweep
 from drake_ferl.config import Scenario, TrainConfig, from_dict
-from drake_ferl.runs import PAPER_TIME_STEP, read_state
-from drake_ferl.train import read_progress
+from drake_ferl.runs import PAPER_TIME_STEP, read_progress, read_state
 
 SMALL_PPO = {"ppo": {"buffer_size": 64, "batch_size": 32, "hidden_units": 32, "n_epochs": 2},
              "checkpoint_every": 64}

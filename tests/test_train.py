@@ -16,6 +16,8 @@ from helpers import make_run_folder
 
 from drake_ferl import evaluate, train
 from drake_ferl.config import GaitConfig, TrainConfig, load_config
+from drake_ferl.runs import read_progress
+from drake_ferl.training_callbacks import training_callbacks
 
 SMALL = {"ppo": {"buffer_size": 64, "batch_size": 32, "hidden_units": 32, "n_epochs": 2},
          "checkpoint_every": 64}
@@ -60,7 +62,7 @@ def test_progress_counts_the_training_episodes_that_reach_the_top(tmp_path):
     run = tmp_path / "run"
     assert train.main(["--task", "stairs", "--timesteps", "64", "--n-envs", "1", "--config",
                        str(config), "--run-dir", str(run)]) == 0
-    row = train.read_progress(run)[-1]
+    row = read_progress(run)[-1]
     assert row["episodes"] == 64 and row["reached_goal_fraction"] == 1.0
     assert row["mean_episode_seconds"] == pytest.approx(0.02)
 
@@ -121,7 +123,7 @@ def test_interrupt_counts_only_trained_steps_and_resume_ends_at_the_budget(tmp_p
     assert process.returncode == 130, err
     assert "--resume" in err
     state = json.loads((run / "state.json").read_text())
-    rows_before = train.read_progress(run)
+    rows_before = read_progress(run)
     assert state["finished"] is False
     assert state["env_steps"] == rows_before[-1]["env_steps"] == 2048
     assert PPO.load(run / "model.zip", device="cpu").num_timesteps == 2048
@@ -130,7 +132,7 @@ def test_interrupt_counts_only_trained_steps_and_resume_ends_at_the_budget(tmp_p
     assert train.main(["--resume", str(run)]) == 0
     state = json.loads((run / "state.json").read_text())
     assert state["finished"] is True and state["env_steps"] == budget
-    steps = [row["env_steps"] for row in train.read_progress(run)]
+    steps = [row["env_steps"] for row in read_progress(run)]
     assert steps == [2048, 4096, 6144, 8192]  # one row per update, none counted twice
     assert PPO.load(run / "model.zip", device="cpu").num_timesteps == budget
     assert (run / "command.txt").read_text().count("drake_ferl.train") == 2
@@ -368,11 +370,11 @@ def test_stairs_curriculum_raises_the_steps_and_resumes(tmp_path):
     run = tmp_path / "run"
     assert train.main(["--timesteps", "128", "--n-envs", "1", "--config", str(config),
                        "--run-dir", str(run)]) == 0
-    rows = train.read_progress(run)
+    rows = read_progress(run)
     assert [r["stairs_rise"] for r in rows] == pytest.approx([0.002, 0.003])
     assert json.loads((run / "state.json").read_text())["stairs_rise"] == pytest.approx(0.004)
     assert train.main(["--resume", str(run), "--timesteps", "256"]) == 0
-    rows = train.read_progress(run)
+    rows = read_progress(run)
     assert [r["stairs_rise"] for r in rows] == pytest.approx([0.002, 0.003, 0.004, 0.004])
     from drake_ferl.curves import load_curve
 
@@ -390,8 +392,8 @@ def test_the_first_episode_already_climbs_the_curriculum_steps(tmp_path):
     config = from_dict(TrainConfig, {**SMALL, "n_envs": 1, "env": {"task": "stairs"},
                                      "stairs_curriculum": {"enabled": True}})
     venv = train.build_vec_env(config)
-    monitor = train.TrainingMonitor(tmp_path, config, venv, [], {"stairs_rise": 0.006})
-    monitor.apply_curricula()
+    callbacks, _, _ = training_callbacks(tmp_path, config, venv, [], {"stairs_rise": 0.006})
+    callbacks.before_learning()
     venv.reset()
     assert venv.get_attr("scenario")[0].sim.stairs.rise == 0.006
     venv.close()
