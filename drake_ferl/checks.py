@@ -1,17 +1,16 @@
-"""The result of one feasibility check, and how each named check describes it.
+"""A feasibility check as one object, and the result it returns.
 
-A check is a function that returns a ``CheckResult``; next to it, a describer registered with
-``@describes(name)`` turns that result into the report's one line of detail, so that a check's
-computation and its wording live together (the feasibility pass's six checks in
-``feasibility``, ``walks_alone`` in ``walk_alone``), and the report prints any check through
-``describe`` without knowing it.
+Each check is a ``Check`` subclass that holds everything about it: its ``name`` (the report's
+and the JSON's key), the ``unit`` of its margin, how it runs (``run``) and how it describes its
+result in the report's one line (``describe_result``). The six checks of the sampled cycle are
+in ``feasibility_checks``, ``walks_alone`` in ``walk_alone``. Defining a subclass registers
+it, so the report prints any result through ``describe`` without knowing its check.
 """
 
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable
-from typing import Any
+from typing import Any, ClassVar
 
 
 @dataclasses.dataclass(frozen=True)
@@ -36,27 +35,42 @@ class CheckResult:
         return data
 
 
+class Check:
+    """One check: its name, the unit of its margin, how it runs and how it reads."""
 
-_DESCRIBERS: dict[str, Callable[[CheckResult], str]] = {}
+    name: ClassVar[str]
+    unit: ClassVar[str]
+    registry: ClassVar[dict[str, type[Check]]] = {}
 
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        if "name" in cls.__dict__:  # a concrete check, not an intermediate base
+            Check.registry[cls.name] = cls
 
-def describes(name: str) -> Callable[[Callable[[CheckResult], str]], Callable[[CheckResult], str]]:
-    """Register the function that describes the results of check ``name``."""
-    def register(function: Callable[[CheckResult], str]) -> Callable[[CheckResult], str]:
-        _DESCRIBERS[name] = function
-        return function
+    @classmethod
+    def result(cls, feasible: bool, worst_margin: float | None, worst_time: float | None,
+               worst_phase: float | None, where: str, **extra: Any) -> CheckResult:
+        """This check's result (name and unit filled in)."""
+        return CheckResult(cls.name, bool(feasible), worst_margin, cls.unit, worst_time,
+                           worst_phase, where, extra=extra)
 
-    return register
+    @classmethod
+    def not_evaluated(cls, reason: str, **extra: Any) -> CheckResult:
+        """A failed result of a check that could not run, saying why."""
+        return CheckResult(cls.name, False, None, cls.unit, None, None, reason, evaluated=False,
+                           extra=extra)
+
+    @staticmethod
+    def describe_result(check: CheckResult) -> str:
+        """The report's detail of an evaluated result: its margin, where and when."""
+        return f"worst margin {check.worst_margin} {check.unit} ({check.where})"
 
 
 def describe(check: CheckResult) -> str:
-    """The report's detail for ``check`` (its margin, where and when)."""
+    """The report's detail for ``check``, in its own check's words."""
     if not check.evaluated:
         return f"not evaluated: {check.where}"
-    describer = _DESCRIBERS.get(check.name)
-    if describer is None:
-        return f"worst margin {check.worst_margin} {check.unit} ({check.where})"
-    return describer(check)
+    return Check.registry.get(check.name, Check).describe_result(check)
 
 
 def worst_at(check: CheckResult) -> str:

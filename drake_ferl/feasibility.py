@@ -22,13 +22,10 @@ is sampled densely and checked against the robot model in Drake:
   whether the simulated robot actually follows it without falling. Margin: trunk tilt to the
   fall threshold (rad).
 
-How the motion is posed: the reference gives the joint angles q_ref(t) and says which feet are
-on the ground (``FootPaths.left_swing/right_swing``). Each stance sole is fixed flat on the
-ground where it touched down, and the trunk, which stays level because the IK keeps the feet
-parallel to it, is placed so that the stance ankle sits at its fixed world point. As the
-stance foot moves backward in the trunk frame, the trunk moves forward in the world. The
-velocities and accelerations of this posed trajectory (floating base included) are central
-differences over the periodic sample grid.
+How the motion is posed (``gait_posing``): each stance sole is fixed flat where it touched
+down, and a level trunk is placed so that the stance ankles stay still; velocities and
+accelerations are central differences over the periodic sample grid. Each check is one object
+in ``feasibility_checks`` (``walks_alone`` in ``walk_alone``).
 
 Dynamics: Drake's inverse dynamics (gravity included) gives the generalized forces the motion
 needs. The trunk's six floating-base rows have no actuator, so the ground's wrenches at the
@@ -55,19 +52,33 @@ from typing import Any
 
 import numpy as np
 
-from drake_ferl.checks import CheckResult, describe, describes, worst_at
+from drake_ferl.checks import CheckResult, describe
 from drake_ferl.cli import UsageError, check_output_dir, check_writable, run_main, write_json
 from drake_ferl.config import GaitConfig, load_config, to_dict
-from drake_ferl.gait import FootPaths, SinusoidalGait
-from drake_ferl.kinematics import leg_ik
-from drake_ferl.robot import SIDES, LegGeometry, RobotModel, load_robot
+from drake_ferl.feasibility_checks import (
+    DYNAMIC_CHECKS,
+    KINEMATIC_CHECKS,
+    ZMP_MODELS,
+    SampledCycle,
+    loaded_feet,
+)
+from drake_ferl.gait import SinusoidalGait
+from drake_ferl.gait_posing import (
+    contact_wrenches,
+    evaluate_poses,
+    joint_references,
+    periodic_derivatives,
+    reach_margin,
+    stance_soles,
+    support_polygon,
+    trunk_positions,
+)
+from drake_ferl.robot import RobotModel, load_robot
 from drake_ferl.walk_alone import DEFAULT_SECONDS as WALK_SECONDS
 from drake_ferl.walk_alone import DEFAULT_SEEDS as WALK_SEEDS
-from drake_ferl.whole_body import WholeBodyModel, solve_contact_wrenches, whole_body_model
-from drake_ferl.zmp import cart_table_zmp, center_of_pressure, convex_hull, signed_distance
+from drake_ferl.whole_body import WholeBodyModel, whole_body_model
+from drake_ferl.zmp import cart_table_zmp, center_of_pressure, signed_distance
 
-CHECKS = ("reach", "kinematics", "joint_rates", "balance", "effort", "contact")
-ZMP_MODELS = ("multibody", "cart_table")
 SUPPORTS = ("contacts", "outline")
 DEFAULT_SAMPLES = 400
 MIN_SAMPLES = 40
@@ -162,9 +173,9 @@ class FeasibilityReport:
 def with_walk_check(report: FeasibilityReport, seconds: float = WALK_SECONDS,
                     seeds: Sequence[int] = WALK_SEEDS) -> FeasibilityReport:
     """The report plus the simulated ``walks_alone`` check (drake_ferl.walk_alone)."""
-    from drake_ferl.walk_alone import walk_alone_check
+    from drake_ferl.walk_alone import WalksAlone
 
-    check = walk_alone_check(report.config, seconds, tuple(seeds))
+    check = WalksAlone().run(report.config, seconds, tuple(seeds))
     return dataclasses.replace(report, checks={**report.checks, check.name: check})
 
 
@@ -180,157 +191,6 @@ def _json_safe(value: Any) -> Any:
         return None
     return value
 
-
-@describes("reach")
-def _describe_reach(check: CheckResult) -> str:
-    x = check.extra
-    text = f"reach margin {check.worst_margin:.1f} mm {worst_at(check)}"
-    if x["unreachable_samples"]:
-        text += f"; {x['unreachable_samples']} of {x['samples']} ankle targets out of reach"
-    return text
-
-
-@describes("kinematics")
-def _describe_kinematics(check: CheckResult) -> str:
-    return (f"joint-limit margin {check.worst_margin:.3f} rad "
-            f"({check.extra['worst_margin_deg']:.1f} deg) {worst_at(check)}")
-
-
-@describes("joint_rates")
-def _describe_joint_rates(check: CheckResult) -> str:
-    x = check.extra
-    return (f"margin {check.worst_margin:.2f} rad/s (|qdot| {x['peak']:.2f} of "
-            f"{x['limit']:.2f}) {worst_at(check)}")
-
-
-@describes("balance")
-def _describe_balance(check: CheckResult) -> str:
-    x = check.extra
-    text = (f"ZMP margin {check.worst_margin:.1f} mm {worst_at(check)}; {x['outside_samples']} "
-            f"samples outside; {x['other_model'].replace('_', '-')} ZMP "
-            f"{x['other_model_worst_margin']:.1f} mm")
-    if x["no_zmp_samples"]:
-        text += f"; no ZMP at {x['no_zmp_samples']} samples (the ground would have to pull)"
-    return text
-
-
-@describes("effort")
-def _describe_effort(check: CheckResult) -> str:
-    x = check.extra
-    return (f"torque margin {check.worst_margin:.3f} N m (|tau| {x['peak']:.3f} of "
-            f"{x['limit']:.3f}) {worst_at(check)}")
-
-
-@describes("contact")
-def _describe_contact(check: CheckResult) -> str:
-    x = check.extra
-    text = (f"min normal force {check.worst_margin:.2f} N {worst_at(check)}; friction needed "
-            f"{x['max_friction_ratio']:.2f} (sole mu {x['sole_friction']:.2f}")
-    if x["max_friction_ratio"] > x["sole_friction"]:
-        text += f", exceeded at {x['max_friction_ratio_time']:.3f} s: the sole would slip; "
-        text += "not part of the verdict"
-    return text + ")"
-
-
-# --- kinematics ------------------------------------------------------------------------------
-
-def reach_margin(p_T_ankle: np.ndarray, leg: LegGeometry) -> np.ndarray:
-    """How far (m) each ankle target lies inside the leg's reach; negative when out of reach.
-
-    The same geometry as ``kinematics.leg_ik``: the hip-pitch to ankle-pitch distance d must be
-    within [|thigh - shank|, thigh + shank] and the ankle below the hip by more than the two
-    brackets' drop. The margin is the smallest of those slacks.
-    """
-    v = np.asarray(p_T_ankle, dtype=float) - leg.p_T_hip
-    r = np.hypot(v[..., 1], v[..., 2])
-    w_z = -r + leg.bracket_drop
-    d = np.hypot(v[..., 0], w_z)
-    slack = np.stack([leg.reach - d, d - abs(leg.thigh - leg.shank), -w_z, -v[..., 2]], axis=-1)
-    return slack.min(axis=-1)
-
-
-def _joint_references(paths: FootPaths, robot: RobotModel) -> tuple[np.ndarray, np.ndarray]:
-    """q_ref (N, 10), NaN where the IK refuses a target, and the reachable mask (N, 2)."""
-    n = len(paths.time)
-    q = np.full((n, robot.num_joints), np.nan)
-    ok = np.ones((n, 2), dtype=bool)
-    for k, side in enumerate(SIDES):
-        targets, leg, cols = getattr(paths, side), robot.legs[side], robot.leg_slice(side)
-        try:
-            q[:, cols] = leg_ik(targets, leg)
-        except ValueError:  # the IK is the authority: ask it target by target
-            for i in range(n):
-                try:
-                    q[i, cols] = leg_ik(targets[i], leg)
-                except ValueError:
-                    ok[i, k] = False
-    return q, ok
-
-
-# --- posing ----------------------------------------------------------------------------------
-
-def trunk_positions(paths: FootPaths, stance: np.ndarray, sole_drop: float) -> tuple[np.ndarray, float]:
-    """World positions p_WT (N, 3) of a level trunk that keep every stance ankle still.
-
-    ``paths`` give the ankle points in the trunk frame, ``stance`` (N, 2) which feet are on
-    the ground. A foot's world point is fixed when it touches down; the trunk follows the feet
-    that stay on the ground from one sample to the next (their mean in double support).
-    The first sample puts the trunk above the world origin with the stance soles on z = 0
-    (``sole_drop`` is the ankle point's height above the sole). Returns the positions and the
-    largest disagreement (m) between two stance feet about where the trunk is: the gait's
-    slip, zero when both stance feet move together in the trunk frame.
-    """
-    feet = np.stack([paths.left, paths.right], axis=1)  # (N, 2, 3)
-    n = len(feet)
-    p_WT = np.zeros((n, 3))
-    first = np.flatnonzero(stance[0])
-    p_WT[0, 2] = sole_drop - feet[0, first, 2].mean()
-    anchor = p_WT[0] + feet[0]  # world ankle points (valid for stance feet)
-    anchor[:, 2] = sole_drop
-    slip = 0.0
-    for i in range(1, n):
-        staying = np.flatnonzero(stance[i] & stance[i - 1])
-        if len(staying):
-            estimates = anchor[staying] - feet[i, staying]
-            p_WT[i] = estimates.mean(axis=0)
-            slip = max(slip, float(np.ptp(estimates, axis=0).max()))
-        else:  # a hand-over in one sample: keep the trunk's last velocity
-            p_WT[i] = p_WT[i - 1] + (p_WT[i - 1] - p_WT[i - 2] if i >= 2 else 0.0)
-        for k in np.flatnonzero(stance[i] & ~stance[i - 1]):
-            anchor[k] = p_WT[i] + feet[i, k]
-            anchor[k, 2] = sole_drop
-    return p_WT, slip
-
-
-def _periodic_derivatives(x: np.ndarray, dt: float, drift: np.ndarray | float = 0.0
-                          ) -> tuple[np.ndarray, np.ndarray]:
-    """First and second central differences of samples x (N, ...) of a periodic signal whose
-    value grows by ``drift`` every period (x(t + T) = x(t) + drift)."""
-    after = np.roll(x, -1, axis=0)
-    before = np.roll(x, 1, axis=0)
-    after[-1] = x[0] + drift
-    before[0] = x[-1] - drift
-    return (after - before) / (2 * dt), (after - 2 * x + before) / dt**2
-
-
-def _stance(paths: FootPaths) -> np.ndarray:
-    """Which soles are on the ground (N, 2): the feet not swinging; when the flags say both
-    swing (a one-sample hand-over with no double support), the lower foot."""
-    stance = np.stack([~paths.left_swing, ~paths.right_swing], axis=1)
-    none = ~stance.any(axis=1)
-    if none.any():
-        lower = np.where(paths.left[:, 2] <= paths.right[:, 2], 0, 1)
-        stance[none, lower[none]] = True
-    return stance
-
-
-def _phase_name(stance_row: np.ndarray) -> str:
-    if stance_row.all():
-        return "double support"
-    return f"{'left' if stance_row[0] else 'right'} single support"
-
-
-# --- the checks ------------------------------------------------------------------------------
 
 def check_gait(config: GaitConfig, robot: RobotModel | None = None, samples: int = DEFAULT_SAMPLES,
                *, model: WholeBodyModel | None = None, zmp_model: str = "multibody",
@@ -359,19 +219,18 @@ def check_gait(config: GaitConfig, robot: RobotModel | None = None, samples: int
     t = gait.sample_cycle(samples)
     t0, dt = float(t[0]), period / samples
     paths = gait.foot_paths(t)
-    stance = _stance(paths)
-    cycle_time = t - t0
-
-    def where(i: int, extra: str = "") -> tuple[float, float, str]:
-        label = _phase_name(stance[i]) + (f", {extra}" if extra else "")
-        return float(cycle_time[i]), float(cycle_time[i] / period), label
-
-    q, reachable = _joint_references(paths, robot)
+    stance = stance_soles(paths)
+    q, reachable = joint_references(paths, robot)
     margins = np.stack([reach_margin(paths.left, robot.legs["left"]),
                         reach_margin(paths.right, robot.legs["right"])], axis=1)
-    trace_base = dict(time=cycle_time, gait_time=t, stance=stance, q=q, reach_margin=margins)
-    checks: dict[str, CheckResult] = {"reach": _reach(margins, reachable, where, samples),
-                                      "kinematics": _joint_limits(q, reachable, robot, where)}
+    cycle = SampledCycle(period, t - t0, stance, q, reachable, margins, robot, zmp_model=zmp_model)
+    trace_base = dict(time=cycle.time, gait_time=t, stance=stance, q=q, reach_margin=margins)
+    checks = {check.name: check.run(cycle) for check in KINEMATIC_CHECKS}
+
+    def report(trace: CycleTrace) -> FeasibilityReport:
+        return FeasibilityReport(config, checks, trace, samples, t0, zmp_model, support,
+                                 _time.perf_counter() - start, robot)
+
     qdot_ref, reason = None, "some ankle targets are out of reach (see reach)"
     if reachable.all():
         try:  # the rates' central differences step 10 us either side of each sample
@@ -380,231 +239,46 @@ def check_gait(config: GaitConfig, robot: RobotModel | None = None, samples: int
             reason = "the gait sits on the edge of reach: just beside a sample it is unreachable"
             checks["reach"] = dataclasses.replace(checks["reach"], feasible=False)
     if qdot_ref is None:
-        for name in CHECKS[2:]:
-            checks[name] = CheckResult(name, False, None, _UNITS[name], None, None, reason,
-                                       evaluated=False)
-        return FeasibilityReport(config, checks, CycleTrace(**trace_base), samples, t0, zmp_model,
-                                 support, _time.perf_counter() - start, robot)
-
-    checks["joint_rates"] = _joint_rates(qdot_ref, robot, where)
+        checks.update({check.name: check.not_evaluated(reason) for check in DYNAMIC_CHECKS})
+        return report(CycleTrace(**trace_base))
 
     # Pose the floating-base trajectory and differentiate it over the periodic grid.
     leg = robot.legs["left"]
     t_ext = np.append(t, t0 + period)
     paths_ext = gait.foot_paths(t_ext)
-    p_WT_ext, slip = trunk_positions(paths_ext, _stance(paths_ext), leg.sole_drop)
+    p_WT_ext, slip = trunk_positions(paths_ext, stance_soles(paths_ext), leg.sole_drop)
     p_WT, drift = p_WT_ext[:-1], p_WT_ext[-1] - p_WT_ext[0]
-    v_WT, a_WT = _periodic_derivatives(p_WT, dt, drift)
-    qdot, qddot = _periodic_derivatives(q, dt)
+    v_WT, a_WT = periodic_derivatives(p_WT, dt, drift)
+    qdot, qddot = periodic_derivatives(q, dt)
 
-    posed = _evaluate_poses(model, p_WT, v_WT, a_WT, q, qdot, qddot)
-    wrench, torque = _contact_wrenches(posed.tau_id, posed.jacobian, stance, model)
+    posed = evaluate_poses(model, p_WT, v_WT, a_WT, q, qdot, qddot)
+    wrench, torque = contact_wrenches(posed.tau_id, posed.jacobian, stance, model)
     normal = wrench[:, :, 5]
-    loaded = np.abs(wrench).sum(axis=-1) > 0
+    loaded = loaded_feet(wrench)
     points, centers = posed.sole_points, posed.sole_centers
 
     # The multibody ZMP: the centre of pressure of the ground wrenches (the same for any split).
     zmp = np.array([center_of_pressure(centers[i, loaded[i]], wrench[i, loaded[i]])[0]
                     for i in range(samples)])
-    _, a_com = _periodic_derivatives(posed.com, dt, drift)
+    _, a_com = periodic_derivatives(posed.com, dt, drift)
     zmp_ct = cart_table_zmp(posed.com, a_com, float(-model.gravity[2]))
     outline = support == "outline"
-    polygons = [_support_polygon(points[i], stance[i], model, outline) for i in range(samples)]
+    polygons = [support_polygon(points[i], stance[i], model, outline) for i in range(samples)]
     # NaN where there is no ZMP: the ground would have to pull the robot down.
     margin_mb = np.array([signed_distance(zmp[i], polygons[i]) if np.isfinite(zmp[i]).all()
                           else np.nan for i in range(samples)])
     margin_ct = np.array([signed_distance(zmp_ct[i], polygons[i]) for i in range(samples)])
     used, other = (margin_mb, margin_ct) if zmp_model == "multibody" else (margin_ct, margin_mb)
-    sole_height = float(np.abs(points[:, :, :, 2][stance]).max())
-    checks["balance"] = _balance(used, other, zmp_model, slip, sole_height, where)
-    checks["effort"] = _effort(torque, robot, where)
-    checks["contact"] = _contact(wrench, normal, loaded, stance, model, where)
-
-    trace = CycleTrace(**trace_base, qdot=qdot_ref, p_WT=p_WT, com=posed.com, zmp=zmp,
-                       zmp_cart_table=zmp_ct, support=polygons, balance_margin=used,
-                       torque=torque, normal_force=np.where(loaded, normal, 0.0), wrench=wrench,
-                       sole_centers=centers, sole_points=points, v=posed.v, vdot=posed.vdot)
-    return FeasibilityReport(config, checks, trace, samples, t0, zmp_model, support,
-                             _time.perf_counter() - start, robot)
-
-
-@dataclasses.dataclass(frozen=True)
-class _Poses:
-    """What Drake says about each posed sample."""
-
-    com: np.ndarray  # (N, 3) p_WCcm
-    tau_id: np.ndarray  # (N, nv) M vdot + C v - tau_g
-    jacobian: np.ndarray  # (N, 2, 6, nv) sole-centre Jacobians, [left, right]
-    sole_points: np.ndarray  # (N, 2, k, 3) contact points in the world
-    sole_centers: np.ndarray  # (N, 2, 3)
-    v: np.ndarray  # (N, nv)
-    vdot: np.ndarray  # (N, nv)
-
-
-def _evaluate_poses(model: WholeBodyModel, p_WT, v_WT, a_WT, q, qdot, qddot) -> _Poses:
-    """Pose the plant at every sample and collect CoM, inverse dynamics and sole Jacobians."""
-    n, nv = len(q), model.num_velocities
-    k_points = len(model.soles["left"].p_F_points)
-    out = _Poses(com=np.zeros((n, 3)), tau_id=np.zeros((n, nv)), jacobian=np.zeros((n, 2, 6, nv)),
-                 sole_points=np.zeros((n, 2, k_points, 3)), sole_centers=np.zeros((n, 2, 3)),
-                 v=np.zeros((n, nv)), vdot=np.zeros((n, nv)))
-    for i in range(n):
-        model.set_state(p_WT[i], q[i], v_WT[i], qdot[i])
-        out.com[i] = model.com()
-        out.v[i] = model.plant.GetVelocities(model.context)
-        out.vdot[i] = model.generalized_acceleration(a_WT[i], qddot[i])
-        out.tau_id[i] = model.inverse_dynamics(out.vdot[i])
-        for k, side in enumerate(SIDES):
-            out.jacobian[i, k] = model.sole_jacobian(side)
-            out.sole_points[i, k], out.sole_centers[i, k] = model.sole_points_world(side)
-    return out
-
-
-_UNITS = {"reach": "mm", "kinematics": "rad", "joint_rates": "rad/s", "balance": "mm", "effort": "N m",
-          "contact": "N"}
-
-
-def _support_polygon(points: np.ndarray, stance_row: np.ndarray, model: WholeBodyModel,
-                     outline: bool) -> np.ndarray:
-    """Convex hull (CCW) of the stance soles' contact points, or of their outlines."""
-    pts = points[stance_row].reshape(-1, 3)[:, :2]
-    if outline:  # the spheres' outer extent: each point pushed out by the radius along x and y
-        radius = model.sole_radius
-        offsets = np.array([[dx, dy] for dx in (-radius, radius) for dy in (-radius, radius)])
-        pts = (pts[:, None, :] + offsets[None]).reshape(-1, 2)
-    return convex_hull(pts)
-
-
-def _contact_wrenches(tau_id: np.ndarray, jac: np.ndarray, stance: np.ndarray,
-                      model: WholeBodyModel) -> tuple[np.ndarray, np.ndarray]:
-    """Ground wrenches (N, 2, 6) at both sole centres (zero for an unloaded foot) and joint
-    torques (N, 10). In double support the least-torque split is used when both feet push;
-    otherwise the one-foot solution with the smaller torques whose foot pushes (or, if none
-    does, the one whose normal force is the least negative)."""
-    n = len(tau_id)
-    wrench = np.zeros((n, 2, 6))
-    torque = np.zeros((n, len(model.v_joints)))
-    args = (model.v_base, model.v_joints)
-    single = {}
-    for k in range(2):
-        F, u = solve_contact_wrenches(tau_id, jac[:, k:k + 1], *args)
-        single[k] = (F[:, 0], u)
-        rows = stance[:, k] & ~stance[:, 1 - k]
-        wrench[rows, k], torque[rows] = F[rows, 0], u[rows]
-    both = stance.all(axis=1)
-    if both.any():
-        F, u = solve_contact_wrenches(tau_id[both], jac[both], *args)
-        idx = np.flatnonzero(both)
-        for j, i in enumerate(idx):
-            if (F[j, :, 5] > 0).all():
-                wrench[i], torque[i] = F[j], u[j]
-                continue
-            options = [(k, single[k][0][i], single[k][1][i]) for k in range(2)]
-            pushing = [o for o in options if o[1][5] > 0]
-            if pushing:
-                k, Fk, uk = min(pushing, key=lambda o: float(o[2] @ o[2]))
-            else:
-                k, Fk, uk = max(options, key=lambda o: float(o[1][5]))
-            wrench[i, k], torque[i] = Fk, uk
-    return wrench, torque
-
-
-def _reach(margins, reachable, where, samples) -> CheckResult:
-    flat = margins.min(axis=1)
-    i = int(np.argmin(flat))
-    leg = SIDES[int(np.argmin(margins[i]))]
-    unreachable = int((~reachable.all(axis=1)).sum())
-    return CheckResult("reach", unreachable == 0, float(1e3 * flat[i]), "mm", *where(i, f"{leg} leg"),
-                       extra={"unreachable_samples": unreachable, "samples": samples,
-                              "worst_leg": leg})
-
-
-def _joint_limits(q, reachable, robot, where) -> CheckResult:
-    ok = reachable.all(axis=1)
-    unreachable = int((~ok).sum())
-    if not ok.any():
-        return CheckResult("kinematics", False, None, "rad", None, None,
-                           "no ankle target of the cycle is reachable (see reach)", evaluated=False,
-                           extra={"unreachable_samples": unreachable})
-    slack = np.where(ok[:, None], np.minimum(q - robot.lower, robot.upper - q), np.inf)
-    i, j = np.unravel_index(int(np.argmin(slack)), slack.shape)
-    worst = float(slack[i, j])
-    label = robot.joint_names[j] + (f"; {unreachable} unreachable samples left out (see reach)"
-                                    if unreachable else "")
-    return CheckResult("kinematics", bool(unreachable == 0 and worst >= 0), worst, "rad",
-                       *where(i, label), extra={"worst_margin_deg": float(np.degrees(worst)),
-                                                "worst_joint": robot.joint_names[j],
-                                                "unreachable_samples": unreachable})
-
-
-def _joint_rates(qdot, robot, where) -> CheckResult:
-    slack = robot.velocity_limit - np.abs(qdot)
-    i, j = np.unravel_index(int(np.argmin(slack)), slack.shape)
-    worst = float(slack[i, j])
-    return CheckResult("joint_rates", worst >= 0, worst, "rad/s", *where(i, robot.joint_names[j]),
-                       extra={"peak": float(abs(qdot[i, j])),
-                              "limit": float(robot.velocity_limit[j]),
-                              "worst_joint": robot.joint_names[j]})
-
-
-def _balance(used, other, zmp_model, slip, sole_height, where) -> CheckResult:
-    no_zmp = int(np.isnan(used).sum())
-    extra = {
-        "outside_samples": int((used < 0).sum()),
-        "no_zmp_samples": no_zmp,  # the total normal force would be <= 0: no ZMP exists
-        "zmp_model": zmp_model,
-        "other_model": ZMP_MODELS[1 - ZMP_MODELS.index(zmp_model)],
-        "other_model_worst_margin": _nan_min(1e3 * other),
-        "stance_slip_mm": 1e3 * slip,
-        "stance_sole_height_mm": 1e3 * sole_height,
-    }
-    if no_zmp == len(used):
-        return CheckResult("balance", False, None, "mm", None, None,
-                           "the ground would have to pull the robot at every sample",
-                           evaluated=False, extra=extra)
-    i = int(np.nanargmin(used))
-    worst_mm = float(1e3 * used[i])
-    return CheckResult("balance", bool(worst_mm >= 0 and no_zmp == 0), worst_mm, "mm", *where(i),
-                       extra=extra)
-
-
-def _nan_min(x: np.ndarray) -> float | None:
-    finite = x[np.isfinite(x)]
-    return float(finite.min()) if len(finite) else None
-
-
-def _effort(torque, robot, where) -> CheckResult:
-    slack = robot.effort_limit - np.abs(torque)
-    i, j = np.unravel_index(int(np.argmin(slack)), slack.shape)
-    worst = float(slack[i, j])
-    return CheckResult("effort", worst >= 0, worst, "N m", *where(i, robot.joint_names[j]),
-                       extra={"peak": float(abs(torque[i, j])), "limit": float(robot.effort_limit[j]),
-                              "worst_joint": robot.joint_names[j],
-                              "peak_per_joint": {n: float(np.abs(torque[:, k]).max())
-                                                 for k, n in enumerate(robot.joint_names)}})
-
-
-def _contact(wrench, normal, loaded, stance, model, where) -> CheckResult:
-    # Every loaded foot must push; a sample where no split lets every loaded foot push shows
-    # its (negative) normal force.
-    per_sample = np.where(loaded, normal, np.inf).min(axis=1)
-    i = int(np.argmin(per_sample))
-    k = int(np.argmin(np.where(loaded[i], normal[i], np.inf)))
-    worst = float(per_sample[i])
-    tangential = np.hypot(wrench[:, :, 3], wrench[:, :, 4])
-    ratio = np.where(loaded & (normal > 0), tangential / np.where(normal > 0, normal, 1.0), 0.0)
-    i_r = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
-    total = np.where(loaded, normal, 0.0).sum(axis=1)
-    return CheckResult("contact", worst > 0, worst, "N", *where(i, f"{SIDES[k]} foot"), extra={
-        "max_friction_ratio": float(ratio[i_r]),
-        "max_friction_ratio_time": where(int(i_r[0]))[0],
-        "sole_friction": float(min(s.friction for s in model.soles.values())),
-        "total_normal_force_range": [float(total.min()), float(total.max())],
-        "weight": float(model.mass * -model.gravity[2]),
-        "double_support_one_foot_samples": int((stance.all(axis=1) & ~loaded.all(axis=1)).sum()),
-    })
-
-
+    cycle = dataclasses.replace(
+        cycle, qdot=qdot_ref, balance_margin=used, other_balance_margin=other, slip=slip,
+        sole_height=float(np.abs(points[:, :, :, 2][stance]).max()), torque=torque,
+        wrench=wrench, model=model)
+    checks.update({check.name: check.run(cycle) for check in DYNAMIC_CHECKS})
+    return report(CycleTrace(**trace_base, qdot=qdot_ref, p_WT=p_WT, com=posed.com, zmp=zmp,
+                             zmp_cart_table=zmp_ct, support=polygons, balance_margin=used,
+                             torque=torque, normal_force=np.where(loaded, normal, 0.0),
+                             wrench=wrench, sole_centers=centers, sole_points=points, v=posed.v,
+                             vdot=posed.vdot))
 
 
 def _main(args: argparse.Namespace) -> int:

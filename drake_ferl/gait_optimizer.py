@@ -44,8 +44,10 @@ from typing import Any
 import numpy as np
 
 from drake_ferl.config import ConfigError, GaitConfig, to_dict
-from drake_ferl.feasibility import CHECKS, MIN_SAMPLES, FeasibilityReport, check_gait, reach_margin
+from drake_ferl.feasibility import MIN_SAMPLES, FeasibilityReport, check_gait
+from drake_ferl.feasibility_checks import CHECKS
 from drake_ferl.gait import SinusoidalGait
+from drake_ferl.gait_posing import reach_margin
 from drake_ferl.whole_body import WholeBodyModel
 
 FREE_PARAMETERS = ("period", "step_height", "stance_width", "stance_height", "stance_x",

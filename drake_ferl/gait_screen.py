@@ -32,7 +32,8 @@ import numpy as np
 
 from drake_ferl.cli import UsageError, describe, run_main, write_json
 from drake_ferl.config import GaitConfig, atomic_write_bytes, atomic_write_text
-from drake_ferl.feasibility import CHECKS, DEFAULT_SAMPLES, check_gait
+from drake_ferl.feasibility import DEFAULT_SAMPLES, check_gait
+from drake_ferl.feasibility_checks import CHECKS
 
 PROG = "python -m drake_ferl.gait_screen"
 
@@ -97,7 +98,7 @@ def screen(box: ScreenBox, settings: ScreenSettings, progress=print) -> dict:
     """Run the three stages (see the module docstring); returns everything they measured."""
     from tqdm import tqdm
 
-    from drake_ferl.walk_alone import walk_alone_check
+    from drake_ferl.walk_alone import WalksAlone
     from drake_ferl.whole_body import whole_body_model
 
     rng = np.random.default_rng(settings.seed)
@@ -118,7 +119,7 @@ def screen(box: ScreenBox, settings: ScreenSettings, progress=print) -> dict:
     seeds = tuple(range(settings.walk_seeds))
     walkers = []
     for row in tqdm(feasible, desc="stage 2: walks alone", unit="gait"):
-        check = walk_alone_check(row["config"], settings.walk_seconds, seeds)
+        check = WalksAlone().run(row["config"], settings.walk_seconds, seeds)
         row["walks"] = check.feasible
         row["walk_margin_deg"] = check.extra["worst_margin_deg"]
         if check.feasible:
@@ -130,7 +131,7 @@ def screen(box: ScreenBox, settings: ScreenSettings, progress=print) -> dict:
     for row in tqdm(chosen[:settings.verify], desc="stage 3: verify", unit="gait"):
         config = rounded(row["config"])
         report = check_gait(config, model=model, samples=DEFAULT_SAMPLES)
-        check = walk_alone_check(config, settings.verify_seconds,
+        check = WalksAlone().run(config, settings.verify_seconds,
                                  tuple(range(settings.verify_seeds)))
         verified.append({"index": row["index"], "gait": dataclasses.asdict(config),
                          "nominal_speed": config.nominal_speed, "feasible": report.feasible,

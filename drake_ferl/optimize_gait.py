@@ -373,9 +373,9 @@ def _walk_check(args: argparse.Namespace, result: OptimizationResult) -> dict:
     planned motion only: the first optimised gaits passed them and fell within 2 s alone)."""
     if args.walk_seconds == 0 or not result.feasible:
         return {}
-    from drake_ferl.walk_alone import walk_alone_check
+    from drake_ferl.walk_alone import WalksAlone
 
-    check = walk_alone_check(result.config, args.walk_seconds, tuple(range(args.walk_seeds)))
+    check = WalksAlone().run(result.config, args.walk_seconds, tuple(range(args.walk_seeds)))
     x = check.extra
     print(f"walks_alone: {'PASS' if check.feasible else 'FAIL'} - {x['survived']} of "
           f"{x['rollouts']} rollouts of {x['seconds']:g} s stay up ({check.where})")

@@ -20,12 +20,11 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from drake_ferl.checks import CheckResult, describes
+from drake_ferl.checks import Check, CheckResult
 from drake_ferl.config import GaitConfig, Scenario
 
 DEFAULT_SECONDS = 10.0  # simulated per rollout: about 13 cycles of the default gait after its ramp
 DEFAULT_SEEDS = (0, 1, 2)
-CHECK_NAME = "walks_alone"
 
 
 @dataclasses.dataclass(frozen=True)
@@ -70,37 +69,41 @@ def rollout_reference(gait: GaitConfig, seconds: float = DEFAULT_SECONDS,
     return results
 
 
-def walk_alone_check(gait: GaitConfig, seconds: float = DEFAULT_SECONDS,
-                     seeds: Sequence[int] = DEFAULT_SEEDS, scenario: Scenario | None = None):
-    """The ``walks_alone`` CheckResult of a gait (see the module docstring)."""
-    base = scenario or Scenario()
-    rollouts = rollout_reference(gait, seconds, seeds, base)
-    max_tilt = base.fall.max_tilt
-    margins = [max_tilt - r.peak_tilt for r in rollouts]
-    worst = int(np.argmin(margins))
-    fallen = [r for r in rollouts if r.fell]
-    if fallen:
-        first = min(fallen, key=lambda r: r.fall_time)
-        where = f"seed {first.seed} fell at {first.fall_time:.2f} s"
-        worst_time = first.fall_time
-    else:
-        where = f"seed {rollouts[worst].seed}, peak trunk tilt"
-        worst_time = rollouts[worst].peak_tilt_time
-    return CheckResult(
-        name=CHECK_NAME, feasible=not fallen, worst_margin=float(min(margins)), unit="rad",
-        worst_time=float(worst_time), worst_phase=None, where=where,
-        extra={"seconds": float(seconds), "seeds": [int(s) for s in seeds],
-               "survived": len(rollouts) - len(fallen), "rollouts": len(rollouts),
-               "worst_margin_deg": float(np.degrees(min(margins))),
-               "max_tilt_deg": float(np.degrees(max_tilt)),
-               "mean_distance_x": float(np.mean([r.distance_x for r in rollouts])),
-               "per_seed": [dataclasses.asdict(r) for r in rollouts]})
+class WalksAlone(Check):
+    """The reference played alone stays up from every seed. Margin: the trunk tilt's smallest
+    distance to the fall threshold (rad)."""
 
+    name, unit = "walks_alone", "rad"
 
-@describes(CHECK_NAME)
-def describe_walk_alone(check: CheckResult) -> str:
-    x = check.extra
-    return (f"{x['survived']} of {x['rollouts']} rollouts of {x['seconds']:g} s stay up "
-            f"(w = 0, seeds {x['seeds']}); tilt margin {x['worst_margin_deg']:.1f} deg "
-            f"to the {x['max_tilt_deg']:.0f} deg fall threshold ({check.where}, "
-            f"{check.worst_time:.2f} s); mean distance {x['mean_distance_x']:.2f} m")
+    def run(self, gait: GaitConfig, seconds: float = DEFAULT_SECONDS,
+            seeds: Sequence[int] = DEFAULT_SEEDS, scenario: Scenario | None = None) -> CheckResult:
+        """The check's result for ``gait`` (see the module docstring)."""
+        base = scenario or Scenario()
+        rollouts = rollout_reference(gait, seconds, seeds, base)
+        max_tilt = base.fall.max_tilt
+        margins = [max_tilt - r.peak_tilt for r in rollouts]
+        worst = int(np.argmin(margins))
+        fallen = [r for r in rollouts if r.fell]
+        if fallen:
+            first = min(fallen, key=lambda r: r.fall_time)
+            where = f"seed {first.seed} fell at {first.fall_time:.2f} s"
+            worst_time = first.fall_time
+        else:
+            where = f"seed {rollouts[worst].seed}, peak trunk tilt"
+            worst_time = rollouts[worst].peak_tilt_time
+        return self.result(
+            not fallen, float(min(margins)), float(worst_time), None, where,
+            seconds=float(seconds), seeds=[int(s) for s in seeds],
+            survived=len(rollouts) - len(fallen), rollouts=len(rollouts),
+            worst_margin_deg=float(np.degrees(min(margins))),
+            max_tilt_deg=float(np.degrees(max_tilt)),
+            mean_distance_x=float(np.mean([r.distance_x for r in rollouts])),
+            per_seed=[dataclasses.asdict(r) for r in rollouts])
+
+    @staticmethod
+    def describe_result(check: CheckResult) -> str:
+        x = check.extra
+        return (f"{x['survived']} of {x['rollouts']} rollouts of {x['seconds']:g} s stay up "
+                f"(w = 0, seeds {x['seeds']}); tilt margin {x['worst_margin_deg']:.1f} deg "
+                f"to the {x['max_tilt_deg']:.0f} deg fall threshold ({check.where}, "
+                f"{check.worst_time:.2f} s); mean distance {x['mean_distance_x']:.2f} m")

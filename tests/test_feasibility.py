@@ -18,8 +18,10 @@ import pytest
 
 from drake_ferl import feasibility
 from drake_ferl.config import GaitConfig, load_config
-from drake_ferl.feasibility import CHECKS, check_gait, reach_margin
+from drake_ferl.feasibility import check_gait
+from drake_ferl.feasibility_checks import CHECKS
 from drake_ferl.gait import SinusoidalGait
+from drake_ferl.gait_posing import reach_margin
 from drake_ferl.kinematics import leg_fk, leg_ik
 from drake_ferl.robot import SIDES
 from drake_ferl.whole_body import solve_contact_wrenches, whole_body_model
@@ -443,13 +445,13 @@ def test_a_gait_on_the_edge_of_reach_is_reported_not_raised(model, monkeypatch):
 def test_walk_check_passes_a_gait_that_walks_and_fails_one_that_falls():
     """Ground truth from the simulator itself: the hand-set gait walks alone (10/10 over 25 s,
     gait_hand.yaml's comment), and the same gait with a 35 mm sway rocks over within 2 s."""
-    from drake_ferl.walk_alone import walk_alone_check
+    from drake_ferl.walk_alone import WalksAlone
 
-    walks = walk_alone_check(HAND, seconds=4.0, seeds=(0,))
+    walks = WalksAlone().run(HAND, seconds=4.0, seeds=(0,))
     assert walks.feasible and walks.extra["survived"] == 1
     assert 0 < walks.worst_margin < math.radians(45)  # some tilt, far from the threshold
     assert walks.extra["mean_distance_x"] > 0.2  # it went forward
-    falls = walk_alone_check(dataclasses.replace(HAND, sway_amplitude=0.035),
+    falls = WalksAlone().run(dataclasses.replace(HAND, sway_amplitude=0.035),
                              seconds=4.0, seeds=(0,))
     assert not falls.feasible and falls.extra["survived"] == 0
     assert falls.worst_time < 4.0 and "fell at" in falls.where

@@ -16,7 +16,8 @@ import pytest
 
 from drake_ferl import feasibility, optimize_gait, play
 from drake_ferl.config import ConfigError, GaitConfig, load_config
-from drake_ferl.feasibility import CHECKS, check_gait
+from drake_ferl.feasibility import check_gait
+from drake_ferl.feasibility_checks import CHECKS
 from drake_ferl.gait_optimizer import (
     FREE_PARAMETERS,
     GaitBounds,
@@ -293,8 +294,8 @@ def test_a_gait_at_the_edge_of_reach_does_not_crash_the_search(model):
     """A step length whose ankle targets are just reachable at every sample can be out of reach
     at the rates' central-difference stencil (t +- 10 us), where ``check_gait`` raises; the
     optimiser counts such a gait as out of reach by a hair instead of crashing."""
-    from drake_ferl.feasibility import reach_margin
     from drake_ferl.gait import SinusoidalGait
+    from drake_ferl.gait_posing import reach_margin
 
     robot = model.robot
 
