@@ -164,7 +164,7 @@ def _evaluate(args: argparse.Namespace) -> int:
     return 0
 
 
-def sweep_checkpoints(run_dir: Path, env: EnvConfig, *, episodes: int, seed: int,
+def evaluate_checkpoints(run_dir: Path, env: EnvConfig, *, episodes: int, seed: int,
                       min_steps: int = 0, verbose: bool = True) -> list[dict]:
     """Evaluate every numbered checkpoint of ``run_dir`` from ``min_steps`` env steps on: one
     row each, oldest first."""
@@ -306,7 +306,7 @@ def with_pushes(env: EnvConfig, perturb: bool,
 def _evaluate_checkpoints(args: argparse.Namespace, settings: EvaluateConfig) -> int:
     """One line per checkpoint: for choosing a model, and for seeing when a run got good."""
     env = run_env_config(args.run_dir, args.perturb, args.force_range)
-    table = sweep_checkpoints(args.run_dir, env, episodes=settings.episodes, seed=settings.seed)
+    table = evaluate_checkpoints(args.run_dir, env, episodes=settings.episodes, seed=settings.seed)
     if args.json:
         write_json(args.json, {"checkpoints": table, "episodes": settings.episodes,
                                "seed": settings.seed, "perturb": env.perturbation.enabled})

@@ -1,12 +1,12 @@
 """``python -m drake_ferl.optimize_gait``: reference-gait parameters chosen by optimisation.
 
-Three modes (the search itself is ``drake_ferl.gait_optimizer``):
+Three modes (the search itself is the library ``drake_ferl.gait_search``):
 
 - ``--speed V``: the gait with the most balance and torque margin at nominal speed V (m/s) that
   passes every check of the feasibility pass; ``--out FILE.yaml`` writes it as a GaitConfig
   that ``play``, ``train``, ``evaluate`` and ``feasibility`` take with ``--gait``.
 - ``--speeds V1 V2 ...``: the same at each speed (each warm-started from the slower ones);
-  ``--out-dir DIR`` writes each feasible gait, the table (``sweep.md``), the JSON and a plot of
+  ``--out-dir DIR`` writes each feasible gait, the table (``speeds.md``), the JSON and a plot of
   the margins against speed (``margins_vs_speed.png``).
 - ``--max-speed``: bisection over ``--speed-range`` for the fastest speed with a feasible gait,
   then that speed's best gait.
@@ -30,7 +30,7 @@ import yaml
 from drake_ferl.cli import UsageError, describe, run_main, write_json
 from drake_ferl.config import GaitConfig, atomic_write_text, load_config, to_dict
 from drake_ferl.figures import save_png
-from drake_ferl.gait_optimizer import (
+from drake_ferl.gait_search import (
     FREE_PARAMETERS,
     GaitBounds,
     OptimizationResult,
@@ -38,7 +38,7 @@ from drake_ferl.gait_optimizer import (
     SpeedSearch,
     fastest_feasible,
     optimize_at_speed,
-    sweep,
+    optimize_speeds,
 )
 from drake_ferl.walk_alone import DEFAULT_SECONDS as WALK_SECONDS
 from drake_ferl.walk_alone import DEFAULT_SEEDS as WALK_SEEDS
@@ -87,7 +87,7 @@ def print_result(result: OptimizationResult) -> None:
           f"{result.evaluations} gait evaluations in {result.seconds:.1f} s")
 
 
-SWEEP_COLUMNS = ("speed m/s", "feasible", "period s", "step m", "lift m", "width m", "crouch m",
+SPEED_TABLE_COLUMNS = ("speed m/s", "feasible", "period s", "step m", "lift m", "width m", "crouch m",
                  "stance_x m", "sway m", "sway phase rad", "double support", "balance mm",
                  "torque N m", "joint rates rad/s", "reach mm", "joint limits rad", "normal force N",
                  "friction needed", "objective", "evaluations", "seconds")
@@ -98,8 +98,8 @@ def _margin_text(result: OptimizationResult, name: str, digits: int) -> str:
     return "n/a" if value is None else f"{value:.{digits}f}"
 
 
-def sweep_rows(results: Sequence[OptimizationResult]) -> list[list[str]]:
-    """One row of ``SWEEP_COLUMNS`` per result."""
+def speed_table_rows(results: Sequence[OptimizationResult]) -> list[list[str]]:
+    """One row of ``SPEED_TABLE_COLUMNS`` per result."""
     rows = []
     for r in results:
         c = r.config
@@ -119,15 +119,15 @@ def sweep_rows(results: Sequence[OptimizationResult]) -> list[list[str]]:
     return rows
 
 
-def sweep_table(results: Sequence[OptimizationResult]) -> str:
+def speed_table(results: Sequence[OptimizationResult]) -> str:
     """A markdown table: per speed, the chosen gait and its margins (the best found if none
     is feasible)."""
-    lines = ["| " + " | ".join(SWEEP_COLUMNS) + " |", "|" + "---|" * len(SWEEP_COLUMNS)]
-    lines += ["| " + " | ".join(row) + " |" for row in sweep_rows(results)]
+    lines = ["| " + " | ".join(SPEED_TABLE_COLUMNS) + " |", "|" + "---|" * len(SPEED_TABLE_COLUMNS)]
+    lines += ["| " + " | ".join(row) + " |" for row in speed_table_rows(results)]
     return "\n".join(lines) + "\n"
 
 
-def plot_sweep(results: Sequence[OptimizationResult], path: str | Path) -> None:
+def plot_margins_vs_speed(results: Sequence[OptimizationResult], path: str | Path) -> None:
     """Margins (balance, torque, joint rates, friction) and the chosen timing against speed."""
     import matplotlib
 
@@ -188,7 +188,7 @@ def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog=PROG, description=describe(__doc__).split(": ", 1)[1])
     mode = p.add_mutually_exclusive_group(required=True)
     mode.add_argument("--speed", type=float, help="requested nominal speed (m/s)")
-    mode.add_argument("--speeds", type=float, nargs="+", metavar="V", help="a sweep of speeds (m/s)")
+    mode.add_argument("--speeds", type=float, nargs="+", metavar="V", help="several speeds (m/s), each optimised in turn")
     mode.add_argument("--max-speed", action="store_true",
                       help="find the fastest speed in --speed-range with a feasible gait")
     p.add_argument("--speed-range", type=float, nargs=2, metavar=("LOW", "HIGH"),
@@ -208,13 +208,13 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--max-evals", type=int, help=f"evaluations per COBYLA run (default {d.max_evals})")
     p.add_argument("--bound", nargs=3, action="append", metavar=("NAME", "LOW", "HIGH"),
                    help="replace one parameter's search interval (repeatable; defaults: "
-                        "gait_optimizer.GaitBounds)")
+                        "gait_search.GaitBounds)")
     p.add_argument("--no-friction", action="store_true",
                    help="do not require the needed friction ratio to stay under the sole's mu")
     p.add_argument("--out", type=Path, metavar="FILE.yaml", help="write the optimised gait "
                    "(--speed, --max-speed; only when feasible)")
     p.add_argument("--out-dir", type=Path, metavar="DIR", help="--speeds: write each feasible "
-                   "gait, sweep.md, sweep.json and margins_vs_speed.png here")
+                   "gait, speeds.md, speeds.json and margins_vs_speed.png here")
     p.add_argument("--json", type=Path, metavar="FILE", help="write the result(s) as JSON")
     p.add_argument("--walk-seconds", type=float, default=WALK_SECONDS,
                    help="--speed and --max-speed: then play the chosen gait alone (w = 0) this "
@@ -285,7 +285,7 @@ def _main(args: argparse.Namespace) -> int:
                                                     **walks})
         return 0 if result.feasible and walks.get("walks", True) else 1
     if args.speeds:
-        return _sweep(args, base, settings, model, command)
+        return _speeds(args, base, settings, model, command)
     return _max_speed(args, base, settings, model, command)
 
 
@@ -307,12 +307,12 @@ def _progress(result: OptimizationResult) -> None:
           f"{result.seconds:.0f} s]", flush=True)
 
 
-def _sweep(args, base, settings, model, command) -> int:
-    print(f"sweeping {len(args.speeds)} speeds")
-    results = sweep(args.speeds, base, settings, model=model, progress=_progress)
-    table = sweep_table(results)
+def _speeds(args, base, settings, model, command) -> int:
+    print(f"optimising at {len(args.speeds)} speeds")
+    results = optimize_speeds(args.speeds, base, settings, model=model, progress=_progress)
+    table = speed_table(results)
     print(table)
-    data = {"mode": "sweep", "command": command, "speeds": [r.speed for r in results],
+    data = {"mode": "speeds", "command": command, "speeds": [r.speed for r in results],
             "feasible": [r.feasible for r in results],
             "fastest_feasible": max((r.speed for r in results if r.feasible), default=None),
             "results": [r.to_dict() for r in results]}
@@ -322,16 +322,16 @@ def _sweep(args, base, settings, model, command) -> int:
                 path = args.out_dir / f"gait_v{r.speed:.3f}.yaml"
                 atomic_write_text(path, gait_yaml(r, command))
                 print(f"wrote {path}")
-        atomic_write_text(args.out_dir / "sweep.md", f"`{command}`\n\n{table}")
-        write_json(args.out_dir / "sweep.json", data)
-        plot_sweep(results, args.out_dir / "margins_vs_speed.png")
-        print(f"wrote {args.out_dir / 'sweep.md'}, sweep.json and margins_vs_speed.png")
+        atomic_write_text(args.out_dir / "speeds.md", f"`{command}`\n\n{table}")
+        write_json(args.out_dir / "speeds.json", data)
+        plot_margins_vs_speed(results, args.out_dir / "margins_vs_speed.png")
+        print(f"wrote {args.out_dir / 'speeds.md'}, speeds.json and margins_vs_speed.png")
     if args.json:
         write_json(args.json, data)
         print(f"wrote {args.json}")
     fastest = data["fastest_feasible"]
-    print(f"fastest feasible speed of the sweep: {fastest} m/s" if fastest is not None
-          else "infeasible: no speed of the sweep has a feasible gait")
+    print(f"fastest feasible speed of these: {fastest} m/s" if fastest is not None
+          else "infeasible: none of these speeds has a feasible gait")
     return 0 if fastest is not None else 1
 
 

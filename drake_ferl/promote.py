@@ -20,7 +20,7 @@ from pathlib import Path
 
 from drake_ferl.cli import UsageError, describe, run_main, write_json
 from drake_ferl.config import atomic_write_text
-from drake_ferl.evaluate import run_env_config, sweep_checkpoints
+from drake_ferl.evaluate import run_env_config, evaluate_checkpoints
 from drake_ferl.policy_files import policy_paths
 from drake_ferl.policy_io import (
     CONFIG_FILE,
@@ -101,7 +101,7 @@ def _promote(args: argparse.Namespace) -> int:
         raise UsageError(f"{args.out} already exists; pass --force to overwrite it")
     env = run_env_config(args.run_dir, perturb=True if args.perturb else None,
                          force_range=args.force_range)
-    table = sweep_checkpoints(args.run_dir, env, episodes=args.episodes, seed=args.seed,
+    table = evaluate_checkpoints(args.run_dir, env, episodes=args.episodes, seed=args.seed,
                               min_steps=args.min_steps)
     best = best_checkpoint(table)
     if args.out.exists():

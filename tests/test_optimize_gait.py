@@ -18,7 +18,7 @@ from drake_ferl import feasibility, optimize_gait, play
 from drake_ferl.config import ConfigError, GaitConfig, load_config
 from drake_ferl.feasibility import check_gait
 from drake_ferl.feasibility_checks import CHECKS
-from drake_ferl.gait_optimizer import (
+from drake_ferl.gait_search import (
     FREE_PARAMETERS,
     GaitBounds,
     GaitProblem,
@@ -256,24 +256,24 @@ def test_bad_settings_are_refused():
     with pytest.raises(ConfigError, match="rhoend"):
         SearchSettings(rhobeg=0.01, rhoend=0.1)
     with pytest.raises(ConfigError, match="speed must be a finite number > 0 m/s, got -1"):
-        from drake_ferl.gait_optimizer import optimize_at_speed
+        from drake_ferl.gait_search import optimize_at_speed
 
         optimize_at_speed(-1.0)
     assert math.isfinite(SearchSettings().rhobeg)
 
 
-# --- slower: the sweep and the fastest-speed search -------------------------------------------
+# --- slower: several speeds and the fastest-speed search -------------------------------------------
 
 @pytest.mark.slow
-def test_sweep_writes_gaits_table_json_and_plot(tmp_path):
-    out = tmp_path / "sweep"
+def test_speeds_writes_gaits_table_json_and_plot(tmp_path):
+    out = tmp_path / "speeds"
     status = optimize_gait.main(["--speeds", "0.1", "2", *FAST, "--out-dir", str(out)])
     assert status == 0  # 0.1 m/s is feasible, 2 m/s is not
-    data = json.loads((out / "sweep.json").read_text())
+    data = json.loads((out / "speeds.json").read_text())
     assert data["feasible"] == [True, False] and data["fastest_feasible"] == 0.1
     assert load_config(GaitConfig, out / "gait_v0.100.yaml").nominal_speed == pytest.approx(0.1, abs=1e-4)
     assert not (out / "gait_v2.000.yaml").exists()
-    table = (out / "sweep.md").read_text()
+    table = (out / "speeds.md").read_text()
     assert "| 0.1 | yes |" in table and "| 2 | **no** |" in table
     assert (out / "margins_vs_speed.png").stat().st_size > 10_000
 

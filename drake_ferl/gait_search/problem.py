@@ -1,43 +1,11 @@
-"""Gait parameters chosen by optimisation: the most balance and torque margin at a given speed.
-
-The decision variables are GaitConfig fields (``FREE_PARAMETERS``, each inside its interval of
-``GaitBounds``). The speed is not a variable: at a requested nominal speed V the step length is
-``V * period / 2`` (``GaitConfig.nominal_speed``), so every candidate walks exactly at V and the
-speed needs no equality constraint. Each candidate is judged by the feasibility pass
-(``feasibility.check_gait``): its six checks are the constraints, each check's worst margin
-minus a small required slack (``RequiredMargins``) must stay >= 0. The needed friction ratio,
-which the pass reports but leaves out of its verdict, is a seventh constraint by default: a
-reference whose stance sole would have to slip is no use in the simulator.
-
-Objective: the worse of the two normalised margins that the issue names, balance (ZMP distance
-to the support polygon's edge, as a fraction of half the sole's width: the most a ZMP on one
-foot can have) and torque (as a fraction of the servo's effort limit), plus ``tie_break`` times
-their mean, so that the larger one still improves once the smaller is at its best.
-
-Method: COBYLA (scipy), a derivative-free trust-region method with linear models, in the unit
-box. A check's margin is a minimum over the samples of a cycle, with kinks wherever the worst
-sample moves, and the stance flags of the fixed sample grid flip as ``double_support_ratio``
-changes; finite-difference gradients (SLSQP) see those as noise. So the constraints are handed
-to COBYLA per sample (each sample's margin is smooth in the parameters), and the max-min terms
-are written in epigraph form (an extra variable s with ``margin_i - s >= 0``). Two phases per
-start: phase 1 maximises the worst normalised constraint margin (always well posed; an optimum
-< 0 says "infeasible" and by how much); phase 2, from phase 1's point, maximises the objective
-subject to all constraints. The max-min margins have many local maxima in distinct basins, so
-the starts are the best points of a cheap screening (Latin-hypercube points of the box, the
-base gait and any warm starts), drawn from one seeded ``numpy.random.Generator``. This is a
-multi-start local search: it does not prove global optimality.
-
-The search samples ``samples`` points per cycle (fewer than the feasibility CLI's 400, for speed);
-the chosen gait is rounded as it will be written to YAML and checked again at ``verify_samples``
-with no slack, so a "feasible" result is exactly what ``python -m drake_ferl.feasibility --gait``
-says of the written file.
-"""
+"""The gait search's problem: the free parameters and their bounds, the required margins, the
+settings, and ``GaitProblem``, which maps a point of the unit box to a gait, judges it by the
+feasibility pass and returns the objective and the per-sample constraints."""
 
 from __future__ import annotations
 
 import dataclasses
 import math
-import time as _time
 from collections.abc import Sequence
 from typing import Any
 
@@ -218,7 +186,7 @@ class OptimizationResult:
         """JSON form: the chosen parameters, the margins per check, the speed, the optimiser."""
         checks = self.report.to_dict()
         margins = {name: checks[name] for name in CHECKS}
-        margins["friction"] = _friction_entry(self.report)
+        margins["friction"] = friction_entry(self.report)
         statuses = [p.message for p in self.phases]
         return {
             "speed": self.speed,
@@ -257,7 +225,7 @@ def _settings_dict(settings: SearchSettings) -> dict[str, Any]:
     return data
 
 
-def _friction_entry(report: FeasibilityReport) -> dict[str, Any]:
+def friction_entry(report: FeasibilityReport) -> dict[str, Any]:
     contact = report.checks["contact"]
     if not contact.evaluated:
         return {"evaluated": False, "worst_margin": None}
@@ -267,11 +235,9 @@ def _friction_entry(report: FeasibilityReport) -> dict[str, Any]:
             "feasible": bool(ratio <= mu)}
 
 
-# --- the problem ---------------------------------------------------------------------------
-
 def _margins_of(report: FeasibilityReport) -> dict[str, float | None]:
     margins: dict[str, float | None] = {n: report.checks[n].worst_margin for n in CHECKS}
-    margins["friction"] = _friction_entry(report)["worst_margin"]
+    margins["friction"] = friction_entry(report)["worst_margin"]
     return margins
 
 
@@ -417,259 +383,3 @@ class GaitProblem:
         return self.evaluate_config(self.config_at(z), self.settings.verify_samples, slack=False)
 
 
-# --- the search ----------------------------------------------------------------------------
-
-def _cobyla(fun, constraint, x0: np.ndarray, settings: SearchSettings, f_target: float = -np.inf):
-    from scipy.optimize import minimize
-
-    bounds = [(0.0, 1.0)] * (len(x0) - 1) + [(-10.0, 10.0)]  # the box, and the epigraph variable
-    return minimize(fun, x0, method="COBYLA", bounds=bounds,
-                    constraints=[{"type": "ineq", "fun": constraint}],
-                    options={"rhobeg": settings.rhobeg, "tol": settings.rhoend,
-                             "maxiter": settings.max_evals, "f_target": f_target, "catol": 1e-6})
-
-
-def _phase1(problem: GaitProblem, z0: np.ndarray, stop_at: float | None) -> tuple[np.ndarray, Any]:
-    """Maximise s subject to every normalised constraint margin >= s (epigraph form); stop
-    early once s >= ``stop_at``."""
-    d = len(z0)
-    s0 = float(np.clip(problem.evaluate(z0).worst, -9.9, 9.9))
-    result = _cobyla(lambda x: -x[d], lambda x: problem.evaluate(x[:d]).constraints - x[d],
-                     np.append(z0, s0), problem.settings,
-                     f_target=-np.inf if stop_at is None else -stop_at)
-    return np.clip(result.x[:d], 0.0, 1.0), result
-
-
-def _phase2(problem: GaitProblem, z0: np.ndarray) -> tuple[np.ndarray, Any]:
-    """Maximise s + tie_break * mean(objective margins) subject to both objective margins >= s
-    and every constraint >= 0."""
-    d = len(z0)
-    lam = problem.settings.tie_break
-
-    def fun(x: np.ndarray) -> float:
-        return -(x[d] + lam * float(problem.evaluate(x[:d]).objective_margins.mean()))
-
-    def constraints(x: np.ndarray) -> np.ndarray:
-        ev = problem.evaluate(x[:d])
-        return np.concatenate([ev.objective_samples - x[d], ev.constraints])
-
-    s0 = float(np.clip(problem.evaluate(z0).objective_margins.min(), -9.9, 9.9))
-    result = _cobyla(fun, constraints, np.append(z0, s0), problem.settings)
-    return np.clip(result.x[:d], 0.0, 1.0), result
-
-
-def latin_hypercube(n: int, d: int, rng: np.random.Generator) -> np.ndarray:
-    """``n`` points of the unit box [0, 1]^d, one in each of n equal slices of every axis."""
-    slices = np.stack([rng.permutation(n) for _ in range(d)], axis=1)
-    return (slices + rng.uniform(0.0, 1.0, size=(n, d))) / max(n, 1)
-
-
-def start_points(problem: GaitProblem, warm: Sequence[GaitConfig], rng: np.random.Generator
-                 ) -> list[np.ndarray]:
-    """The COBYLA starts: the best of the base gait, the warm starts and ``screen`` Latin-hypercube
-    points of the box, each judged cheaply (``screen_samples``), kept ``start_spacing`` apart.
-
-    Ranked feasible first (by objective), then by the worst margin: the max-min margins have
-    many local maxima in distinct basins (e.g. long slow cycles with a wide sway, and short
-    ones with a narrow sway), and a cheap global look finds better basins than random starts.
-    """
-    settings = problem.settings
-    base = problem.to_unit(problem.base)
-    points = [base] + [problem.to_unit(c) for c in warm]
-    points += list(latin_hypercube(settings.screen, len(problem.free), rng))
-    chosen: list[np.ndarray] = []
-    scored = []
-    for z in points:
-        _, ev = problem.evaluate_config(problem.config_at(z), settings.screen_samples)
-        scored.append(((ev.worst >= 0, ev.objective if ev.worst >= 0 else ev.worst), z))
-    scored.sort(key=lambda item: item[0], reverse=True)
-    for _, z in scored:
-        if len(chosen) >= settings.starts:
-            break
-        if all(np.linalg.norm(z - c) >= settings.start_spacing for c in chosen):
-            chosen.append(z)
-    return chosen
-
-
-def optimize_at_speed(speed: float, base: GaitConfig | None = None,
-                      settings: SearchSettings | None = None, *, model: WholeBodyModel | None = None,
-                      warm_starts: Sequence[GaitConfig] = (), maximise_margins: bool = True
-                      ) -> OptimizationResult:
-    """The gait with the most balance and torque margin at nominal speed ``speed`` (m/s).
-
-    ``base`` gives the parameters that are not free and the first start. ``maximise_margins=
-    False`` stops at the first start whose phase-1 point passes the verification (enough to
-    answer "is this speed feasible?", as ``fastest_feasible`` asks). Raises ConfigError on a
-    bad speed.
-    """
-    t_start = _time.perf_counter()
-    if isinstance(speed, bool) or not isinstance(speed, (int, float)) or not math.isfinite(speed) \
-            or speed <= 0:
-        raise ConfigError(f"speed must be a finite number > 0 m/s, got {speed}")
-    settings = settings or SearchSettings()
-    base = base or GaitConfig()
-    if model is None:
-        from drake_ferl.whole_body import whole_body_model
-
-        model = whole_body_model()
-    problem = GaitProblem(float(speed), base, settings, model)
-    rng = np.random.default_rng(settings.seed)
-    starts = start_points(problem, warm_starts, rng)
-    _, start_eval = problem.verify(problem.to_unit(base))
-    phases: list[PhaseRecord] = []
-    candidates: list[tuple[float, np.ndarray]] = []  # (objective, z), feasible when searched
-    infeasible: list[tuple[float, np.ndarray]] = []  # (worst margin, z)
-    chosen: tuple[FeasibilityReport, Evaluation] | None = None
-    for k, z0 in enumerate(starts):
-        z1, r1 = _phase1(problem, z0, stop_at=0.05 if maximise_margins else 0.0)
-        e1 = problem.evaluate(z1)
-        phases.append(PhaseRecord(1, k, int(r1.status), str(r1.message), int(r1.nfev), e1.worst))
-        if e1.worst < 0:
-            infeasible.append((e1.worst, z1))
-            continue
-        candidates.append((e1.objective, z1))
-        if not maximise_margins:
-            chosen = _verified(problem, z1)
-            if chosen is not None:
-                break
-            continue
-        z2, r2 = _phase2(problem, z1)
-        e2 = problem.evaluate(z2)
-        phases.append(PhaseRecord(2, k, int(r2.status), str(r2.message), int(r2.nfev), e2.objective))
-        if e2.worst >= 0:
-            candidates.append((e2.objective, z2))
-    if chosen is None:
-        for _, z in sorted(candidates, key=lambda c: -c[0]):
-            chosen = _verified(problem, z)
-            if chosen is not None:
-                break
-    if chosen is None:
-        pool = infeasible + [(problem.evaluate(z).worst, z) for _, z in candidates]
-        for _, z in sorted(pool, key=lambda c: -c[0]) + [(0.0, problem.to_unit(base))]:
-            report, ev = problem.verify(z)
-            if report is not None:
-                chosen = (report, ev)
-                break
-        else:
-            raise RuntimeError(f"check_gait failed on every gait found at {speed} m/s")
-    report, ev = chosen
-    result = OptimizationResult(
-        speed=float(speed), feasible=_passes(report, ev), config=report.config, report=report,
-        objective=ev.objective, worst_margin=ev.worst, start_config=start_eval.config,
-        start_objective=start_eval.objective, start_worst_margin=start_eval.worst,
-        start_feasible=bool(start_eval.worst >= 0), phases=tuple(phases),
-        evaluations=problem.evaluations, seconds=_time.perf_counter() - t_start, message="",
-        settings=settings, scales=problem.scales)
-    return dataclasses.replace(result, message=describe(result, found_at_search=bool(candidates)))
-
-
-def _passes(report: FeasibilityReport | None, ev: Evaluation) -> bool:
-    """Feasible by the pass's verdict and (when required) by friction; no slack."""
-    return bool(report is not None and report.feasible and ev.worst >= 0)
-
-
-def _verified(problem: GaitProblem, z: np.ndarray) -> tuple[FeasibilityReport, Evaluation] | None:
-    report, ev = problem.verify(z)
-    return (report, ev) if _passes(report, ev) else None
-
-
-def describe(result: OptimizationResult, found_at_search: bool = False) -> str:
-    """One line: the verdict, and for an infeasible speed the best margins found."""
-    c = result.config
-    if result.feasible:
-        m = result.report.checks
-        return (f"feasible at {result.speed:g} m/s: balance margin {m['balance'].worst_margin:.1f} mm, "
-                f"torque margin {m['effort'].worst_margin:.3f} N m, joint-rate margin "
-                f"{m['joint_rates'].worst_margin:.2f} rad/s (period {c.period:g} s, step "
-                f"{c.step_length:g} m)")
-    names = tuple(n for n in CONSTRAINTS if result.settings.friction or n != "friction")
-    ev = evaluation_of(result.report, result.settings, result.scales, names, slack=False)
-    by_name = ev.constraints.reshape(len(names), -1).min(axis=1)
-    failing = [n for n, g in zip(names, by_name, strict=True) if g < 0]
-    worst = names[int(np.argmin(by_name))]
-    margins = ", ".join(f"{n} {_fmt(result, n)}" for n in failing)
-    note = ("; a gait feasible at the search's sampling failed the verification"
-            if found_at_search else "")
-    return (f"infeasible: no gait within the bounds reaches {result.speed:g} m/s; the best found "
-            f"(period {c.period:g} s, step {c.step_length:g} m) has a worst normalised margin of "
-            f"{result.worst_margin:.3f} ({worst}); failing: {margins}{note}")
-
-
-def _fmt(result: OptimizationResult, name: str) -> str:
-    if name == "friction":
-        entry = _friction_entry(result.report)
-        return ("not evaluated" if not entry["evaluated"]
-                else f"needs mu {entry['needed']:.2f} > {entry['sole_mu']:.2f}")
-    check = result.report.checks[name]
-    if check.worst_margin is None:
-        return "not evaluated"
-    return f"{check.worst_margin:.3g} {check.unit}"
-
-
-# --- speed sweeps --------------------------------------------------------------------------
-
-def sweep(speeds: Sequence[float], base: GaitConfig | None = None,
-          settings: SearchSettings | None = None, *, model: WholeBodyModel | None = None,
-          progress=None) -> list[OptimizationResult]:
-    """``optimize_at_speed`` at each speed, in ascending order, each warm-started from the best
-    gaits found so far (the last feasible one first)."""
-    results: list[OptimizationResult] = []
-    warm: list[GaitConfig] = []
-    for v in sorted(speeds):
-        result = optimize_at_speed(v, base, settings, model=model, warm_starts=warm[:2])
-        results.append(result)
-        if result.feasible:
-            warm.insert(0, result.config)
-        if progress is not None:
-            progress(result)
-    return results
-
-
-@dataclasses.dataclass(frozen=True)
-class SpeedSearch:
-    """The outcome of ``fastest_feasible``."""
-
-    fastest: OptimizationResult | None  # the optimised gait at the fastest feasible speed
-    first_infeasible: float | None  # the slowest speed tried that was found infeasible
-    tried: tuple[tuple[float, bool, float], ...]  # (speed, feasible, worst normalised margin)
-
-
-def fastest_feasible(low: float, high: float, tol: float = 0.005, base: GaitConfig | None = None,
-                     settings: SearchSettings | None = None, *, model: WholeBodyModel | None = None,
-                     progress=None) -> SpeedSearch:
-    """Bisection on the speed for the fastest nominal speed in [low, high] with a feasible gait,
-    then the margin-maximising gait there. Feasibility at a speed is phase 1's answer
-    (verified); it is assumed to shrink with speed, which a sweep can confirm."""
-    if not (math.isfinite(low) and math.isfinite(high) and 0 < low < high):
-        raise ConfigError(f"speed range must satisfy 0 < low < high, got [{low}, {high}]")
-    if not tol > 0:
-        raise ConfigError(f"speed tolerance must be > 0, got {tol}")
-    tried: list[tuple[float, bool, float]] = []
-    warm: list[GaitConfig] = []
-
-    def feasible_at(v: float) -> OptimizationResult:
-        r = optimize_at_speed(v, base, settings, model=model, warm_starts=warm[:2],
-                              maximise_margins=False)
-        tried.append((v, r.feasible, r.worst_margin))
-        if r.feasible:
-            warm.insert(0, r.config)
-        if progress is not None:
-            progress(r)
-        return r
-
-    if not feasible_at(low).feasible:
-        return SpeedSearch(None, low, tuple(tried))
-    lo, hi = low, high
-    first_infeasible: float | None = None
-    if feasible_at(high).feasible:
-        lo = high
-    else:
-        first_infeasible = high
-        while hi - lo > tol:
-            mid = 0.5 * (lo + hi)
-            if feasible_at(mid).feasible:
-                lo = mid
-            else:
-                hi = first_infeasible = mid
-    best = optimize_at_speed(lo, base, settings, model=model, warm_starts=warm[:2])
-    return SpeedSearch(best, first_infeasible, tuple(tried))
