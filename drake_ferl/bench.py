@@ -33,7 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_ferl.cli import UsageError, check_writable, describe, run_main, write_json
+from drake_ferl.cli import UsageError, check_writable, describe, require_at_least, run_main, write_json
 from drake_ferl.config import Scenario, with_overrides
 
 
@@ -406,8 +406,7 @@ def _bench(args: argparse.Namespace) -> int:
     if config.seconds <= 0 or config.repeats < 1 or config.n_envs < 1:
         raise UsageError(f"--seconds must be > 0, --repeats >= 1 and --n-envs >= 1, got "
                          f"{config.seconds}, {config.repeats}, {config.n_envs}")
-    if config.train_timesteps < 1:
-        raise UsageError(f"--train-timesteps must be >= 1, got {config.train_timesteps}")
+    require_at_least(config.train_timesteps, 1, "--train-timesteps")
     if args.json is not None:
         check_writable(args.json)
     commit = check_tree(Path(config.baseline_tree)) if config.baseline_tree else None

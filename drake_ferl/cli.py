@@ -61,6 +61,19 @@ def check_writable(path: str | Path) -> None:
     check_output_dir(path.parent if str(path.parent) else Path("."))
 
 
+def check_writable_outputs(*paths: str | Path | None) -> None:
+    """``check_writable`` for every output that was asked for (None: not asked for)."""
+    for path in paths:
+        if path is not None:
+            check_writable(path)
+
+
+def require_at_least(value: float, low: float, flag: str) -> None:
+    """Refuse a command-line value below ``low``, in one line that names the flag."""
+    if not value >= low:
+        raise UsageError(f"{flag} must be >= {low:g}, got {value}")
+
+
 def check_output_dir(path: str | Path) -> None:
     """Refuse an output folder that cannot be made or written, before any work starts. It
     probes with a temporary file, since ``os.access`` says yes to root even on /sys."""

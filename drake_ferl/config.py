@@ -321,6 +321,14 @@ class PPOConfig:
                  f"ppo.target_kl must be > 0 or null, got {self.target_kl}")
 
 
+def _check_curriculum(section: str, start_name: str, start: float, step: float,
+                      promote_at: float, unit: str) -> None:
+    """A curriculum starts above zero, rises by a positive step, and promotes at a fraction."""
+    _require(start > 0, f"{section}.{start_name} must be > 0 {unit}, got {start}")
+    _require(step > 0, f"{section}.step must be > 0 {unit}, got {step}")
+    _require(0 < promote_at <= 1, f"{section}.promote_at must be in (0, 1], got {promote_at}")
+
+
 @dataclasses.dataclass
 class PushCurriculum:
     """Training only: start the pushes weak and make them stronger as the policy copes.
@@ -335,11 +343,8 @@ class PushCurriculum:
     promote_at: float = 0.5  # fraction of an update's finished episodes that last 25 s
 
     def __post_init__(self) -> None:
-        _require(self.start_force_max > 0,
-                 f"push_curriculum.start_force_max must be > 0 N, got {self.start_force_max}")
-        _require(self.step > 0, f"push_curriculum.step must be > 0 N, got {self.step}")
-        _require(0 < self.promote_at <= 1,
-                 f"push_curriculum.promote_at must be in (0, 1], got {self.promote_at}")
+        _check_curriculum("push_curriculum", "start_force_max", self.start_force_max, self.step,
+                          self.promote_at, "N")
 
 
 @dataclasses.dataclass
@@ -359,11 +364,8 @@ class StairsCurriculum:
     promote_at: float = 0.3  # fraction of an update's finished episodes that reach the top
 
     def __post_init__(self) -> None:
-        _require(self.start_rise > 0,
-                 f"stairs_curriculum.start_rise must be > 0 m, got {self.start_rise}")
-        _require(self.step > 0, f"stairs_curriculum.step must be > 0 m, got {self.step}")
-        _require(0 < self.promote_at <= 1,
-                 f"stairs_curriculum.promote_at must be in (0, 1], got {self.promote_at}")
+        _check_curriculum("stairs_curriculum", "start_rise", self.start_rise, self.step,
+                          self.promote_at, "m")
 
 
 @dataclasses.dataclass

@@ -15,7 +15,14 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_ferl.cli import UsageError, check_writable, describe, run_main, write_json
+from drake_ferl.cli import (
+    UsageError,
+    check_writable_outputs,
+    describe,
+    require_at_least,
+    run_main,
+    write_json,
+)
 from drake_ferl.config import (
     ConfigError,
     EnvConfig,
@@ -125,13 +132,9 @@ def _parser() -> argparse.ArgumentParser:
 
 def _evaluate(args: argparse.Namespace) -> int:
     settings = with_overrides(EvaluateConfig(), episodes=args.episodes, seed=args.seed)
-    if settings.episodes < 1:
-        raise UsageError(f"--episodes must be >= 1, got {settings.episodes}")
-    if settings.seed < 0:
-        raise UsageError(f"--seed must be >= 0, got {settings.seed}")
-    for output in (args.json, args.html):
-        if output is not None:
-            check_writable(output)
+    require_at_least(settings.episodes, 1, "--episodes")
+    require_at_least(settings.seed, 0, "--seed")
+    check_writable_outputs(args.json, args.html)
     if (args.run_dir is None) == (not args.reference_only):
         raise UsageError("give either RUN_DIR or --reference-only")
     policy, include_phase = None, False

@@ -18,7 +18,14 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_ferl.cli import UsageError, check_writable, describe, run_main, write_csv
+from drake_ferl.cli import (
+    UsageError,
+    check_writable_outputs,
+    describe,
+    require_at_least,
+    run_main,
+    write_csv,
+)
 from drake_ferl.config import atomic_write_bytes
 
 AGREEMENT = 1e-5  # onnxruntime against the safe policy files, per action
@@ -100,11 +107,8 @@ def _export(args: argparse.Namespace) -> int:
 
     if not (math.isfinite(args.seconds) and args.seconds > 0):
         raise UsageError(f"--seconds must be a positive number, got {args.seconds}")
-    if args.seed < 0:
-        raise UsageError(f"--seed must be >= 0, got {args.seed}")
-    for output in (args.onnx, args.angles):
-        if output is not None:
-            check_writable(output)
+    require_at_least(args.seed, 0, "--seed")
+    check_writable_outputs(args.onnx, args.angles)
     exported, loaded = export_policy(args.run_dir, args.onnx)
     observations = rollout_observations(loaded.act, loaded.scenario, loaded.include_phase,
                                         CHECK_OBSERVATIONS, args.seed)

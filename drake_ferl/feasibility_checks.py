@@ -62,6 +62,17 @@ class CycleCheck(Check):
     def run(self, cycle: SampledCycle) -> CheckResult:
         raise NotImplementedError
 
+    def under_limit(self, values: np.ndarray, limit: np.ndarray, cycle: SampledCycle,
+                    **extra) -> CheckResult:
+        """The result of |values| (N, joints) staying under each joint's ``limit``: the margin
+        is the smallest limit - |value|, at the sample and joint where it occurs."""
+        slack = limit - np.abs(values)
+        i, j = np.unravel_index(int(np.argmin(slack)), slack.shape)
+        worst, joint = float(slack[i, j]), cycle.robot.joint_names[j]
+        return self.result(worst >= 0, worst, *cycle.where(int(i), joint),
+                           peak=float(abs(values[i, j])), limit=float(limit[j]),
+                           worst_joint=joint, **extra)
+
 
 class Reach(CycleCheck):
     """Every ankle target is reachable by the paper's IK. Margin: how far (mm) the worst target
@@ -121,13 +132,7 @@ class JointRates(CycleCheck):
     name, unit = "joint_rates", "rad/s"
 
     def run(self, cycle: SampledCycle) -> CheckResult:
-        qdot, robot = cycle.qdot, cycle.robot
-        slack = robot.velocity_limit - np.abs(qdot)
-        i, j = np.unravel_index(int(np.argmin(slack)), slack.shape)
-        worst = float(slack[i, j])
-        return self.result(worst >= 0, worst, *cycle.where(i, robot.joint_names[j]),
-                           peak=float(abs(qdot[i, j])), limit=float(robot.velocity_limit[j]),
-                           worst_joint=robot.joint_names[j])
+        return self.under_limit(cycle.qdot, cycle.robot.velocity_limit, cycle)
 
     @staticmethod
     def describe_result(check: CheckResult) -> str:
@@ -184,15 +189,10 @@ class Effort(CycleCheck):
     name, unit = "effort", "N m"
 
     def run(self, cycle: SampledCycle) -> CheckResult:
-        torque, robot = cycle.torque, cycle.robot
-        slack = robot.effort_limit - np.abs(torque)
-        i, j = np.unravel_index(int(np.argmin(slack)), slack.shape)
-        worst = float(slack[i, j])
-        return self.result(worst >= 0, worst, *cycle.where(i, robot.joint_names[j]),
-                           peak=float(abs(torque[i, j])), limit=float(robot.effort_limit[j]),
-                           worst_joint=robot.joint_names[j],
-                           peak_per_joint={n: float(np.abs(torque[:, k]).max())
-                                           for k, n in enumerate(robot.joint_names)})
+        torque, names = cycle.torque, cycle.robot.joint_names
+        return self.under_limit(torque, cycle.robot.effort_limit, cycle,
+                                peak_per_joint={n: float(np.abs(torque[:, k]).max())
+                                                for k, n in enumerate(names)})
 
     @staticmethod
     def describe_result(check: CheckResult) -> str:

@@ -38,7 +38,7 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_ferl.cli import UsageError, run_main, write_csv, write_json
+from drake_ferl.cli import UsageError, require_at_least, run_main, write_csv, write_json
 from drake_ferl.config import atomic_write_text, with_overrides
 from drake_ferl.diagram import FerlDiagram, build_closed_loop
 from drake_ferl.evaluate import policies_under_test
@@ -340,8 +340,7 @@ def _gait_quality(args: argparse.Namespace) -> int:
                               frames=args.frames, html_seconds=args.html_seconds)
     if settings.seconds <= 0:
         raise UsageError(f"--seconds must be > 0, got {settings.seconds}")
-    if settings.frames < 1:
-        raise UsageError(f"--frames must be >= 1, got {settings.frames}")
+    require_at_least(settings.frames, 1, "--frames")
     if not 0 <= settings.html_seconds <= settings.seconds:
         raise UsageError(f"--html-seconds must be in [0, --seconds], got {settings.html_seconds}")
     policies = policies_under_test(args.run_dirs, reference_only=args.reference_only,

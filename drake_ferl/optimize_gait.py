@@ -188,7 +188,8 @@ def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog=PROG, description=describe(__doc__).split(": ", 1)[1])
     mode = p.add_mutually_exclusive_group(required=True)
     mode.add_argument("--speed", type=float, help="requested nominal speed (m/s)")
-    mode.add_argument("--speeds", type=float, nargs="+", metavar="V", help="several speeds (m/s), each optimised in turn")
+    mode.add_argument("--speeds", type=float, nargs="+", metavar="V",
+                      help="several speeds (m/s), each optimised in turn")
     mode.add_argument("--max-speed", action="store_true",
                       help="find the fastest speed in --speed-range with a feasible gait")
     p.add_argument("--speed-range", type=float, nargs=2, metavar=("LOW", "HIGH"),

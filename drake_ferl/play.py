@@ -14,7 +14,15 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_ferl.cli import UsageError, check_writable, describe, run_main, write_csv, write_json
+from drake_ferl.cli import (
+    UsageError,
+    check_writable_outputs,
+    describe,
+    require_at_least,
+    run_main,
+    write_csv,
+    write_json,
+)
 from drake_ferl.config import (
     EnvConfig,
     GaitConfig,
@@ -75,11 +83,8 @@ def _play(args: argparse.Namespace) -> int:
                               stop_on_fall=args.stop_on_fall)
     if not (np.isfinite(settings.seconds) and settings.seconds > 0):
         raise UsageError(f"--seconds must be a finite number > 0, got {settings.seconds}")
-    if settings.seed < 0:
-        raise UsageError(f"--seed must be >= 0, got {settings.seed}")
-    for output in (args.html, args.trace, args.json):
-        if output is not None:
-            check_writable(output)
+    require_at_least(settings.seed, 0, "--seed")
+    check_writable_outputs(args.html, args.trace, args.json)
     if args.weight is not None and not 0.0 <= args.weight <= 1.0:
         raise UsageError(f"--weight must be in [0, 1], got {args.weight}")
     policy = None

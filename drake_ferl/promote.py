@@ -18,9 +18,9 @@ import shutil
 import sys
 from pathlib import Path
 
-from drake_ferl.cli import UsageError, describe, run_main, write_json
+from drake_ferl.cli import UsageError, describe, require_at_least, run_main, write_json
 from drake_ferl.config import atomic_write_text
-from drake_ferl.evaluate import run_env_config, evaluate_checkpoints
+from drake_ferl.evaluate import evaluate_checkpoints, run_env_config
 from drake_ferl.policy_files import policy_paths
 from drake_ferl.policy_io import (
     CONFIG_FILE,
@@ -91,8 +91,7 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _promote(args: argparse.Namespace) -> int:
-    if args.episodes < 1:
-        raise UsageError(f"--episodes must be >= 1, got {args.episodes}")
+    require_at_least(args.episodes, 1, "--episodes")
     if not args.run_dir.is_dir():
         raise UsageError(f"run folder {args.run_dir} does not exist")
     if args.out.resolve() == args.run_dir.resolve():

@@ -174,6 +174,64 @@ def judge_step(ferl: FerlDiagram, plant_state: np.ndarray, rules: EpisodeRules,
 
 
 @dataclasses.dataclass
+class EpisodeTally:
+    """One episode's running account, step by step, whichever engine simulates it (``Rollout``
+    here, MuJoCo in ``sim2sim``): the reward terms up to and including the step that falls,
+    the fall, the furthest trunk x before it, and the goal."""
+
+    start: TrunkState
+    rules: EpisodeRules
+    stop_on_fall: bool
+    terms: dict[str, float] = dataclasses.field(default_factory=dict)
+    fall_time: float | None = None
+    at_fall: TrunkState | None = None
+    last: TrunkState | None = None  # the state after the last step taken in
+    max_x: float = math.nan
+    reached_goal: bool = False
+
+    def __post_init__(self) -> None:
+        self.last = self.start
+        self.max_x = float(self.start.position[0])
+
+    @property
+    def step_rules(self) -> EpisodeRules:
+        """The rules of the next step: after a fall, none (the episode is scored up to it)."""
+        return self.rules if self.fall_time is None else UNSCORED
+
+    def add(self, outcome: StepOutcome, t: float) -> bool:
+        """Take in a step that ended at time ``t``; True when the episode ends with it."""
+        self.last = outcome.state
+        if self.fall_time is not None:
+            return False
+        for name, value in outcome.terms.items():
+            self.terms[name] = self.terms.get(name, 0.0) + value
+        if outcome.fell:
+            self.fall_time, self.at_fall = t, outcome.state
+            return self.stop_on_fall
+        self.max_x = max(self.max_x, float(outcome.state.position[0]))
+        if outcome.reached_goal:
+            self.reached_goal = True
+            return True
+        return False
+
+    def end_state(self) -> TrunkState:
+        """Where distances are measured to: the fall, or the last step."""
+        return self.at_fall or self.last
+
+    def survival_time(self, now: float) -> float:
+        return self.fall_time if self.fall_time is not None else now
+
+    def distance_x(self) -> float:
+        return float(self.end_state().position[0] - self.start.position[0])
+
+    def lateral_drift(self) -> float:
+        return float(abs(self.end_state().position[1] - self.start.position[1]))
+
+    def episode_return(self) -> float:
+        return float(sum(self.terms.values()))
+
+
+@dataclasses.dataclass
 class RolloutResult:
     """What one rollout did. Distances are measured up to the fall, or to the end."""
 
@@ -228,57 +286,38 @@ class Rollout:
         period = ferl.scenario.sim.control_period
         steps = int(round(seconds / period))
         rows: list[np.ndarray] = []
-        start = trunk_state(ferl, self.context)
-        at_fall = None
-        fall_time = None
-        state = start
-        max_x = float(start.position[0])
+        tally = EpisodeTally(trunk_state(ferl, self.context), rules, stop_on_fall)
         if record:
-            rows.append(self._row(state))
-        terms: dict[str, float] = {}
-        reached_goal = False
+            rows.append(self._row(tally.start))
         error = None
         for k in range(1, steps + 1):
-            outcome = episode_step(ferl, self.simulator, k * period,
-                                   rules if fall_time is None else UNSCORED, steps - k)
-            state = outcome.state
+            outcome = episode_step(ferl, self.simulator, k * period, tally.step_rules, steps - k)
             if outcome.simulator_error is not None:
                 error = outcome.simulator_error
+                tally.last = outcome.state  # the state the failed step was left in
                 break
             if record:
-                rows.append(self._row(state))
-            falls_now = fall_time is None and outcome.fell
-            if fall_time is None:
-                for name, value in outcome.terms.items():
-                    terms[name] = terms.get(name, 0.0) + value
-            if falls_now:
-                fall_time, at_fall = k * period, state
-                if stop_on_fall:
-                    break
-            if fall_time is None:
-                max_x = max(max_x, float(state.position[0]))
-                if outcome.reached_goal:
-                    reached_goal = True
-                    break
-        end = at_fall or state
-        t_end = fall_time if fall_time is not None else self.context.get_time()
-        distance = float(end.position[0] - start.position[0])
+                rows.append(self._row(outcome.state))
+            if tally.add(outcome, k * period):
+                break
+        t_end = tally.survival_time(self.context.get_time())
+        distance = tally.distance_x()
         trace = None
         if record:
             table = np.array(rows)
             trace = dict(zip(self.trace_columns(), table.T, strict=True))
         return RolloutResult(
             seconds_simulated=float(self.context.get_time()),
-            fell=fall_time is not None,
-            fall_time=fall_time,
+            fell=tally.fall_time is not None,
+            fall_time=tally.fall_time,
             distance_x=distance,
-            lateral_drift=float(abs(end.position[1] - start.position[1])),
+            lateral_drift=tally.lateral_drift(),
             mean_vx=distance / t_end if t_end > 0 else 0.0,
-            final_height=float(state.position[2]),
-            max_x=max_x,
-            reached_goal=reached_goal,
-            episode_return=float(sum(terms.values())),
-            reward_terms=terms,
+            final_height=float(tally.last.position[2]),
+            max_x=tally.max_x,
+            reached_goal=tally.reached_goal,
+            episode_return=tally.episode_return(),
+            reward_terms=tally.terms,
             trace=trace,
             simulator_error=error)
 

@@ -42,7 +42,7 @@ from drake_ferl.evaluate import (
     with_pushes,
 )
 from drake_ferl.robot import TRUNK_BODY
-from drake_ferl.rollout import UNSCORED, EpisodeRules, episode_rules, judge_step, trunk_state
+from drake_ferl.rollout import EpisodeRules, EpisodeTally, episode_rules, judge_step, trunk_state
 
 ENGINES = ("mujoco",)
 
@@ -173,8 +173,7 @@ class MujocoEpisodes:
         n = self.ferl.robot.num_joints
         start = trunk_state(self.ferl, None, state0)
         ctrl = self._command(0.0, np.zeros(n))  # before the first update, as in Drake
-        terms: dict[str, float] = {}
-        fall_time, end, max_x, reached = None, start, float(start.position[0]), False
+        tally = EpisodeTally(start, rules, stop_on_fall)
         plant_state = state0
         for k in range(steps):
             t_k = k * period
@@ -193,27 +192,16 @@ class MujocoEpisodes:
                 if j == 0:
                     ctrl = new_ctrl  # from the plant step after t_k on
             plant_state = self.map.to_drake(self.data, self.size)
-            outcome = judge_step(self.ferl, plant_state, rules if fall_time is None else UNSCORED,
-                                 steps - k - 1)
-            end = outcome.state
-            for name, value in outcome.terms.items():
-                terms[name] = terms.get(name, 0.0) + value
-            if outcome.fell and fall_time is None:
-                fall_time = (k + 1) * period
-                if stop_on_fall:
-                    break
-            if fall_time is None:
-                max_x = max(max_x, float(end.position[0]))
-                if outcome.reached_goal:
-                    reached = True
-                    break
-        t_end = fall_time if fall_time is not None else (k + 1) * period
-        distance = float(end.position[0] - start.position[0])
-        return {"survival_time": t_end, "fell": fall_time is not None, "distance_x": distance,
-                "lateral_drift": float(abs(end.position[1] - start.position[1])),
+            outcome = judge_step(self.ferl, plant_state, tally.step_rules, steps - k - 1)
+            if tally.add(outcome, (k + 1) * period):
+                break
+        t_end = tally.survival_time((k + 1) * period)
+        distance = tally.distance_x()
+        return {"survival_time": t_end, "fell": tally.fall_time is not None,
+                "distance_x": distance, "lateral_drift": tally.lateral_drift(),
                 "mean_vx": distance / t_end if t_end > 0 else 0.0,
-                "return": float(sum(terms.values())), "reward_terms": terms,
-                "reached_goal": reached, "max_x": max_x}
+                "return": tally.episode_return(), "reward_terms": tally.terms,
+                "reached_goal": tally.reached_goal, "max_x": tally.max_x}
 
 
 def mujoco_episodes(scenario: Scenario, env: EnvConfig, *, policy=None, include_phase=False,

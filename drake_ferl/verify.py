@@ -21,7 +21,7 @@ import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-from drake_ferl.cli import UsageError, check_writable, describe, run_main, write_json
+from drake_ferl.cli import UsageError, check_writable, describe, require_at_least, run_main, write_json
 from drake_ferl.config import ConfigError, load_config
 
 REPOSITORY = Path(__file__).resolve().parents[1]
@@ -169,8 +169,7 @@ def _verify(args: argparse.Namespace) -> int:
     if args.table:
         print(table(figures))
         return 0
-    if args.workers < 1:
-        raise UsageError(f"--workers must be >= 1, got {args.workers}")
+    require_at_least(args.workers, 1, "--workers")
     if args.json is not None:
         check_writable(args.json)
     if args.only:
