@@ -12,6 +12,8 @@ from drake_ferl.figures import save_png
 from drake_ferl.robot import SIDES, RobotModel, load_robot
 from drake_ferl.zmp import convex_hull
 
+CYCLE_TIME_LABEL = "time in the cycle [s] (grey: double support; 0 = left touchdown)"
+
 if TYPE_CHECKING:  # feasibility imports this module to plot its report
     from drake_ferl.feasibility import FeasibilityReport
 
@@ -41,6 +43,18 @@ def plot_report(report: FeasibilityReport, out_dir: str | Path) -> list[Path]:
         save_png(fig, path)
         written.append(path)
     return written
+
+
+def _finish_time_axes(axes, report: FeasibilityReport):
+    """Shade the double supports and grid every axis of a figure over the cycle; label the
+    bottom one's time axis. Returns the figure, laid out."""
+    for ax in axes:
+        _shade_phases(ax, report)
+        ax.grid(alpha=0.3)
+    axes[-1].set_xlabel(CYCLE_TIME_LABEL)
+    fig = axes[-1].figure
+    fig.tight_layout()
+    return fig
 
 
 def _shade_phases(ax, report: FeasibilityReport) -> None:
@@ -80,12 +94,9 @@ def _plot_zmp(plt, report: FeasibilityReport, title: str):
     bottom.plot(tr.time, 1e3 * tr.balance_margin, "k-",
                 label=f"margin of the {report.zmp_model.replace('_', '-')} ZMP")
     bottom.axhline(0.0, color="r", lw=1)
-    bottom.set_xlabel("time in the cycle [s] (grey: double support; 0 = left touchdown)")
     bottom.set_ylabel("ZMP margin to the support\npolygon's edge [mm] (+ inside)")
     bottom.legend(loc="lower right", fontsize=8)
-    _shade_phases(bottom, report)
-    bottom.grid(alpha=0.3)
-    fig.tight_layout()
+    _finish_time_axes([bottom], report)
     return fig
 
 
@@ -109,12 +120,7 @@ def _plot_torque(plt, report: FeasibilityReport, robot: RobotModel, title: str):
     axes[2].axhline(0.0, color="r", lw=1)
     axes[2].set_ylabel("normal force [N]")
     axes[2].legend(loc="upper right", fontsize=8)
-    axes[2].set_xlabel("time in the cycle [s] (grey: double support; 0 = left touchdown)")
-    for ax in axes:
-        _shade_phases(ax, report)
-        ax.grid(alpha=0.3)
-    fig.tight_layout()
-    return fig
+    return _finish_time_axes(axes, report)
 
 
 def _plot_kinematics(plt, report: FeasibilityReport, robot: RobotModel, title: str):
@@ -133,12 +139,7 @@ def _plot_kinematics(plt, report: FeasibilityReport, robot: RobotModel, title: s
     for sign in (-1, 1):
         axes[1].axhline(sign * robot.velocity_limit.min(), color="r", lw=1)
     axes[1].set_ylabel("left-leg qdot_ref [rad/s]\n(red: velocity limit)")
-    axes[1].set_xlabel("time in the cycle [s] (grey: double support; 0 = left touchdown)")
-    for ax in axes:
-        _shade_phases(ax, report)
-        ax.grid(alpha=0.3)
-    fig.tight_layout()
-    return fig
+    return _finish_time_axes(axes, report)
 
 
 # --- command line ----------------------------------------------------------------------------
