@@ -17,6 +17,7 @@ import yaml
 from drake_ferl import sweep
 from drake_ferl.config import Scenario, TrainConfig, from_dict
 from drake_ferl.runs import PAPER_TIME_STEP, read_progress, read_state
+from drake_ferl.sweep import jobs
 
 SMALL_PPO = {"ppo": {"buffer_size": 64, "batch_size": 32, "hidden_units": 32, "n_epochs": 2},
              "checkpoint_every": 64}
@@ -92,9 +93,9 @@ def test_a_crashed_training_is_resumed_from_its_checkpoint(tmp_path, monkeypatch
         commands.append(command)
         return next(codes)
 
-    monkeypatch.setattr(sweep, "_run_logged", fake_run)
+    monkeypatch.setattr(jobs, "_run_logged", fake_run)
     first = ("{python}", "-m", "drake_ferl.train", "--run-dir", str(run))
-    assert sweep._train_with_retries(_job(tmp_path, first, 2), tmp_path / "a.log") == (0, 2)
+    assert jobs._train_with_retries(_job(tmp_path, first, 2), tmp_path / "a.log") == (0, 2)
     resume = tuple(sweep.resume_command(run, 1000))
     assert commands == [first, resume, resume]
     assert "died from signal 11; retry 1 of 2 from 512 steps" in (tmp_path / "a.log").read_text()
@@ -102,9 +103,9 @@ def test_a_crashed_training_is_resumed_from_its_checkpoint(tmp_path, monkeypatch
 
 def test_retries_end_and_our_own_sigterm_is_no_crash(tmp_path, monkeypatch):
     codes = iter([-signal.SIGSEGV, -signal.SIGSEGV, -signal.SIGSEGV])
-    monkeypatch.setattr(sweep, "_run_logged", lambda command, log_path: next(codes))
+    monkeypatch.setattr(jobs, "_run_logged", lambda command, log_path: next(codes))
     first = ("{python}", "-m", "drake_ferl.train", "--run-dir", str(tmp_path / "run"))
-    assert sweep._train_with_retries(_job(tmp_path, first, 1), tmp_path / "a.log") == (
+    assert jobs._train_with_retries(_job(tmp_path, first, 1), tmp_path / "a.log") == (
         -signal.SIGSEGV, 1)
     assert not sweep.crashed(-signal.SIGTERM) and not sweep.crashed(130)
     assert not sweep.crashed(1)  # a Python error is not retried: it would fail the same way
