@@ -37,7 +37,7 @@ from drake_ferl.cli import UsageError, check_writable, describe, require_at_leas
 from drake_ferl.config import Scenario, with_overrides
 
 
-@dataclasses.dataclass
+@dataclasses.dataclass(frozen=True)
 class BenchConfig:
     seconds: float = 20.0  # simulated seconds per measurement
     repeats: int = 5  # interleaved rounds; the best round of each figure is reported

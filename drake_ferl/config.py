@@ -1,19 +1,21 @@
 """The configs of the simulation and of training, as plain dataclasses with one default each.
 
 This module holds what a scenario and a training run are made of (``Scenario``: robot, gait,
-control, fall rule; ``EnvConfig``; ``PPOConfig``; ``TrainConfig``) and the YAML plumbing. A
-command's own settings live beside it (``EvaluateConfig`` in evaluate, ``SweepConfig`` in
-sweep, ``MonteCarloConfig`` in montecarlo, ...), each a dataclass loaded the same way.
+control, fall rule; ``EnvConfig``; ``PPOConfig``; ``TrainConfig``) and the YAML plumbing. It
+does not hold every tunable: a command's own settings live beside the command
+(``EvaluateConfig`` in evaluate, ``SweepConfig`` in sweep.grid, ``MonteCarloConfig`` in
+montecarlo.settings, ``PlayConfig``, ``PromoteConfig``, ``BenchConfig``, ...), each a frozen
+dataclass loaded the same way.
 
 Configs load from YAML (``load_config``) and are validated on creation, so that a bad value
-is reported by name before any simulation starts. The package's code does not change a config
-after creation: ``with_overrides`` returns a changed copy. (They are not frozen dataclasses,
-so that a test can build an odd one field by field.)
+is reported by name before any simulation starts. They are frozen: ``with_overrides`` (or
+``dataclasses.replace``) returns a changed copy, validated again.
 
-Why ``from_dict`` and not Drake's ``yaml_load_typed``: that needs every class declared with
-its ``__fields__`` schema, reports a bad value in Drake's wording rather than by the dotted
-field name (``ppo.learning_rate must be > 0``) that the CLIs print, and does not run the
-dataclasses' own checks.
+Why ``from_dict`` and not Drake's ``yaml_load_typed`` (tried with drake 1.58.0): it fills a
+default instance field by field with ``setattr``, so it cannot load a frozen dataclass
+(FrozenInstanceError), and it never runs ``__post_init__``, so ``x: -2.0`` loads where
+``x`` must be > 0; its errors also lack the dotted field name (``could not convert string to
+float: 'abc'``, not ``ppo.learning_rate: ...``) that the CLIs print.
 
 Coordinates: Drake is z-up with x forward and y left. The paper's Table III writes heights as
 p_y because Unity is y-up; here "height" is always world z and "forward" world x.
@@ -78,7 +80,7 @@ def _require(condition: bool, message: str) -> None:
         raise ConfigError(message)
 
 
-@dataclasses.dataclass
+@dataclasses.dataclass(frozen=True)
 class GaitConfig:
     """The sinusoidal reference gait of the paper's section II-C.
 
@@ -123,7 +125,7 @@ class GaitConfig:
         return 2.0 * self.step_length / self.period
 
 
-@dataclasses.dataclass
+@dataclasses.dataclass(frozen=True)
 class StairsConfig:
     """A straight flight of stairs along +x, generated as SDF (see ``terrain.py``)."""
 
@@ -154,7 +156,7 @@ class StairsConfig:
         return self.landing_x + 0.5 * self.run
 
 
-@dataclasses.dataclass
+@dataclasses.dataclass(frozen=True)
 class SimConfig:
     """The plant, its contact model and the control rate."""
 
@@ -186,7 +188,7 @@ class SimConfig:
                  f"sim.terrain must be flat or stairs, got {self.terrain!r}")
 
 
-@dataclasses.dataclass
+@dataclasses.dataclass(frozen=True)
 class ControlConfig:
     """How the policy's action becomes a joint command: q_cmd = clip(q_ref + w * S * a)."""
 
@@ -200,7 +202,7 @@ class ControlConfig:
                  f"control.span_fraction must be in (0, 1], got {self.span_fraction}")
 
 
-@dataclasses.dataclass
+@dataclasses.dataclass(frozen=True)
 class FallConfig:
     """When the robot counts as fallen (ends an episode as ``terminated``)."""
 
@@ -212,7 +214,7 @@ class FallConfig:
         _require(0 < self.max_tilt < 3.1416, f"fall.max_tilt must be in (0, pi), got {self.max_tilt}")
 
 
-@dataclasses.dataclass
+@dataclasses.dataclass(frozen=True)
 class Scenario:
     """Everything that defines one simulated set-up of the KHR-3HV."""
 
@@ -229,7 +231,7 @@ class Scenario:
 
 
 
-@dataclasses.dataclass
+@dataclasses.dataclass(frozen=True)
 class PerturbationConfig:
     """The paper's pushes (section III-C): once per gait cycle, at a random moment, a force on
     the trunk along a random world axis (random sign). Impulse = force * duration."""
@@ -253,7 +255,7 @@ class PerturbationConfig:
 TASKS = ("walk", "stairs")
 
 
-@dataclasses.dataclass
+@dataclasses.dataclass(frozen=True)
 class EnvConfig:
     """The Gymnasium task around a Scenario: reward, episode length, observation options."""
 
@@ -289,7 +291,7 @@ class EnvConfig:
         return sim.stairs.success_x if self.task == "stairs" and self.end_at_top else None
 
 
-@dataclasses.dataclass
+@dataclasses.dataclass(frozen=True)
 class PPOConfig:
     """SB3 PPO settings; the defaults are the paper's Table I where it gives one."""
 
@@ -329,7 +331,7 @@ def _check_curriculum(section: str, start_name: str, start: float, step: float,
     _require(0 < promote_at <= 1, f"{section}.promote_at must be in (0, 1], got {promote_at}")
 
 
-@dataclasses.dataclass
+@dataclasses.dataclass(frozen=True)
 class PushCurriculum:
     """Training only: start the pushes weak and make them stronger as the policy copes.
 
@@ -347,7 +349,7 @@ class PushCurriculum:
                           self.promote_at, "N")
 
 
-@dataclasses.dataclass
+@dataclasses.dataclass(frozen=True)
 class StairsCurriculum:
     """Training only: start on low steps and raise them as the policy climbs.
 
@@ -368,7 +370,7 @@ class StairsCurriculum:
                           self.promote_at, "m")
 
 
-@dataclasses.dataclass
+@dataclasses.dataclass(frozen=True)
 class TrainConfig:
     """One training run: the scenario, the task, PPO, and the budget."""
 

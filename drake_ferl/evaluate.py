@@ -43,7 +43,7 @@ from drake_ferl.terrain import ground_height
 EPISODE_KEYS = ("survival_time", "fell", "distance_x", "lateral_drift", "mean_vx", "return")
 
 
-@dataclasses.dataclass
+@dataclasses.dataclass(frozen=True)
 class EvaluateConfig:
     episodes: int = 10
     seed: int = 1000  # episode i uses seed + i; training seeds its envs from 0 up

@@ -298,7 +298,7 @@ TABLE_COLUMNS = ("reference_correlation", "duty_factor_mean", "duty_factor_asymm
                  "mean_vx", "lateral_drift")
 
 
-@dataclasses.dataclass
+@dataclasses.dataclass(frozen=True)
 class GaitQualityConfig:
     seconds: float = 10.0  # rollout horizon
     seed: int = 1000  # initial-state noise, as evaluate's first episode

@@ -38,7 +38,7 @@ from drake_ferl.viewer import DEFAULT_MESHCAT_HOST, start_meshcat
 CONNECT_WAIT_SECONDS = 30.0  # --meshcat: how long to wait for a browser before starting
 
 
-@dataclasses.dataclass
+@dataclasses.dataclass(frozen=True)
 class PlayConfig:
     """Defaults of ``play`` that are not part of the scenario."""
 

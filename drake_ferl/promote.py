@@ -33,7 +33,7 @@ from drake_ferl.runs import CHECKPOINT_DIR, COMMAND_FILE, GIT_FILE, PROGRESS_FIL
 SELECTION_FILE = "selection.json"
 
 
-@dataclasses.dataclass
+@dataclasses.dataclass(frozen=True)
 class PromoteConfig:
     episodes: int = 5  # validation episodes per checkpoint
     seed: int = 2000  # validation seeds: seed, seed + 1, ...; evaluate's default starts at 1000

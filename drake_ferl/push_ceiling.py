@@ -41,7 +41,7 @@ from drake_ferl.statistics import survival_summary
 DEFAULT_CEILINGS = (25.0, 50.0, 100.0, 150.0, 200.0, 300.0)
 
 
-@dataclasses.dataclass
+@dataclasses.dataclass(frozen=True)
 class CeilingConfig:
     ceilings: tuple[float, ...] = DEFAULT_CEILINGS  # N, the force range's upper ends
     force_min: float = PerturbationConfig.force_min  # N

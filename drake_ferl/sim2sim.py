@@ -1,8 +1,13 @@
 """``python -m drake_ferl.sim2sim RUN_DIR... [--reference-only] --engine mujoco``: the same
 policy, reference gait and episodes in a second simulator, beside Drake's.
 
-MuJoCo runs the model that ``mujoco_model`` generates from the SDF, at the scenario's plant
-step (5 ms), and the controller runs exactly as in the Drake diagram:
+MuJoCo runs the model that ``mujoco_model`` generates from the SDF. Drake's plant steps 5 ms;
+MuJoCo takes ``substeps`` steps of its own in each of those (default ``DEFAULT_SUBSTEPS``: 1 ms),
+with the servo command and any push held over the 5 ms step as Drake holds them. One MuJoCo step
+of 5 ms is too coarse for this small robot: the reference gait alone, which walks 25 s in Drake,
+falls within 2 s from 3 of 3 seeds in MuJoCo at 5 ms (contact time constant at its 10 ms floor,
+servo armature 1.25e-4 kg m^2), and walks 10 s from 3 of 3 at 1 ms (analysis/sim2sim/README.md).
+``--substeps 1`` gives the 5 ms step. The controller runs exactly as in the Drake diagram:
 
 - every control period (20 ms) at t_k: q_ref(t_k), v_ref(t_k) of the gait; Table II's
   observation of the state at t_k (``ObservationSystem.observe``, on the state mapped to
@@ -24,13 +29,14 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import functools
 import math
 import sys
 from pathlib import Path
 
 import numpy as np
 
-from drake_ferl.cli import UsageError, check_writable, describe, run_main, write_json
+from drake_ferl.cli import UsageError, check_writable, describe, require_at_least, run_main, write_json
 from drake_ferl.config import EnvConfig, Scenario
 from drake_ferl.diagram import FerlDiagram, build_closed_loop, set_initial_state
 from drake_ferl.env import episode_pushes
@@ -109,23 +115,31 @@ class StateMap:
         return state
 
 
-class MujocoEpisodes:
-    """Episodes of one policy (or the reference alone) in MuJoCo."""
+DEFAULT_SUBSTEPS = 5  # MuJoCo steps per Drake plant step (5 ms): 1 ms, see the docstring
 
-    def __init__(self, scenario: Scenario, policy=None, include_phase: bool = False) -> None:
+
+class MujocoEpisodes:
+    """Episodes of one policy (or the reference alone) in MuJoCo, ``substeps`` MuJoCo steps
+    per Drake plant step."""
+
+    def __init__(self, scenario: Scenario, policy=None, include_phase: bool = False,
+                 substeps: int = DEFAULT_SUBSTEPS) -> None:
         import mujoco
 
         from drake_ferl.mujoco_model import mjcf, servo_gains
 
+        if substeps < 1:
+            raise ValueError(f"substeps must be >= 1, got {substeps}")
         self.scenario = scenario
         self.policy = policy
         self.include_phase = include_phase
+        self.substeps = substeps
         # The Drake diagram supplies the initial state and the controller's parts, not the
         # simulation: its plant is never stepped here.
         self.ferl = build_closed_loop(scenario, None, include_pusher=False)
         self.context = self.ferl.diagram.CreateDefaultContext()
-        self.model = mujoco.MjModel.from_xml_string(mjcf(scenario.sim.sdf_path,
-                                                         time_step=scenario.sim.time_step))
+        self.model = mujoco.MjModel.from_xml_string(
+            mjcf(scenario.sim.sdf_path, time_step=scenario.sim.time_step / substeps))
         self.data = mujoco.MjData(self.model)
         self.map = StateMap.build(self.ferl, self.model)
         gains = servo_gains(self.ferl.plant, self.ferl.model)
@@ -188,7 +202,7 @@ class MujocoEpisodes:
                 for push in pushes:
                     if push.time <= t + 1e-12 < push.time + push.duration:
                         self.data.xfrc_applied[self.trunk, :3] += push.force
-                mujoco.mj_step(self.model, self.data)
+                mujoco.mj_step(self.model, self.data, nstep=self.substeps)
                 if j == 0:
                     ctrl = new_ctrl  # from the plant step after t_k on
             plant_state = self.map.to_drake(self.data, self.size)
@@ -205,9 +219,9 @@ class MujocoEpisodes:
 
 
 def mujoco_episodes(scenario: Scenario, env: EnvConfig, *, policy=None, include_phase=False,
-                    episodes: int, seed: int) -> dict:
+                    episodes: int, seed: int, substeps: int = DEFAULT_SUBSTEPS) -> dict:
     """``evaluate_episodes`` in MuJoCo: the same seeds, pushes and summary keys."""
-    runner = MujocoEpisodes(scenario, policy, include_phase)
+    runner = MujocoEpisodes(scenario, policy, include_phase, substeps)
     rules = episode_rules(env, scenario.sim)
     records = []
     for i in range(episodes):
@@ -220,6 +234,7 @@ def mujoco_episodes(scenario: Scenario, env: EnvConfig, *, policy=None, include_
     mean["survived_fraction"] = float(np.mean([not r["fell"] for r in records]))
     return {"episodes": records, "mean": mean,
             "settings": {"episodes": episodes, "seed": seed, "engine": "mujoco",
+                         "mujoco_time_step": scenario.sim.time_step / substeps,
                          "episode_seconds": env.episode_seconds,
                          "perturbation": dataclasses.asdict(env.perturbation),
                          "weight": scenario.control.weight}}
@@ -237,6 +252,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--perturb", action="store_true", help="the paper's pushes on")
     p.add_argument("--force-range", type=float, nargs=2, metavar=("MIN", "MAX"),
                    help="pushes of this range [N] (implies --perturb)")
+    p.add_argument("--substeps", type=int, default=DEFAULT_SUBSTEPS,
+                   help=f"MuJoCo steps per 5 ms plant step (default {DEFAULT_SUBSTEPS}: 1 ms)")
     p.add_argument("--json", type=Path, required=True, help="both engines' episodes")
     return p
 
@@ -244,9 +261,9 @@ def _parser() -> argparse.ArgumentParser:
 def _sim2sim(args: argparse.Namespace) -> int:
     if args.engine not in ENGINES:
         raise UsageError(f"--engine {args.engine}: unknown (known: {', '.join(ENGINES)})")
-    if args.episodes < 1 or args.seed < 0:
-        raise UsageError(f"--episodes must be >= 1 and --seed >= 0, got {args.episodes}, "
-                         f"{args.seed}")
+    require_at_least(args.episodes, 1, "--episodes")
+    require_at_least(args.seed, 0, "--seed")
+    require_at_least(args.substeps, 1, "--substeps")
     check_writable(args.json)
     policies = policies_under_test(args.run_dirs, reference_only=args.reference_only,
                                    gait=args.gait)
@@ -255,7 +272,9 @@ def _sim2sim(args: argparse.Namespace) -> int:
     for under_test in policies:
         env = with_pushes(under_test.env, args.perturb, args.force_range)
         rows = {}
-        for engine, run in (("drake", evaluate_episodes), ("mujoco", mujoco_episodes)):
+        engines = (("drake", evaluate_episodes),
+                   ("mujoco", functools.partial(mujoco_episodes, substeps=args.substeps)))
+        for engine, run in engines:
             summary = run(under_test.scenario, env, policy=under_test.act,
                           include_phase=under_test.include_phase, episodes=args.episodes,
                           seed=args.seed)

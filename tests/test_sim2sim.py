@@ -81,3 +81,20 @@ def test_bad_input_exits_2(tmp_path, capsys):
     assert "--engine bullet: unknown" in capsys.readouterr().err
     assert sim2sim.main([str(tmp_path / "none"), "--json", str(out)]) == 2
     assert "does not exist" in capsys.readouterr().err and not out.exists()
+    assert sim2sim.main(["--reference-only", "--substeps", "0", "--json", str(out)]) == 2
+    assert "--substeps must be >= 1, got 0" in capsys.readouterr().err and not out.exists()
+
+
+def test_the_reference_alone_walks_in_mujoco_at_its_default_step():
+    """At 1 ms (the default, 5 MuJoCo steps per Drake plant step) the reference gait alone,
+    which walks in Drake, stays up for 6 s in MuJoCo too: the two engines agree on the
+    feedforward gait before any policy is compared."""
+    from drake_ferl.evaluate import reference_scenario
+    from drake_ferl.rollout import UNSCORED
+
+    runner = sim2sim.MujocoEpisodes(reference_scenario(None))
+    assert runner.substeps == sim2sim.DEFAULT_SUBSTEPS == 5
+    assert runner.model.opt.timestep == pytest.approx(0.001)
+    result = runner.run(6.0, np.random.default_rng(0), [], UNSCORED)
+    assert not result["fell"] and result["survival_time"] == pytest.approx(6.0)
+    assert result["distance_x"] > 0.3  # it walks forward, not in place

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import re
 import signal
@@ -466,12 +467,14 @@ def _paper_grid_folder(tmp_path: Path, entry_name: str, **changes):
     run = tmp_path / entry_name
     run.mkdir(parents=True)
     made = sweep.entry_train_config(paper, entries[entry_name], 0)
+
+    def replaced(config, path: list[str], value):  # configs are frozen: copy down the path
+        head, *rest = path
+        inner = replaced(getattr(config, head), rest, value) if rest else value
+        return dataclasses.replace(config, **{head: inner})
+
     for dotted, value in changes.items():
-        *parents, field = dotted.split(".")
-        owner = made
-        for parent in parents:
-            owner = getattr(owner, parent)
-        setattr(owner, field, value)
+        made = replaced(made, dotted.split("."), value)
     save_yaml(run / "config.yaml", made)
     return paper, entries, run
 

@@ -17,7 +17,7 @@ REFERENCE_LABEL = "reference"
 MAX_PUSHES = 64  # the Pusher's schedule size
 
 
-@dataclasses.dataclass
+@dataclasses.dataclass(frozen=True)
 class MonteCarloConfig:
     """Every default of the Monte Carlo analysis (the CLI overrides them one by one)."""
 

@@ -19,7 +19,7 @@ TASKS = ("walk", "stairs")
 PAPER_BUDGET_ENV_STEPS = 1_000_000  # 4 M paper steps of 5 ms = 1 M env steps of 20 ms
 
 
-@dataclasses.dataclass
+@dataclasses.dataclass(frozen=True)
 class SweepEntry:
     """One configuration of the grid, trained once per seed."""
 
@@ -54,7 +54,7 @@ def weight_sweep() -> list[SweepEntry]:
             *(SweepEntry(f"ferl-w{w:.1f}", weight=w) for w in (0.4, 0.6, 0.8, 1.0))]
 
 
-@dataclasses.dataclass
+@dataclasses.dataclass(frozen=True)
 class SweepConfig:
     """A grid and how to run it. Fields left out of a grid YAML keep these defaults."""
 
