@@ -34,7 +34,8 @@ from pathlib import Path
 import numpy as np
 
 from drake_ferl.cli import UsageError, check_writable, describe, require_at_least, run_main, write_json
-from drake_ferl.config import Scenario, with_overrides
+from drake_ferl.config import Scenario
+from drake_ferl.config_io import with_overrides
 
 
 @dataclasses.dataclass(frozen=True)

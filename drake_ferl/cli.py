@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_ferl.config import ConfigError, atomic_write_text
+from drake_ferl.config_io import ConfigError, atomic_write_text
 from drake_ferl.policy_files import RunFolderError
 from drake_ferl.robot import ModelError
 

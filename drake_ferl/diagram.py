@@ -29,7 +29,8 @@ from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, ZeroOrderHold
 
-from drake_ferl.config import ConfigError, Scenario, atomic_write_text, with_overrides
+from drake_ferl.config import Scenario
+from drake_ferl.config_io import ConfigError, atomic_write_text, with_overrides
 from drake_ferl.gait import SinusoidalGait
 from drake_ferl.kinematics import leg_fk
 from drake_ferl.robot import SIDES, TRUNK_BODY, RobotModel, add_robot, load_robot

@@ -26,16 +26,8 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from drake_ferl.config import (
-    ConfigError,
-    EnvConfig,
-    GaitConfig,
-    PerturbationConfig,
-    Scenario,
-    StairsConfig,
-    from_dict,
-    with_overrides,
-)
+from drake_ferl.config import EnvConfig, GaitConfig, PerturbationConfig, Scenario, StairsConfig
+from drake_ferl.config_io import ConfigError, from_dict, with_overrides
 from drake_ferl.diagram import build_diagram
 from drake_ferl.rollout import Rollout, episode_rules, episode_step
 from drake_ferl.systems.observer import observation_bound

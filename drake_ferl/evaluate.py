@@ -23,18 +23,8 @@ from drake_ferl.cli import (
     run_main,
     write_json,
 )
-from drake_ferl.config import (
-    ConfigError,
-    EnvConfig,
-    GaitConfig,
-    Scenario,
-    StairsConfig,
-    TrainConfig,
-    atomic_write_text,
-    from_dict,
-    load_config,
-    with_overrides,
-)
+from drake_ferl.config import EnvConfig, GaitConfig, Scenario, StairsConfig, TrainConfig
+from drake_ferl.config_io import ConfigError, atomic_write_text, from_dict, load_config, with_overrides
 from drake_ferl.diagram import build_closed_loop
 from drake_ferl.env import episode_pushes
 from drake_ferl.rollout import Rollout, episode_rules

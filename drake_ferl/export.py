@@ -26,7 +26,7 @@ from drake_ferl.cli import (
     run_main,
     write_csv,
 )
-from drake_ferl.config import atomic_write_bytes
+from drake_ferl.config_io import atomic_write_bytes
 
 AGREEMENT = 1e-5  # onnxruntime against the safe policy files, per action
 CHECK_OBSERVATIONS = 250  # control steps of a rollout whose observations check the export

@@ -54,7 +54,8 @@ import numpy as np
 
 from drake_ferl.checks import CheckResult, describe
 from drake_ferl.cli import UsageError, check_output_dir, check_writable, run_main, write_json
-from drake_ferl.config import GaitConfig, load_config, to_dict
+from drake_ferl.config import GaitConfig
+from drake_ferl.config_io import load_config, to_dict
 from drake_ferl.feasibility_checks import (
     DYNAMIC_CHECKS,
     KINEMATIC_CHECKS,

@@ -5,7 +5,7 @@ from __future__ import annotations
 import io
 from pathlib import Path
 
-from drake_ferl.config import atomic_write_bytes
+from drake_ferl.config_io import atomic_write_bytes
 
 FIGURE_DPI = 110  # every PNG the package writes
 

@@ -22,7 +22,8 @@ import dataclasses
 import numpy as np
 from numpy.typing import ArrayLike
 
-from drake_ferl.config import ConfigError, GaitConfig
+from drake_ferl.config import GaitConfig
+from drake_ferl.config_io import ConfigError
 from drake_ferl.kinematics import leg_ik
 from drake_ferl.robot import RobotModel
 

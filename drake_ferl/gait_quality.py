@@ -39,7 +39,7 @@ from pathlib import Path
 import numpy as np
 
 from drake_ferl.cli import UsageError, require_at_least, run_main, write_csv, write_json
-from drake_ferl.config import atomic_write_text, with_overrides
+from drake_ferl.config_io import atomic_write_text, with_overrides
 from drake_ferl.diagram import FerlDiagram, build_closed_loop
 from drake_ferl.evaluate import policies_under_test
 from drake_ferl.robot import LEG_JOINTS, SIDES, joint_name

@@ -31,7 +31,8 @@ from pathlib import Path
 import numpy as np
 
 from drake_ferl.cli import UsageError, describe, run_main, write_json
-from drake_ferl.config import GaitConfig, atomic_write_bytes, atomic_write_text
+from drake_ferl.config import GaitConfig
+from drake_ferl.config_io import atomic_write_bytes, atomic_write_text
 from drake_ferl.feasibility import DEFAULT_SAMPLES, check_gait
 from drake_ferl.feasibility_checks import CHECKS
 

@@ -257,7 +257,7 @@ def main(argv: list[str] | None = None) -> int:
     import argparse
 
     from drake_ferl.cli import check_writable, run_main
-    from drake_ferl.config import atomic_write_text
+    from drake_ferl.config_io import atomic_write_text
 
     p = argparse.ArgumentParser(prog="python -m drake_ferl.mujoco_model",
                                 description="write the KHR-3HV's MJCF, generated from its SDF")

@@ -28,7 +28,8 @@ from pathlib import Path
 import yaml
 
 from drake_ferl.cli import UsageError, describe, run_main, write_json
-from drake_ferl.config import GaitConfig, atomic_write_text, load_config, to_dict
+from drake_ferl.config import GaitConfig
+from drake_ferl.config_io import atomic_write_text, load_config, to_dict
 from drake_ferl.figures import save_png
 from drake_ferl.gait_search import (
     FREE_PARAMETERS,

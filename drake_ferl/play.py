@@ -23,14 +23,8 @@ from drake_ferl.cli import (
     write_csv,
     write_json,
 )
-from drake_ferl.config import (
-    EnvConfig,
-    GaitConfig,
-    Scenario,
-    atomic_write_text,
-    load_config,
-    with_overrides,
-)
+from drake_ferl.config import EnvConfig, GaitConfig, Scenario
+from drake_ferl.config_io import atomic_write_text, load_config, with_overrides
 from drake_ferl.diagram import build_closed_loop
 from drake_ferl.rollout import Rollout, episode_rules
 from drake_ferl.viewer import DEFAULT_MESHCAT_HOST, start_meshcat

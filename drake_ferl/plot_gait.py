@@ -13,7 +13,8 @@ from pathlib import Path
 import numpy as np
 
 from drake_ferl.cli import describe, run_main
-from drake_ferl.config import GaitConfig, load_config
+from drake_ferl.config import GaitConfig
+from drake_ferl.config_io import load_config
 from drake_ferl.figures import save_png
 from drake_ferl.gait import SinusoidalGait
 from drake_ferl.robot import load_robot

@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_ferl.config import atomic_write_text
+from drake_ferl.config_io import atomic_write_text
 
 POLICY_FILE = "policy.pt"
 STATISTICS_FILE = "normalization.json"

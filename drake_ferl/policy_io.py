@@ -18,7 +18,8 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from drake_ferl.config import ConfigError, Scenario, from_dict
+from drake_ferl.config import Scenario
+from drake_ferl.config_io import ConfigError, from_dict
 from drake_ferl.policy_files import Actor, Normalizer, RunFolderError, policy_paths
 from drake_ferl.systems.observer import observation_size
 

@@ -19,7 +19,7 @@ import sys
 from pathlib import Path
 
 from drake_ferl.cli import UsageError, describe, require_at_least, run_main, write_json
-from drake_ferl.config import atomic_write_text
+from drake_ferl.config_io import atomic_write_text
 from drake_ferl.evaluate import evaluate_checkpoints, run_env_config
 from drake_ferl.policy_files import policy_paths
 from drake_ferl.policy_io import (

@@ -29,11 +29,8 @@ from pathlib import Path
 import numpy as np
 
 from drake_ferl.cli import UsageError, describe, run_main, write_json
-from drake_ferl.config import (
-    ConfigError,
-    PerturbationConfig,
-    with_overrides,
-)
+from drake_ferl.config import PerturbationConfig
+from drake_ferl.config_io import ConfigError, with_overrides
 from drake_ferl.evaluate import EvaluateConfig, evaluate_episodes, policies_under_test
 from drake_ferl.figures import save_png
 from drake_ferl.statistics import survival_summary

@@ -88,7 +88,7 @@ REWARDS: dict[str, dict[str, RewardFn]] = {
 
 
 def reward_function(variant: str, task: str) -> RewardFn:
-    from drake_ferl.config import ConfigError
+    from drake_ferl.config_io import ConfigError
 
     if variant not in REWARDS:
         raise ConfigError(f"unknown reward variant {variant!r} (known: {', '.join(REWARDS)})")

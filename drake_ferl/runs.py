@@ -30,7 +30,8 @@ from pathlib import Path
 import numpy as np
 
 from drake_ferl.cli import write_csv
-from drake_ferl.config import PACKAGE_ROOT, TrainConfig, atomic_write_text, save_yaml
+from drake_ferl.config import PACKAGE_ROOT, TrainConfig
+from drake_ferl.config_io import atomic_write_text, save_yaml
 from drake_ferl.policy_files import policy_paths, save_policy_files
 from drake_ferl.policy_io import CONFIG_FILE, MODEL_FILE, NORMALIZATION_FILE
 

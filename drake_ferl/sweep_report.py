@@ -46,7 +46,7 @@ from pathlib import Path
 import numpy as np
 
 from drake_ferl.cli import UsageError, describe, run_main, write_json
-from drake_ferl.config import atomic_write_text
+from drake_ferl.config_io import atomic_write_text
 from drake_ferl.curves import (
     METRICS,
     load_curve,

@@ -19,7 +19,8 @@ import sys
 from pathlib import Path
 
 from drake_ferl.cli import UsageError, describe, raise_keyboard_interrupt, run_main
-from drake_ferl.config import GaitConfig, TrainConfig, load_config, with_overrides
+from drake_ferl.config import GaitConfig, TrainConfig
+from drake_ferl.config_io import load_config, with_overrides
 from drake_ferl.policy_io import CONFIG_FILE, MODEL_FILE, NORMALIZATION_FILE
 from drake_ferl.runs import (
     PAPER_TIME_STEP,

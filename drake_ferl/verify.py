@@ -22,7 +22,7 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 from drake_ferl.cli import UsageError, check_writable, describe, require_at_least, run_main, write_json
-from drake_ferl.config import ConfigError, load_config
+from drake_ferl.config_io import ConfigError, load_config
 
 REPOSITORY = Path(__file__).resolve().parents[1]
 FIGURES_FILE = REPOSITORY / "analysis" / "headline_figures.yaml"

@@ -8,7 +8,8 @@ import gymnasium as gym
 import numpy as np
 import yaml
 
-from drake_ferl.config import Scenario, to_dict
+from drake_ferl.config import Scenario
+from drake_ferl.config_io import to_dict
 from drake_ferl.policy_files import policy_paths, save_policy_files
 
 

@@ -4,17 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from drake_ferl.config import (
-    ConfigError,
-    GaitConfig,
-    Scenario,
-    SimConfig,
-    StairsConfig,
-    from_dict,
-    load_config,
-    save_yaml,
-    to_dict,
-)
+from drake_ferl.config import GaitConfig, Scenario, SimConfig, StairsConfig
+from drake_ferl.config_io import ConfigError, from_dict, load_config, save_yaml, to_dict
 from drake_ferl.terrain import ground_height, stairs_sdf
 
 
@@ -122,7 +113,8 @@ def test_the_trunk_passes_through_the_stairs_but_rests_on_the_ground():
 def test_the_robot_model_is_named_relative_to_the_package(tmp_path):
     import warnings
 
-    from drake_ferl.config import DEFAULT_SDF, MODEL_DIR, SimConfig, resolve_sdf, to_dict
+    from drake_ferl.config import DEFAULT_SDF, MODEL_DIR, SimConfig, resolve_sdf
+    from drake_ferl.config_io import to_dict
 
     assert to_dict(SimConfig())["sdf"] == "khr3hv.sdf"  # no machine's path in a run's config
     assert SimConfig().sdf_path == DEFAULT_SDF == MODEL_DIR / "khr3hv.sdf"

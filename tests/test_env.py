@@ -163,7 +163,8 @@ def test_fall_charge_by_hand():
 def test_a_capped_fall_charge_in_the_env_and_the_evaluation():
     """The reference alone falls on the 15 mm stairs within 4 s: the env (any action at
     w = 0) and evaluate's rollout charge the same capped fall and sum the same return."""
-    from drake_ferl.config import ConfigError, EnvConfig
+    from drake_ferl.config import EnvConfig
+    from drake_ferl.config_io import ConfigError
     from drake_ferl.evaluate import evaluate_episodes, reference_scenario, scenario_for_task
 
     config = EnvConfig(task="stairs", fall_charge_cap=100)
@@ -252,7 +253,7 @@ def test_pushes_once_per_cycle_within_the_papers_range():
 
 
 def test_push_ceiling_changes_from_the_next_reset():
-    from drake_ferl.config import ConfigError
+    from drake_ferl.config_io import ConfigError
 
     env = KHR3HVEnv(weight=0.2, perturbation=True)
     env.set_push_force_max(40.0)
@@ -280,7 +281,7 @@ def _top_of_the_stairs(env: KHR3HVEnv) -> float:
 
 
 def test_stairs_rise_changes_from_the_next_reset():
-    from drake_ferl.config import ConfigError
+    from drake_ferl.config_io import ConfigError
 
     env = KHR3HVEnv(task="stairs", weight=0.2)
     env.reset(seed=0)
@@ -301,7 +302,7 @@ def test_stairs_rise_changes_from_the_next_reset():
 
 
 def test_plain_rl_and_phase_options():
-    from drake_ferl.config import ConfigError
+    from drake_ferl.config_io import ConfigError
 
     env = KHR3HVEnv(reference=False)
     assert env.ferl.reference is None  # plain RL has no reference gait
@@ -313,7 +314,7 @@ def test_plain_rl_and_phase_options():
 
 
 def test_bad_options_are_named():
-    from drake_ferl.config import ConfigError
+    from drake_ferl.config_io import ConfigError
 
     with pytest.raises(ConfigError, match="weight must be in"):
         KHR3HVEnv(weight=1.5)

@@ -17,7 +17,8 @@ import numpy as np
 import pytest
 
 from drake_ferl import feasibility
-from drake_ferl.config import GaitConfig, load_config
+from drake_ferl.config import GaitConfig
+from drake_ferl.config_io import load_config
 from drake_ferl.feasibility import check_gait
 from drake_ferl.feasibility_checks import CHECKS
 from drake_ferl.gait import SinusoidalGait

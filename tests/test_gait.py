@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from drake_ferl.config import ConfigError, GaitConfig
+from drake_ferl.config import GaitConfig
+from drake_ferl.config_io import ConfigError
 from drake_ferl.gait import SinusoidalGait
 
 ROLL_JOINTS = [0, 4]  # hip roll and foot roll within one leg

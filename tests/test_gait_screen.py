@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 
 from drake_ferl import gait_screen
-from drake_ferl.config import GaitConfig, load_config
+from drake_ferl.config import GaitConfig
+from drake_ferl.config_io import load_config
 from drake_ferl.feasibility import check_gait
 
 

@@ -12,7 +12,8 @@ import numpy as np
 import pytest
 import yaml
 
-from drake_ferl.config import GaitConfig, Scenario, to_dict
+from drake_ferl.config import GaitConfig, Scenario
+from drake_ferl.config_io import to_dict
 from drake_ferl.montecarlo import (
     AXIS_DIRECTIONS,
     RECORDS_FILE,

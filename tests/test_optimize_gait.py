@@ -15,7 +15,8 @@ import numpy as np
 import pytest
 
 from drake_ferl import feasibility, optimize_gait, play
-from drake_ferl.config import ConfigError, GaitConfig, load_config
+from drake_ferl.config import GaitConfig
+from drake_ferl.config_io import ConfigError, load_config
 from drake_ferl.feasibility import check_gait
 from drake_ferl.feasibility_checks import CHECKS
 from drake_ferl.gait_search import (

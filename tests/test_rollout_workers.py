@@ -10,7 +10,8 @@ import pytest
 import torch
 from stable_baselines3.common.running_mean_std import RunningMeanStd
 
-from drake_ferl.config import TrainConfig, from_dict
+from drake_ferl.config import TrainConfig
+from drake_ferl.config_io import from_dict
 from drake_ferl.env import KHR3HVEnv
 from drake_ferl.rollout_workers import WorkerError, _add_one
 from drake_ferl.train import build_model, build_vec_env

@@ -16,7 +16,8 @@ import pytest
 import yaml
 
 from drake_ferl import sweep
-from drake_ferl.config import Scenario, TrainConfig, from_dict
+from drake_ferl.config import Scenario, TrainConfig
+from drake_ferl.config_io import from_dict
 from drake_ferl.runs import PAPER_TIME_STEP, read_progress, read_state
 from drake_ferl.sweep import jobs
 
@@ -460,7 +461,8 @@ def test_an_entry_config_is_used_and_a_folder_of_other_rules_refused(tiny_sweep,
 def _paper_grid_folder(tmp_path: Path, entry_name: str, **changes):
     """A run folder whose config.yaml is what the paper grid's entry trains with, changed by
     ``changes`` (dotted TrainConfig field: value); no training."""
-    from drake_ferl.config import PACKAGE_ROOT, save_yaml
+    from drake_ferl.config import PACKAGE_ROOT
+    from drake_ferl.config_io import save_yaml
 
     paper = sweep.load_grid(PACKAGE_ROOT / "drake_ferl" / "configs" / "sweep_paper.yaml")
     entries = {e.name: e for e in paper.entries}
@@ -482,7 +484,8 @@ def _paper_grid_folder(tmp_path: Path, entry_name: str, **changes):
 def test_a_stairs_folder_trained_without_the_curriculum_is_refused(tmp_path):
     """The curriculum entry must not adopt the plain stairs run's folder, or the reverse."""
     from drake_ferl.cli import UsageError
-    from drake_ferl.config import TrainConfig, load_config
+    from drake_ferl.config import TrainConfig
+    from drake_ferl.config_io import load_config
 
     paper, entries, run = _paper_grid_folder(tmp_path, "ferl-w0.2-stairs")
     sweep.check_run_folder(run, paper, entries["ferl-w0.2-stairs"], 0)  # its own entry: fine

@@ -15,7 +15,8 @@ import yaml
 from helpers import make_run_folder
 
 from drake_ferl import evaluate, train
-from drake_ferl.config import GaitConfig, TrainConfig, load_config
+from drake_ferl.config import GaitConfig, TrainConfig
+from drake_ferl.config_io import load_config
 from drake_ferl.runs import read_progress
 from drake_ferl.training_callbacks import training_callbacks
 
@@ -387,7 +388,7 @@ def test_stairs_curriculum_raises_the_steps_and_resumes(tmp_path):
 def test_the_first_episode_already_climbs_the_curriculum_steps(tmp_path):
     """The curricula reach the envs before learn's first reset, so the first episode of a run
     (and of a resumed run) is on the curriculum's steps, not on the task's."""
-    from drake_ferl.config import from_dict
+    from drake_ferl.config_io import from_dict
 
     config = from_dict(TrainConfig, {**SMALL, "n_envs": 1, "env": {"task": "stairs"},
                                      "stairs_curriculum": {"enabled": True}})
@@ -405,7 +406,7 @@ def test_train_gives_the_envs_the_curriculum_before_learning(tmp_path, monkeypat
     stops the run."""
     from stable_baselines3 import PPO
 
-    from drake_ferl.config import from_dict
+    from drake_ferl.config_io import from_dict
 
     class Looked(Exception):
         pass
@@ -453,7 +454,8 @@ def test_stairs_success_is_the_trunk_over_the_landing(start_x, reached):
     6 m away, further than the reference walks in 25 s (2.7 m)."""
     import dataclasses
 
-    from drake_ferl.config import EnvConfig, Scenario, StairsConfig, with_overrides
+    from drake_ferl.config import EnvConfig, Scenario, StairsConfig
+    from drake_ferl.config_io import with_overrides
 
     scenario = Scenario()
     stairs = StairsConfig(rise=0.002, run=0.14, count=1, start_x=start_x)

@@ -11,7 +11,8 @@ from typing import Any
 
 import numpy as np
 
-from drake_ferl.config import ConfigError, GaitConfig
+from drake_ferl.config import GaitConfig
+from drake_ferl.config_io import ConfigError
 from drake_ferl.feasibility import FeasibilityReport
 from drake_ferl.gait_search.problem import (
     CONSTRAINTS,

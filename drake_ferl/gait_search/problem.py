@@ -11,7 +11,8 @@ from typing import Any
 
 import numpy as np
 
-from drake_ferl.config import ConfigError, GaitConfig, to_dict
+from drake_ferl.config import GaitConfig
+from drake_ferl.config_io import ConfigError, to_dict
 from drake_ferl.feasibility import MIN_SAMPLES, FeasibilityReport, check_gait
 from drake_ferl.feasibility_checks import CHECKS
 from drake_ferl.gait import SinusoidalGait

@@ -7,7 +7,8 @@ import dataclasses
 import math
 from collections.abc import Sequence
 
-from drake_ferl.config import ConfigError, GaitConfig
+from drake_ferl.config import GaitConfig
+from drake_ferl.config_io import ConfigError
 from drake_ferl.gait_search.multistart import optimize_at_speed
 from drake_ferl.gait_search.problem import OptimizationResult, SearchSettings
 from drake_ferl.whole_body import WholeBodyModel

@@ -29,7 +29,7 @@ from drake_ferl.cli import (
     run_main,
     write_json,
 )
-from drake_ferl.config import ConfigError, atomic_write_text, from_dict, with_overrides
+from drake_ferl.config_io import ConfigError, atomic_write_text, from_dict, with_overrides
 from drake_ferl.montecarlo.backends import run_local, run_ray
 from drake_ferl.montecarlo.records import (
     RECORDS_FILE,

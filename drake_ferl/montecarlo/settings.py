@@ -9,7 +9,8 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from drake_ferl.config import ConfigError, PerturbationConfig
+from drake_ferl.config import PerturbationConfig
+from drake_ferl.config_io import ConfigError
 
 AXIS_DIRECTIONS = ("x+", "x-", "y+", "y-", "z+", "z-")
 BACKENDS = ("local", "ray")

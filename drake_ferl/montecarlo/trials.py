@@ -14,7 +14,8 @@ from pathlib import Path
 import numpy as np
 
 from drake_ferl.cli import UsageError
-from drake_ferl.config import ConfigError, Scenario, from_dict
+from drake_ferl.config import Scenario
+from drake_ferl.config_io import ConfigError, from_dict
 from drake_ferl.montecarlo.sampling import (
     applied_impulse,
     direction_vector,

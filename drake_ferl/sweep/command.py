@@ -11,11 +11,8 @@ import sys
 from pathlib import Path
 
 from drake_ferl.cli import UsageError, describe, raise_keyboard_interrupt, run_main, write_json
-from drake_ferl.config import (
-    GaitConfig,
-    load_config,
-    with_overrides,
-)
+from drake_ferl.config import GaitConfig
+from drake_ferl.config_io import load_config, with_overrides
 from drake_ferl.sweep.backends import ProgressPoller, describe_result, run_local, run_ray
 from drake_ferl.sweep.grid import BACKENDS, SweepConfig, expected_train_config, load_grid
 from drake_ferl.sweep.plan import STATUS_FILE, job_progress, job_state, plan

@@ -6,11 +6,9 @@ from __future__ import annotations
 import dataclasses
 from pathlib import Path
 
-from drake_ferl.config import (
-    ConfigError,
-    TrainConfig,
-    load_config,
-)
+from drake_ferl.config import TrainConfig
+from drake_ferl.config_io import load_config
+from drake_ferl.config_io import require as _require
 from drake_ferl.evaluate import EvaluateConfig
 from drake_ferl.train import with_training_settings
 
@@ -87,11 +85,6 @@ class SweepConfig:
                  f"crash_retries must be >= 0, got {self.crash_retries}")
         _require(self.evaluate_episodes >= 1,
                  f"evaluate_episodes must be >= 1, got {self.evaluate_episodes}")
-
-
-def _require(condition: bool, message: str) -> None:
-    if not condition:
-        raise ConfigError(message)
 
 
 def expand(config: SweepConfig) -> list[tuple[SweepEntry, int | None]]:

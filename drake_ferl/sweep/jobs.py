@@ -13,9 +13,7 @@ import threading
 import time
 from pathlib import Path
 
-from drake_ferl.config import (
-    atomic_write_text,
-)
+from drake_ferl.config_io import atomic_write_text
 from drake_ferl.sweep.plan import EVALUATION_FILE, PYTHON, Job, resume_command, trained_steps
 
 _children: set[subprocess.Popen] = set()

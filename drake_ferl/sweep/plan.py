@@ -9,13 +9,8 @@ from pathlib import Path
 import yaml
 
 from drake_ferl.cli import UsageError
-from drake_ferl.config import (
-    ConfigError,
-    TrainConfig,
-    load_config,
-    resolve_sdf,
-    to_dict,
-)
+from drake_ferl.config import TrainConfig, resolve_sdf
+from drake_ferl.config_io import ConfigError, load_config, to_dict
 from drake_ferl.policy_io import CONFIG_FILE, MODEL_FILE
 from drake_ferl.runs import read_state
 from drake_ferl.sweep.grid import SweepConfig, SweepEntry, entry_train_config, expand, run_name
