@@ -236,6 +236,39 @@ class PerturbationConfig:
 TASKS = ("walk", "stairs")
 
 
+def _check_range(where: str, bounds: tuple[float, float], low: float) -> None:
+    _require(len(bounds) == 2 and low <= bounds[0] <= bounds[1],
+             f"{where} must be [MIN, MAX] with {low:g} <= MIN <= MAX, got {list(bounds)}")
+
+
+@dataclasses.dataclass(frozen=True)
+class RandomizationConfig:
+    """Training only: domain randomisation, drawn anew for every episode (off by default).
+
+    Each range is a uniform draw; (1, 1), 0 or a probability of 0 leaves that quantity at the
+    model's value. What is drawn and how it reaches the plant: ``drake_ferl.randomization``.
+    """
+
+    enabled: bool = False
+    ground_friction_scale: tuple[float, float] = (0.6, 1.4)  # x the ground's mu (static, dynamic)
+    trunk_mass_scale: tuple[float, float] = (0.85, 1.15)  # x the trunk's mass and inertia
+    trunk_com_offset: float = 0.01  # m, each axis of the trunk's CoM moves by up to this
+    servo_kp_scale: tuple[float, float] = (0.8, 1.2)  # x each servo's kp, joint by joint
+    servo_kd_scale: tuple[float, float] = (0.8, 1.2)  # x each servo's kd, joint by joint
+    latency_probability: float = 0.5  # the episode's actions arrive one control step late
+
+    def __post_init__(self) -> None:
+        for name in ("ground_friction_scale", "trunk_mass_scale", "servo_kp_scale",
+                     "servo_kd_scale"):
+            _check_range(f"env.randomization.{name}", getattr(self, name), 1e-3)
+        _require(0 <= self.trunk_com_offset <= 0.05,
+                 f"env.randomization.trunk_com_offset must be in [0, 0.05] m, "
+                 f"got {self.trunk_com_offset}")
+        _require(0 <= self.latency_probability <= 1,
+                 f"env.randomization.latency_probability must be in [0, 1], "
+                 f"got {self.latency_probability}")
+
+
 @dataclasses.dataclass(frozen=True)
 class EnvConfig:
     """The Gymnasium task around a Scenario: reward, episode length, observation options."""
@@ -246,6 +279,7 @@ class EnvConfig:
     target_speed: float = 0.3  # m/s, the v_x target of Table III
     include_phase: bool = False  # append [sin, cos] of the gait phase to the observation
     perturbation: PerturbationConfig = dataclasses.field(default_factory=PerturbationConfig)
+    randomization: RandomizationConfig = dataclasses.field(default_factory=RandomizationConfig)
     # Episode rules that the paper leaves unstated; they change no term of Table III.
     # Stairs: the trunk at StairsConfig.success_x ends the episode (terminated, a success),
     # so that the negative living reward asks to get there "as soon as possible".

@@ -16,6 +16,10 @@ ground under it, or tilted past 45 degrees) or, on the stairs, at the top
 ``episode_seconds`` (25 s, the paper's 5000 steps of 5 ms) or when the simulator fails
 (``info["simulator_error"]``). With ``EnvConfig.charge_falls`` a fall's step also carries the
 ``fall`` term: the negative living reward of the steps it cut off (stairs only).
+
+With ``EnvConfig.randomization.enabled`` each episode also draws its own ground friction,
+trunk mass and centre of mass, servo gains and action latency (``drake_ferl.randomization``;
+``info["domain"]`` at reset says what was drawn).
 """
 
 from __future__ import annotations
@@ -29,6 +33,7 @@ import numpy as np
 from drake_ferl.config import EnvConfig, GaitConfig, PerturbationConfig, Scenario, StairsConfig
 from drake_ferl.config_io import ConfigError, from_dict, with_overrides
 from drake_ferl.diagram import build_diagram
+from drake_ferl.randomization import DomainRandomizer, sample_domain
 from drake_ferl.rollout import Rollout, episode_rules, episode_step
 from drake_ferl.systems.observer import observation_bound
 from drake_ferl.systems.pusher import Push
@@ -142,6 +147,7 @@ class KHR3HVEnv(gym.Env):
         self._rules = episode_rules(config, sim)
         self._steps = 0
         self._pushes: list[Push] = []
+        self._late_action: np.ndarray | None = None
         self._last_obs = np.zeros(size, np.float32)
 
     def set_push_force_max(self, force_max: float) -> None:
@@ -168,6 +174,8 @@ class KHR3HVEnv(gym.Env):
                                   include_pusher=self.config.perturbation.enabled,
                                   meshcat=self._meshcat)
         self._rollout = Rollout(self.ferl)
+        self._randomizer = (DomainRandomizer(self.ferl) if self.config.randomization.enabled
+                            else None)
         self._context = self._rollout.context
         self._simulator = self._rollout.simulator
         self._plant_context = self.ferl.plant.GetMyContextFromRoot(self._context)
@@ -184,17 +192,26 @@ class KHR3HVEnv(gym.Env):
         c = self.config
         self._pushes = episode_pushes(self.np_random, c, self.scenario.gait.period)
         self._rollout.reset(self.np_random, self._pushes)
+        info = {"time": 0.0, "pushes": [dataclasses.asdict(p) for p in self._pushes]}
+        self._late_action = None  # with one step of latency: the action that arrives next
+        if self._randomizer is not None:
+            domain = sample_domain(self.np_random, c.randomization, self.ferl.robot.num_joints)
+            self._randomizer.apply(self._context, domain)
+            if domain.latency_steps:
+                self._late_action = np.zeros(self.action_space.shape)
+            info["domain"] = dataclasses.asdict(domain)
         # Fixed once per episode; each step writes into it (cheaper than FixValue per step).
         self._action_value = self.ferl.action_port.FixValue(
             self._context, np.zeros(self.action_space.shape))
         self._steps = 0
         self._last_obs = self._observe()
-        info = {"time": 0.0, "pushes": [dataclasses.asdict(p) for p in self._pushes]}
         return self._last_obs, info
 
     def step(self, action):
-        self._action_value.GetMutableData().get_mutable_value().SetFromVector(
-            np.asarray(action, dtype=np.float64))
+        action = np.asarray(action, dtype=np.float64)
+        if self._late_action is not None:  # randomised latency: last step's action acts now
+            action, self._late_action = self._late_action, action.copy()
+        self._action_value.GetMutableData().get_mutable_value().SetFromVector(action)
         t_start = self._context.get_time()
         t_next = (self._steps + 1) * self.control_period
         outcome = episode_step(self.ferl, self._simulator, t_next, self._rules,
