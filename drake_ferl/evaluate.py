@@ -232,6 +232,21 @@ def policies_under_test(run_dirs: list[Path], *, reference_only: bool,
         policies.append(PolicyUnderTest(REFERENCE_LABEL,
                                         scenario_for_task(reference_scenario(gait), task), env))
     for run_dir in run_dirs:
+        if Path(run_dir).suffix == ".onnx":  # an exported policy: the file alone
+            from drake_ferl.onnx_policy import OnnxPolicy
+            from drake_ferl.robot import load_robot
+            from drake_ferl.systems.observer import observation_size
+
+            exported = OnnxPolicy.load(run_dir)
+            scenario = exported.scenario()
+            robot = load_robot(scenario.sim.sdf_path)
+            exported.require_shape(observation_size(exported.include_phase), robot.num_joints)
+            # The file holds the scenario, not the run's EnvConfig: the return is scored with
+            # the task's default reward (survival, speed and drift do not depend on it).
+            env = with_overrides(EnvConfig(), task=task)
+            policies.append(PolicyUnderTest(Path(run_dir).name,
+                                            scenario_for_task(scenario, task), env, exported))
+            continue
         loaded = load_policy(run_dir)
         env = run_env_config(run_dir, perturb=False)
         policies.append(PolicyUnderTest(Path(run_dir).resolve().name,

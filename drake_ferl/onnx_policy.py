@@ -135,14 +135,19 @@ class OnnxPolicy:
                 isinstance(s[1], int) for s in shapes):
             raise RunFolderError(f"ONNX file {path}: input {given.shape} and output "
                                  f"{taken.shape} must be [batch, n]")
-        n_obs, n_act = given.shape[1], taken.shape[1]
-        for name, found, wanted in (("observations", n_obs, num_observations),
-                                    ("actions", n_act, num_actions)):
-            if wanted is not None and found != wanted:
-                raise RunFolderError(f"ONNX file {path} takes {n_obs} observations and gives "
-                                     f"{n_act} actions; this robot has {wanted} {name}")
         metadata = dict(session.get_modelmeta().custom_metadata_map)
-        return cls(path, session, metadata, n_obs, n_act)
+        policy = cls(path, session, metadata, given.shape[1], taken.shape[1])
+        policy.require_shape(num_observations, num_actions)
+        return policy
+
+    def require_shape(self, num_observations: int | None, num_actions: int | None) -> None:
+        """Refuse a file whose input or output size is not the robot's (None: any)."""
+        for name, found, wanted in (("observations", self.num_observations, num_observations),
+                                    ("actions", self.num_actions, num_actions)):
+            if wanted is not None and found != wanted:
+                raise RunFolderError(f"ONNX file {self.path} takes {self.num_observations} "
+                                     f"observations and gives {self.num_actions} actions; "
+                                     f"this robot has {wanted} {name}")
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         x = np.asarray(obs, dtype=np.float32)
@@ -158,6 +163,11 @@ class OnnxPolicy:
         except (KeyError, ValueError, ConfigError) as error:
             raise RunFolderError(f"ONNX file {self.path} has no usable scenario metadata "
                                  f"({error})") from None
+
+    @property
+    def act(self):
+        """The policy as a function of one raw observation (as ``LoadedPolicy.act``)."""
+        return self
 
     @property
     def include_phase(self) -> bool:

@@ -21,6 +21,9 @@ servo armature 1.25e-4 kg m^2), and walks 10 s from 3 of 3 at 1 ms (analysis/sim
 - each control step is judged by ``rollout.judge_step``: the same fall test, reward terms,
   fall charge and goal as the env and ``evaluate``.
 
+A policy is a run folder (read by the safe loader) or an exported ``FILE.onnx`` (run by
+onnxruntime, with the scenario from the file's metadata and the task's default reward).
+
 The JSON holds, per engine, what ``evaluate`` writes (the same per-episode keys, the same
 seeds), so the two engines' rows can be compared episode by episode.
 """
@@ -243,7 +246,8 @@ def mujoco_episodes(scenario: Scenario, env: EnvConfig, *, policy=None, include_
 def _parser() -> argparse.ArgumentParser:
     d = EvaluateConfig()
     p = argparse.ArgumentParser(prog="python -m drake_ferl.sim2sim", description=describe(__doc__))
-    p.add_argument("run_dirs", type=Path, nargs="*", metavar="RUN_DIR")
+    p.add_argument("run_dirs", type=Path, nargs="*", metavar="RUN_DIR",
+                   help="run folders, or policies exported as FILE.onnx")
     p.add_argument("--reference-only", action="store_true", help="also the reference alone")
     p.add_argument("--gait", type=Path, metavar="FILE.yaml", help="with --reference-only: the gait")
     p.add_argument("--engine", default="mujoco", help=f"the second simulator ({', '.join(ENGINES)})")

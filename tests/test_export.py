@@ -120,3 +120,24 @@ def test_a_file_of_the_wrong_shape_or_not_onnx_is_refused(tmp_path, exported):
     junk.write_bytes(b"not a model")
     with pytest.raises(RunFolderError, match="is unreadable"):
         OnnxPolicy.load(junk)
+
+
+def test_sim2sim_takes_the_onnx_file_in_place_of_its_run_folder(exported):
+    """The file alone is a policy under test: the same scenario as its folder, and in MuJoCo
+    the same first second of walking (distance within 1 mm). Not longer: in MuJoCo this walker
+    is so close to the edge that changing every action by 1e-6 changes where it is after 5 s
+    by 2 cm, or makes it fall (analysis/sim2sim/README.md)."""
+    import dataclasses
+
+    from drake_ferl.evaluate import policies_under_test
+    from drake_ferl.sim2sim import mujoco_episodes
+
+    path, _, _ = exported
+    folder, onnx = policies_under_test([WALKER, path], reference_only=False)
+    assert onnx.label == "walker.onnx" and onnx.scenario == folder.scenario
+    runs = [mujoco_episodes(p.scenario, dataclasses.replace(p.env, episode_seconds=1.0),
+                            policy=p.act, include_phase=p.include_phase, episodes=1, seed=1000)
+            ["episodes"][0] for p in (folder, onnx)]
+    assert runs[0]["fell"] == runs[1]["fell"] is False
+    assert runs[0]["distance_x"] > 0.1
+    assert abs(runs[0]["distance_x"] - runs[1]["distance_x"]) < 1e-3
