@@ -61,3 +61,15 @@ def test_the_installed_package_plays_and_evaluates_a_shipped_policy(installed):
                "--json", str(out))
     assert done.returncode == 0, done.stderr[-2000:]
     assert json.loads(out.read_text())["mean"]["survived_fraction"] == 1.0
+
+
+def test_the_wheel_carries_every_module_of_the_checkout(installed):
+    """Each .py of the package (subpackages included) is in the installed wheel, and a
+    subpackage's command runs from it."""
+    checkout = Path(PACKAGE_ROOT) / "drake_ferl"
+    wanted = {p.relative_to(checkout) for p in checkout.rglob("*.py")}
+    site = installed["site"] / "drake_ferl"
+    missing = sorted(str(p) for p in wanted if not (site / p).is_file())
+    assert not missing, f"not in the wheel: {missing}"
+    done = run(installed, "-m", "drake_ferl.montecarlo", "--help")
+    assert done.returncode == 0 and "monte carlo" in done.stdout.lower(), done.stderr[-2000:]
