@@ -6,8 +6,9 @@ import importlib
 import sys
 
 VERBS = ("train", "evaluate", "promote", "play", "diagram", "plot_gait", "curves", "bench",
-         "feasibility", "optimize_gait", "gait_screen", "montecarlo", "sweep", "sweep_report", "gait_quality",
-         "push_ceiling")
+         "feasibility", "optimize_gait", "gait_screen", "montecarlo", "sweep", "sweep_report",
+         "gait_quality", "push_ceiling", "push_bounds", "verify", "export", "mujoco_model",
+         "sim2sim", "convert_run")
 
 
 def main(argv: list[str] | None = None) -> int:

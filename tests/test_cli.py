@@ -197,3 +197,15 @@ def test_train_with_a_bad_seed_leaves_no_run_folder(tmp_path):
     run = tmp_path / "run"
     assert train.main(["--seed", "-1", "--run-dir", str(run)]) == 2
     assert not run.exists()
+
+
+def test_the_drake_ferl_entry_point_knows_every_command():
+    """``drake-ferl VERB`` reaches every ``python -m drake_ferl.VERB`` command."""
+    import drake_ferl.__main__ as entry
+
+    package = Path(entry.__file__).parent
+    commands = {p.stem for p in package.glob("*.py")
+                if "``python -m drake_ferl." + p.stem in p.read_text()[:400]}
+    commands |= {p.parent.name for p in package.glob("*/__main__.py")}
+    assert commands and commands <= set(entry.VERBS)
+    assert entry.main(["nonsense"]) == 2

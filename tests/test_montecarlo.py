@@ -118,6 +118,9 @@ def test_same_records_with_one_and_two_workers(baseline, tmp_path):
     stats = summary["policies"]["reference"]["survival"]
     assert stats["n"] == TRIALS and stats["survived"] == sum(r["survived"] for r in one)
     assert sum(b["n"] for b in summary["policies"]["reference"]["by_impulse"]) == TRIALS
+    bounds = summary["push_bounds"]  # the ideal controller's, drawn on the impulse plot
+    assert bounds["gait"] == to_dict(GaitConfig())  # the reference's own gait
+    assert 0 < bounds["bounds"]["forward"]["impulse_Ns"]["0"] < bounds["bounds"]["forward"]["impulse_Ns"]["1"]
     assert (baseline / "survival_vs_impulse.png").stat().st_size > 0
     assert (baseline / "survival_vs_phase_direction.png").stat().st_size > 0
 

@@ -29,6 +29,7 @@ from drake_ferl.cli import (
     run_main,
     write_json,
 )
+from drake_ferl.config import GaitConfig
 from drake_ferl.config_io import ConfigError, atomic_write_text, from_dict, with_overrides
 from drake_ferl.montecarlo.backends import run_local, run_ray
 from drake_ferl.montecarlo.records import (
@@ -213,8 +214,11 @@ def _prepare_out(args: argparse.Namespace, settings: MonteCarloConfig,
     return done
 
 
-def _finish(out: Path, settings: MonteCarloConfig) -> None:
+def _finish(out: Path, settings: MonteCarloConfig, gait: GaitConfig) -> None:
+    from drake_ferl.push_bounds import push_bounds
+
     summary = summarize(read_records(out / RECORDS_FILE), settings)
+    summary["push_bounds"] = {"gait": dataclasses.asdict(gait), **push_bounds(gait)}
     write_json(out / SUMMARY_FILE, summary)
     write_plots(summary, out)
     print(f"{'policy':<24} {'trials':>6} {'survived':>8} {'95 % interval':>15} {'recover s':>9}")
@@ -270,14 +274,14 @@ def _montecarlo(args: argparse.Namespace) -> int:
         writer.close()
         print(f"interrupted: the finished trials are in {args.out / RECORDS_FILE}; "
               "rerun with --resume to complete them", file=sys.stderr)
-        _finish(args.out, settings)
+        _finish(args.out, settings, policy_scenario(policies[0]).gait)
         return 130
     finally:
         for number, handler in previous.items():
             signal.signal(number, handler)
         bar.close()
         writer.close()
-    _finish(args.out, settings)
+    _finish(args.out, settings, policy_scenario(policies[0]).gait)
     return 0
 
 

@@ -69,6 +69,19 @@ def _errorbars(ax, x: np.ndarray, rows: list[dict], label: str, **style) -> None
     ax.errorbar(np.asarray(x)[keep], p, yerr=yerr, capsize=3, label=label, **style)
 
 
+def _draw_bounds(ax, bounds: dict | None) -> None:
+    """The capture-point bounds (``push_bounds``) of an ideal controller, as vertical lines:
+    horizontal pushes above them cannot be recovered with the ankle alone or with one step."""
+    if not bounds:
+        return
+    for name, style in (("forward", "--"), ("sideways", ":")):
+        impulse = bounds["bounds"][name]["impulse_Ns"]
+        for steps, color, words in (("0", "0.55", "ankle alone"), ("1", "0.15", "one step")):
+            label = "forward/backward" if name == "forward" else name
+            ax.axvline(impulse[steps], ls=style, color=color, lw=1.2,
+                       label=f"bound, {label}, {words}: {impulse[steps]:.2f} N s")
+
+
 def write_plots(summary: dict, out: Path) -> list[Path]:
     """Survival against impulse (one figure, every policy) and against phase and direction."""
     from matplotlib.figure import Figure  # Agg canvas, no pyplot state
@@ -83,11 +96,12 @@ def write_plots(summary: dict, out: Path) -> list[Path]:
         centres = np.array([0.5 * (b["lo"] + b["hi"]) for b in bins])
         offset = (k - (count - 1) / 2) * 0.08 * width
         _errorbars(ax, centres + offset, bins, f"{label} (n={s['survival']['n']})", marker="o")
+    _draw_bounds(ax, summary.get("push_bounds"))
     ax.set(xlabel="impulse of the push [N s]", ylabel="survival probability", ylim=(-0.05, 1.05),
            title="Survival against push impulse (Wilson 95 % intervals)")
     ax.grid(alpha=0.3)
     if policies:
-        ax.legend()
+        ax.legend(fontsize=8)
     save_png(fig, out / IMPULSE_PLOT)
 
     fig = Figure(figsize=(11, 4.5), layout="constrained")
