@@ -146,3 +146,59 @@ figures:
     stated: 0.0
     interval: [0.0, 0.161]
     format: ".2f"
+  - claim: III-C
+    what: "FERL w = 0.2 trained with the paper's pushes (seed 0): share of 10 flat episodes of 25 s it stays up"
+    command: evaluate analysis/policies/ferl_w0.2_push --episodes 10
+    value: [mean, survived_fraction]
+    stated: 1.0
+    interval: [0.722, 1.0]
+    format: ".2f"
+  - claim: III-C
+    what: "plain RL trained with the paper's pushes (seed 0): the same"
+    command: evaluate analysis/policies/plain_rl_push --episodes 10
+    value: [mean, survived_fraction]
+    stated: 0.1
+    interval: [0.018, 0.404]
+    format: ".2f"
+  - claim: III-C
+    what: "Figure 8: FERL w = 0.2 trained with pushes, the maximum of its smoothed training reward"
+    command: curves analysis/policies/ferl_w0.2_push analysis/policies/plain_rl_push
+    value: [ferl_w0.2_push, max_reward]
+    stated: 174.9
+    interval: [132.0, 300.0]
+    format: ".1f"
+  - claim: III-C
+    what: "Figure 8: plain RL trained with pushes, the same (FERL's is about twice it)"
+    command: curves analysis/policies/ferl_w0.2_push analysis/policies/plain_rl_push
+    value: [plain_rl_push, max_reward]
+    stated: 87.9
+    interval: [40.0, 117.0]
+    format: ".1f"
+  - claim: III-C
+    what: "FERL w = 0.2 trained with the paper's pushes: share of 20 episodes that survive 25 s of pushes of 10-50 N once per cycle"
+    command: push_ceiling analysis/policies/ferl_w0.2 analysis/policies/ferl_w0.2_push analysis/policies/plain_rl analysis/policies/plain_rl_push --ceilings 50 --episodes 20
+    value: [policies, ferl_w0.2_push, "0", p]
+    stated: 0.5
+    interval: [0.299, 0.701]
+    format: ".2f"
+  - claim: III-C
+    what: "FERL w = 0.2 trained on flat ground, the same pushes"
+    command: push_ceiling analysis/policies/ferl_w0.2 analysis/policies/ferl_w0.2_push analysis/policies/plain_rl analysis/policies/plain_rl_push --ceilings 50 --episodes 20
+    value: [policies, ferl_w0.2, "0", p]
+    stated: 1.0
+    interval: [0.839, 1.0]
+    format: ".2f"
+  - claim: III-C
+    what: "plain RL trained on flat ground, the same pushes"
+    command: push_ceiling analysis/policies/ferl_w0.2 analysis/policies/ferl_w0.2_push analysis/policies/plain_rl analysis/policies/plain_rl_push --ceilings 50 --episodes 20
+    value: [policies, plain_rl, "0", p]
+    stated: 0.25
+    interval: [0.112, 0.469]
+    format: ".2f"
+  - claim: III-C
+    what: "plain RL trained with the paper's pushes, the same pushes"
+    command: push_ceiling analysis/policies/ferl_w0.2 analysis/policies/ferl_w0.2_push analysis/policies/plain_rl analysis/policies/plain_rl_push --ceilings 50 --episodes 20
+    value: [policies, plain_rl_push, "0", p]
+    stated: 0.0
+    interval: [0.0, 0.161]
+    format: ".2f"
