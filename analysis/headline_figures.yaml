@@ -202,3 +202,38 @@ figures:
     stated: 0.0
     interval: [0.0, 0.161]
     format: ".2f"
+  - claim: III-D
+    what: "FERL w = 0.2 with the riser curriculum (seed 0): share of 10 episodes reaching the top of 6 mm steps"
+    command: evaluate analysis/policies/ferl_w0.2_stairs_curriculum --episodes 10 --rise 0.006
+    value: [mean, reached_top_fraction]
+    stated: 1.0
+    interval: [0.722, 1.0]
+    format: ".2f"
+  - claim: III-D
+    what: "the same, 7 mm steps"
+    command: evaluate analysis/policies/ferl_w0.2_stairs_curriculum --episodes 10 --rise 0.007
+    value: [mean, reached_top_fraction]
+    stated: 0.9
+    interval: [0.596, 0.982]
+    format: ".2f"
+  - claim: III-D
+    what: "the same, the task's 15 mm steps"
+    command: evaluate analysis/policies/ferl_w0.2_stairs_curriculum --episodes 10
+    value: [mean, reached_top_fraction]
+    stated: 0.0
+    interval: [0.0, 0.278]
+    format: ".2f"
+  - claim: III-D
+    what: "the default gait alone, 6 mm steps"
+    command: evaluate --reference-only --task stairs --rise 0.006 --episodes 10
+    value: [mean, reached_top_fraction]
+    stated: 0.2
+    interval: [0.057, 0.51]
+    format: ".2f"
+  - claim: III-D
+    what: "the default gait alone, 7 mm steps"
+    command: evaluate --reference-only --task stairs --rise 0.007 --episodes 10
+    value: [mean, reached_top_fraction]
+    stated: 0.0
+    interval: [0.0, 0.278]
+    format: ".2f"
