@@ -7,7 +7,7 @@
 # Seeds: evaluate's 1000-1009 (push_ceiling's 1000-1019), which neither training (envs seeded
 # from 0 up) nor checkpoint selection (promote's validation seeds from 2000) used.
 date: "2026-12-17"
-commit: "7109c8b"  # the code that measured them (the policies' own training commits: their git.txt)
+commit: "7d7a0e7"  # the code that measured them (the policies' own training commits: their git.txt)
 figures:
   - claim: walker
     what: "main job's walker (fast gait, FERL w = 0.2): share of 10 episodes of 25 s it stays up"
