@@ -5,8 +5,9 @@ MuJoCo runs the model that ``mujoco_model`` generates from the SDF. Drake's plan
 MuJoCo takes ``substeps`` steps of its own in each of those (default ``DEFAULT_SUBSTEPS``: 1 ms),
 with the servo command and any push held over the 5 ms step as Drake holds them. One MuJoCo step
 of 5 ms is too coarse for this small robot: the reference gait alone, which walks 25 s in Drake,
-falls within 2 s from 3 of 3 seeds in MuJoCo at 5 ms (contact time constant at its 10 ms floor,
-servo armature 1.25e-4 kg m^2), and walks 10 s from 3 of 3 at 1 ms (analysis/sim2sim/README.md).
+falls in MuJoCo at 5 ms from 3 of 3 seeds, after 2.17 s on average (contact time constant at its
+10 ms floor, servo armature 1.25e-4 kg m^2), and walks the whole 25 s from 3 of 3 at 1 ms
+(``sim2sim --reference-only --episodes 3 --substeps N``; analysis/sim2sim/README.md).
 ``--substeps 1`` gives the 5 ms step. The controller runs exactly as in the Drake diagram:
 
 - every control period (20 ms) at t_k: q_ref(t_k), v_ref(t_k) of the gait; Table II's
