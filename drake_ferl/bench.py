@@ -8,9 +8,13 @@ It reports the real-time factor (simulated seconds per wall-clock second) of
   TrajectorySource, with no Python system at all, advanced in one AdvanceTo call.
 - the Gymnasium env: env steps per second (20 ms each) and real-time factor for one env in
   one process and for ``--n-envs`` SubprocVecEnv workers (zero actions: the reference walks);
+  one env of the main job's config (its faster gait costs the contact solver more), alone and
+  with the shipped walker's actions;
 - one PPO update at Table I's sizes (20480 samples, batch 2048, 4 epochs, 3 x 512 networks);
 - training: a real ``python -m drake_ferl.train`` run of the main job's config for two updates
-  (40,960 env steps), timed from the process's start to its end, in env steps per second; with
+  (40,960 env steps), timed from the process's start to its end, in env steps per second,
+  against one env of that config; the same for train's defaults (the default gait) against
+  one env of the default gait; with
   ``--baseline-tree DIR`` the same run of the code in DIR (a ``git worktree`` of an older
   commit) in the same rounds; and two such runs side by side with one worker each (the
   sweep's layout), in env steps per second of both together;
@@ -51,10 +55,11 @@ class BenchConfig:
     inference_calls: int = 2000  # single-observation calls per timing
 
 
-def _env_steps_per_second(scenario: Scenario, seconds: float) -> float:
+def _env_steps_per_second(scenario: Scenario, seconds: float, env_config=None) -> float:
+    """One env stepped with zero actions (the reference walks alone)."""
     from drake_ferl.env import KHR3HVEnv
 
-    env = KHR3HVEnv(scenario=scenario)
+    env = KHR3HVEnv(scenario=scenario, env_config=env_config)
     env.reset(seed=0)
     action = np.zeros(env.action_space.shape, np.float32)
     steps = int(round(seconds / env.control_period))
@@ -120,6 +125,16 @@ def _vec_env_steps_per_second(n_envs: int, seconds: float) -> float:
 MAIN_JOB_CONFIG = Path("drake_ferl") / "configs" / "ferl_walk.yaml"  # relative to a tree
 
 
+def _main_job_env_steps_per_second(seconds: float) -> float:
+    """One env of the main job's config (its fast gait and its env), zero actions: the env
+    that the main job's training steps, so its training figure is measured against it."""
+    from drake_ferl.config import PACKAGE_ROOT, TrainConfig
+    from drake_ferl.config_io import load_config
+
+    config = load_config(TrainConfig, PACKAGE_ROOT / MAIN_JOB_CONFIG)
+    return _env_steps_per_second(config.scenario, seconds, config.env)
+
+
 def _tree_env(tree: Path) -> dict:
     import os
 
@@ -145,16 +160,19 @@ def check_tree(tree: Path) -> str:
 
 
 def _train_steps_per_second(tree: Path, timesteps: int, copies: int = 1,
-                            extra: tuple[str, ...] = ()) -> float:
+                            extra: tuple[str, ...] = (), main_job: bool = True) -> float:
     """Env steps per second of ``copies`` concurrent ``train`` runs of the code in ``tree``,
-    each timed from its process's start to its end (imports and diagram builds included)."""
+    each timed from its process's start to its end (imports and diagram builds included).
+    ``main_job``: train the main job's config; else train's own defaults (the default gait,
+    as ``Scenario()`` and the one-env figure have it)."""
     import subprocess
 
     tree = tree.resolve()
+    config = ("--config", str(tree / MAIN_JOB_CONFIG)) if main_job else ()
     with tempfile.TemporaryDirectory() as folder:
         start = time.perf_counter()
         processes = [subprocess.Popen(
-            [sys.executable, "-m", "drake_ferl.train", "--config", str(tree / MAIN_JOB_CONFIG),
+            [sys.executable, "-m", "drake_ferl.train", *config,
              "--timesteps", str(timesteps), "--run-dir", str(Path(folder) / f"run{i}"),
              *extra], cwd=folder, env=_tree_env(tree), stdout=subprocess.DEVNULL,
             stderr=subprocess.PIPE, text=True) for i in range(copies)]
@@ -322,6 +340,7 @@ def measure(config: BenchConfig, scenario: Scenario, baseline_commit: str | None
             "closed_loop_with_pusher_rtf": _closed_loop_rtf(scenario, config.seconds, True),
             "bare_plant_rtf": _bare_plant_rtf(scenario, config.seconds),
             "env_steps_per_second": _env_steps_per_second(scenario, config.seconds),
+            "main_job_env_steps_per_second": _main_job_env_steps_per_second(config.seconds),
             "env_with_walker_steps_per_second": _env_with_walker_steps_per_second(config.seconds),
             "vec_env_steps_per_second": _vec_env_steps_per_second(config.n_envs,
                                                                   config.seconds),
@@ -329,11 +348,15 @@ def measure(config: BenchConfig, scenario: Scenario, baseline_commit: str | None
         if config.train:
             figures["train_steps_per_second"] = _train_steps_per_second(
                 PACKAGE_ROOT, config.train_timesteps)
+            figures["train_default_steps_per_second"] = _train_steps_per_second(
+                PACKAGE_ROOT, config.train_timesteps, main_job=False)
             figures["train_two_runs_steps_per_second"] = _train_steps_per_second(
                 PACKAGE_ROOT, config.train_timesteps, copies=2, extra=("--workers", "1"))
             if config.baseline_tree:
                 figures["baseline_train_steps_per_second"] = _train_steps_per_second(
                     Path(config.baseline_tree), config.train_timesteps)
+                figures["baseline_train_default_steps_per_second"] = _train_steps_per_second(
+                    Path(config.baseline_tree), config.train_timesteps, main_job=False)
         rounds.append(figures)
     results = {key: max(r[key] for r in rounds) for key in rounds[0]}
 
@@ -349,9 +372,17 @@ def measure(config: BenchConfig, scenario: Scenario, baseline_commit: str | None
                                                      "env_steps_per_second")
     results["env_with_walker_fraction_of_env"] = best_ratio("env_with_walker_steps_per_second",
                                                             "env_steps_per_second")
+    results["main_job_env_fraction_of_env"] = best_ratio("main_job_env_steps_per_second",
+                                                         "env_steps_per_second")
+    results["env_with_walker_fraction_of_main_job_env"] = best_ratio(
+        "env_with_walker_steps_per_second", "main_job_env_steps_per_second")
     if config.train:
         results["train_fraction_of_env"] = best_ratio("train_steps_per_second",
                                                       "env_steps_per_second")
+        results["train_fraction_of_main_job_env"] = best_ratio("train_steps_per_second",
+                                                               "main_job_env_steps_per_second")
+        results["train_default_fraction_of_env"] = best_ratio("train_default_steps_per_second",
+                                                              "env_steps_per_second")
         results["train_fraction_of_env_with_walker"] = best_ratio(
             "train_steps_per_second", "env_with_walker_steps_per_second")
         results["train_two_runs_fraction_of_env"] = best_ratio(
@@ -362,6 +393,10 @@ def measure(config: BenchConfig, scenario: Scenario, baseline_commit: str | None
                 "baseline_train_steps_per_second", "env_steps_per_second")
             results["train_speedup_over_baseline"] = best_ratio(
                 "train_steps_per_second", "baseline_train_steps_per_second")
+            results["baseline_train_default_fraction_of_env"] = best_ratio(
+                "baseline_train_default_steps_per_second", "env_steps_per_second")
+            results["train_default_speedup_over_baseline"] = best_ratio(
+                "train_default_steps_per_second", "baseline_train_default_steps_per_second")
     results["rounds"] = rounds
     if config.inference:
         results["policy_inference"] = policy_inference(config.inference_calls)
@@ -424,9 +459,12 @@ def _bench(args: argparse.Namespace) -> int:
     print(f"  closed loop / bare plant:                  {results['closed_loop_fraction_of_bare']:6.0%}")
     print(f"  Gymnasium env, 1 env:     {results['env_steps_per_second']:6.0f} steps/s = "
           f"{results['env_rtf']:5.1f} x real time ({results['env_fraction_of_bare']:.0%} of the bare plant)")
-    print(f"  the same env with the shipped walker's actions on its gait: "
+    print(f"  one env of the main job's config ({MAIN_JOB_CONFIG}, its fast gait alone): "
+          f"{results['main_job_env_steps_per_second']:6.0f} steps/s "
+          f"({results['main_job_env_fraction_of_env']:.2f} x the default gait's)")
+    print(f"  the same env with the shipped walker's actions: "
           f"{results['env_with_walker_steps_per_second']:6.0f} steps/s "
-          f"({results['env_with_walker_fraction_of_env']:.2f} x the reference alone)")
+          f"({results['env_with_walker_fraction_of_main_job_env']:.2f} x its gait alone)")
     print(f"  SubprocVecEnv, {results['vec_env_n']} envs:    {results['vec_env_steps_per_second']:6.0f} "
           f"steps/s = {results['vec_env_rtf']:5.1f} x real time in all "
           f"({results['vec_env_speedup_over_env']:.2f} x one env)")
@@ -441,8 +479,12 @@ def _bench(args: argparse.Namespace) -> int:
         print(f"  training ({config.train_timesteps:,} env steps of {MAIN_JOB_CONFIG}, start to end): "
               f"{results['train_steps_per_second']:6.0f} steps/s = "
               f"{results['train_fraction_of_env']:.2f} x one env, "
+              f"{results['train_fraction_of_main_job_env']:.2f} x one env of that config, "
               f"{results['train_fraction_of_env_with_walker']:.2f} x one env with the walker "
               f"({results['train_minutes_per_million_steps']:.1f} min per million steps)")
+        print(f"  training with train's defaults (the default gait, as the 1-env figure): "
+              f"{results['train_default_steps_per_second']:6.0f} steps/s = "
+              f"{results['train_default_fraction_of_env']:.2f} x one env")
         print(f"  two such runs side by side, 1 worker each: "
               f"{results['train_two_runs_steps_per_second']:6.0f} steps/s in all = "
               f"{results['train_two_runs_fraction_of_env']:.2f} x one env")
@@ -451,6 +493,10 @@ def _bench(args: argparse.Namespace) -> int:
                   f"{results['baseline_train_steps_per_second']:6.0f} steps/s = "
                   f"{results['baseline_train_fraction_of_env']:.2f} x one env; now "
                   f"{results['train_speedup_over_baseline']:.2f} x faster")
+            print(f"  the same with train's defaults: "
+                  f"{results['baseline_train_default_steps_per_second']:6.0f} steps/s = "
+                  f"{results['baseline_train_default_fraction_of_env']:.2f} x one env; now "
+                  f"{results['train_default_speedup_over_baseline']:.2f} x faster")
     if args.json:
         write_json(args.json, results)
     return 0
