@@ -170,17 +170,44 @@ class SimConfig:
 
 
 @dataclasses.dataclass(frozen=True)
+class CaptureStepConfig:
+    """A variant beyond the paper: the reference moves each swing foot's landing point by the
+    capture-point offset of the measured trunk velocity (``drake_ferl.capture_step``).
+
+    The paper's reference is a function of time alone; this one feeds back the trunk's
+    velocity error e (measured minus the gait's own) and lands the swing foot
+    ``gain * e / omega`` further along it (omega = sqrt(g / z_com), the linear inverted
+    pendulum's), within the bounds below. Off by default."""
+
+    enabled: bool = False
+    gain: float = 1.0  # fraction of the capture-point offset e / omega the foothold moves
+    max_forward: float = 0.02  # m, bound on the fore-aft foothold shift (either way)
+    max_sideways: float = 0.015  # m, bound on the outward sideways shift (never inward)
+
+    def __post_init__(self) -> None:
+        _require(self.gain >= 0, f"control.capture_step.gain must be >= 0, got {self.gain}")
+        _require(self.max_forward >= 0,
+                 f"control.capture_step.max_forward must be >= 0 m, got {self.max_forward}")
+        _require(self.max_sideways >= 0,
+                 f"control.capture_step.max_sideways must be >= 0 m, got {self.max_sideways}")
+
+
+@dataclasses.dataclass(frozen=True)
 class ControlConfig:
     """How the policy's action becomes a joint command: q_cmd = clip(q_ref + w * S * a)."""
 
     weight: float = 0.2  # w, the paper's RL weight; 0 plays the reference alone
     reference: bool = True  # False: plain RL, q_cmd = clip(q_zero + S * a)
     span_fraction: float = 0.5  # S = span_fraction * (upper - lower) per joint
+    capture_step: CaptureStepConfig = dataclasses.field(default_factory=CaptureStepConfig)
 
     def __post_init__(self) -> None:
         _require(0.0 <= self.weight <= 1.0, f"weight must be in [0, 1], got {self.weight}")
         _require(0.0 < self.span_fraction <= 1.0,
                  f"control.span_fraction must be in (0, 1], got {self.span_fraction}")
+        _require(self.reference or not self.capture_step.enabled,
+                 "control.capture_step moves the reference's footholds: it needs "
+                 "control.reference")
 
 
 @dataclasses.dataclass(frozen=True)

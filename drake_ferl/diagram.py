@@ -29,12 +29,14 @@ from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, ZeroOrderHold
 
-from drake_ferl.config import Scenario
+from drake_ferl.capture_step import CaptureStepper, PeriodicVelocity
+from drake_ferl.config import ControlConfig, GaitConfig, Scenario, SimConfig
 from drake_ferl.config_io import ConfigError, atomic_write_text, with_overrides
 from drake_ferl.gait import SinusoidalGait
 from drake_ferl.kinematics import leg_fk
 from drake_ferl.robot import SIDES, TRUNK_BODY, RobotModel, add_robot, load_robot
 from drake_ferl.systems.adder import WeightedAdder
+from drake_ferl.systems.capture_reference import CaptureStepReference
 from drake_ferl.systems.observer import ObservationSystem
 from drake_ferl.systems.policy import PolicyFn, PolicySystem
 from drake_ferl.systems.pusher import Pusher
@@ -58,7 +60,7 @@ class FerlDiagram:
     adder: WeightedAdder
     observer: ObservationSystem
     pusher: Pusher | None
-    reference: ReferenceGaitSystem | None = None
+    reference: ReferenceGaitSystem | CaptureStepReference | None = None
     policy: PolicySystem | None = None
     action_port: object | None = None  # exported input port (action_source == "port")
     observation_port: object | None = None  # exported output port
@@ -119,10 +121,12 @@ def build_diagram(scenario: Scenario, *, action_source: str = "port",
 
     reference = None
     if control.reference:
-        reference = builder.AddNamedSystem(
-            "reference_gait", ReferenceGaitSystem(gait, sim.control_period))
+        reference = builder.AddNamedSystem("reference_gait", _reference_system(
+            scenario, gait, robot, plant, model))
         builder.Connect(reference.q_ref_port, adder.q_ref_port)
         builder.Connect(reference.v_ref_port, adder.v_ref_port)
+        if control.capture_step.enabled:
+            builder.Connect(plant.get_state_output_port(), reference.plant_state_port)
 
     observer = builder.AddNamedSystem("observer", ObservationSystem(
         plant, model, robot.joint_names, include_phase=include_phase))
@@ -172,6 +176,58 @@ def build_diagram(scenario: Scenario, *, action_source: str = "port",
         reference=reference, policy=policy_system,
         action_port=diagram.get_input_port(action_port) if action_port is not None else None,
         observation_port=diagram.get_output_port(observation_port), visualizer=visualizer)
+
+
+def _reference_system(scenario: Scenario, gait: SinusoidalGait, robot: RobotModel, plant,
+                      model) -> ReferenceGaitSystem | CaptureStepReference:
+    """The paper's time-based reference, or the capture-step variant when it is enabled."""
+    capture = scenario.control.capture_step
+    period = scenario.sim.control_period
+    if not capture.enabled:
+        return ReferenceGaitSystem(gait, period)
+    from drake_ferl.push_bounds import standing_com_height
+
+    gravity = -float(plant.gravity_field().gravity_vector()[2])
+    omega = float(np.sqrt(gravity / standing_com_height(scenario.gait, robot)))
+    trunk = plant.GetBodyByName(TRUNK_BODY, model)
+    q_start = trunk.floating_positions_start()
+    v_start = plant.num_positions() + trunk.floating_velocities_start_in_v()
+    nominal = undisturbed_trunk_velocity(scenario.gait, scenario.sim)
+    return CaptureStepReference(CaptureStepper(gait, capture, omega, nominal), period,
+                                plant.num_positions() + plant.num_velocities(),
+                                slice(q_start, q_start + 7), slice(v_start, v_start + 6))
+
+
+@functools.lru_cache(maxsize=8)
+def undisturbed_trunk_velocity(gait: GaitConfig, sim: SimConfig, cycles: int = 6
+                               ) -> PeriodicVelocity:
+    """The trunk's horizontal velocity (heading frame) over the cycle of the reference gait
+    walking alone on flat ground from rest without noise, fitted over ``cycles`` cycles after
+    its ramp and the cycle that follows: the capture-step reference's zero error."""
+    from pydrake.systems.analysis import Simulator
+
+    from drake_ferl.capture_step import fit_periodic_velocity, heading_yaw, to_heading_frame
+
+    scenario = Scenario(gait=gait, sim=with_overrides(sim, terrain="flat"),
+                        control=ControlConfig(weight=0.0), initial_joint_noise=0.0)
+    ferl = build_closed_loop(scenario, None, include_pusher=False)
+    simulator = Simulator(ferl.diagram)
+    context = simulator.get_mutable_context()
+    set_initial_state(ferl, context)
+    simulator.Initialize()
+    plant_context = ferl.plant.GetMyContextFromRoot(context)
+    q_slice, v_slice = ferl.trunk_state_slices
+    start = ferl.gait.periodic_from() + gait.period
+    times = start + np.arange(int(round(cycles * gait.period / sim.control_period))) * sim.control_period
+    velocities = []
+    for t in times:
+        simulator.AdvanceTo(t)
+        state = ferl.plant.GetPositionsAndVelocities(plant_context)
+        if state[q_slice][6] < scenario.fall.min_height:
+            raise ConfigError(f"control.capture_step needs a gait that walks alone: this "
+                              f"one falls at t = {t:.2f} s on flat ground")
+        velocities.append(to_heading_frame(state[v_slice][3:5], heading_yaw(state[q_slice][:4])))
+    return fit_periodic_velocity(times, np.array(velocities), ferl.gait)
 
 
 def build_closed_loop(scenario: Scenario, policy: PolicyFn | None, *,

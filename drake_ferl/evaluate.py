@@ -103,6 +103,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--reference-only", action="store_true",
                    help="evaluate the reference gait alone (w = 0) instead of a policy")
     p.add_argument("--gait", type=Path, metavar="FILE.yaml", help="with --reference-only: the gait")
+    p.add_argument("--capture-step", action="store_true",
+                   help="with --reference-only: its capture-point-foothold variant")
     p.add_argument("--model", type=Path, help="a checkpoint (default: RUN_DIR/model.zip)")
     p.add_argument("--checkpoints", action="store_true",
                    help="evaluate every checkpoint of RUN_DIR (one line each) instead of the model")
@@ -128,8 +130,11 @@ def _evaluate(args: argparse.Namespace) -> int:
     if (args.run_dir is None) == (not args.reference_only):
         raise UsageError("give either RUN_DIR or --reference-only")
     policy, include_phase = None, False
+    if args.capture_step and not args.reference_only:
+        raise UsageError("--capture-step goes with --reference-only (a run folder's policy "
+                         "walks on its own config's reference)")
     if args.reference_only:
-        scenario = reference_scenario(args.gait)
+        scenario = reference_scenario(args.gait, args.capture_step)
         env = with_overrides(EnvConfig(), task=args.task)
     elif args.checkpoints:
         if args.rise is not None:
@@ -258,16 +263,20 @@ def policies_under_test(run_dirs: list[Path], *, reference_only: bool,
     return policies
 
 
-def reference_scenario(gait: str | Path | None = None) -> Scenario:
+def reference_scenario(gait: str | Path | None = None, capture_step: bool = False) -> Scenario:
     """The default scenario with w = 0: the reference gait alone (``gait``: a GaitConfig YAML;
-    None: the default gait)."""
+    None: the default gait; ``capture_step``: its capture-point-foothold variant)."""
     scenario = Scenario()
     if gait is not None:
         try:
             scenario = dataclasses.replace(scenario, gait=load_config(GaitConfig, gait))
         except ConfigError as error:
             raise UsageError(f"--gait {gait}: {error}") from None
-    return dataclasses.replace(scenario, control=with_overrides(scenario.control, weight=0.0))
+    control = with_overrides(scenario.control, weight=0.0)
+    if capture_step:
+        control = dataclasses.replace(
+            control, capture_step=with_overrides(control.capture_step, enabled=True))
+    return dataclasses.replace(scenario, control=control)
 
 
 def scenario_for_task(scenario: Scenario, task: str) -> Scenario:

@@ -30,7 +30,7 @@ from drake_ferl.robot import RobotModel
 _RATE_STEP = 1e-5  # s, central-difference step for the joint rates
 
 
-def _smoothstep(x: np.ndarray) -> np.ndarray:
+def smoothstep(x: np.ndarray) -> np.ndarray:
     """C1 ramp from 0 (x <= 0) to 1 (x >= 1)."""
     x = np.clip(x, 0.0, 1.0)
     return x * x * (3.0 - 2.0 * x)
@@ -65,7 +65,7 @@ class SinusoidalGait:
         ramp = self.config.ramp_time
         if ramp <= 0:
             return np.ones_like(t)
-        return _smoothstep(t / ramp)
+        return smoothstep(t / ramp)
 
     def foot_paths(self, t: ArrayLike) -> FootPaths:
         """Ankle targets (trunk frame) at times ``t`` (s; scalar or array)."""
@@ -109,6 +109,20 @@ class SinusoidalGait:
         x = np.where(swing, swing_x, stance_x)
         lift = np.where(swing, c.step_height * 0.5 * (1.0 - np.cos(2.0 * np.pi * s)), 0.0)
         return x, lift, swing & (lift > 0)
+
+    def swing_progress(self, t: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+        """Per foot (left, right): how far through its swing it is at ``t``, in [0, 1], or
+        -1 while it stands (the swing of ``_one_foot``: the single support of the other leg)."""
+        c = self.config
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        half = 0.5 * c.period
+        single = (1.0 - c.double_support_ratio) * half
+        stance_time = c.period - single
+        progress = []
+        for touchdown in (0.0, half):
+            u = np.mod(t - touchdown, c.period)
+            progress.append(np.where(u >= stance_time, (u - stance_time) / single, -1.0))
+        return progress[0], progress[1]
 
     # --- joint references -------------------------------------------------------------------
     def joint_reference(self, t: ArrayLike) -> np.ndarray:

@@ -134,6 +134,10 @@ class MujocoEpisodes:
 
         if substeps < 1:
             raise ValueError(f"substeps must be >= 1, got {substeps}")
+        if scenario.control.capture_step.enabled:
+            raise UsageError("sim2sim plays the paper's time-based reference; this policy's "
+                             "reference has capture-point footholds (control.capture_step), "
+                             "which it does not model")
         self.scenario = scenario
         self.policy = policy
         self.include_phase = include_phase

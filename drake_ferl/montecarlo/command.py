@@ -44,6 +44,7 @@ from drake_ferl.montecarlo.sampling import push_cycle
 from drake_ferl.montecarlo.settings import (
     AXIS_DIRECTIONS,
     BACKENDS,
+    CAPTURE_STEP_LABEL,
     REFERENCE_LABEL,
     TRIAL_FIELDS,
     MonteCarloConfig,
@@ -61,6 +62,9 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("run_dirs", type=Path, nargs="*", metavar="RUN_DIR", help="policy run folders")
     p.add_argument("--reference-only", action="store_true",
                    help="also test the reference gait alone (w = 0), labelled 'reference'")
+    p.add_argument("--capture-step", action="store_true",
+                   help="also test the reference alone with capture-point footholds (a "
+                        "variant beyond the paper), labelled 'reference_capture_step'")
     p.add_argument("--gait", type=Path, metavar="FILE.yaml",
                    help="the reference's gait with --reference-only (default: the defaults; a "
                         "run folder's policy walks on its own config's gait)")
@@ -127,15 +131,19 @@ def _stored_settings(out: Path | None) -> MonteCarloConfig | None:
 
 def _policies(args: argparse.Namespace) -> list[PolicySpec]:
     gait = str(args.gait) if args.gait else None
-    if gait and not args.reference_only:
-        raise UsageError("--gait sets the reference's gait: it goes with --reference-only")
+    if gait and not (args.reference_only or args.capture_step):
+        raise UsageError("--gait sets the reference's gait: it goes with --reference-only "
+                         "or --capture-step")
     specs = [PolicySpec(REFERENCE_LABEL, gait=gait)] if args.reference_only else []
+    if args.capture_step:
+        specs.append(PolicySpec(CAPTURE_STEP_LABEL, gait=gait, capture_step=True))
     names = [Path(p).name for p in args.run_dirs]
     for path, name in zip(args.run_dirs, names, strict=True):
-        label = name if names.count(name) == 1 and name != REFERENCE_LABEL else str(path)
+        label = (name if names.count(name) == 1 and name not in (REFERENCE_LABEL, CAPTURE_STEP_LABEL)
+                 else str(path))
         specs.append(PolicySpec(label, str(path)))
     if not specs:
-        raise UsageError("give one or more RUN_DIRs, --reference-only, or both")
+        raise UsageError("give one or more RUN_DIRs, --reference-only or --capture-step")
     if len({s.label for s in specs}) != len(specs):
         raise UsageError(f"a run folder is given twice: {' '.join(map(str, args.run_dirs))}")
     return specs

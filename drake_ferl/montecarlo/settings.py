@@ -15,6 +15,7 @@ from drake_ferl.config_io import ConfigError
 AXIS_DIRECTIONS = ("x+", "x-", "y+", "y-", "z+", "z-")
 BACKENDS = ("local", "ray")
 REFERENCE_LABEL = "reference"
+CAPTURE_STEP_LABEL = "reference_capture_step"
 MAX_PUSHES = 64  # the Pusher's schedule size
 
 
@@ -92,3 +93,4 @@ class PolicySpec:
     label: str  # name in the records: the run folder's name, or "reference"
     run_dir: str | None = None  # None: the reference gait alone (w = 0)
     gait: str | None = None  # the reference's gait YAML (None: the GaitConfig defaults)
+    capture_step: bool = False  # the reference alone with capture-point footholds (a variant)

@@ -58,7 +58,7 @@ def policy_scenario(policy: PolicySpec) -> Scenario:
     from drake_ferl.evaluate import reference_scenario, run_env_config, scenario_for_task
 
     if policy.run_dir is None:
-        return reference_scenario(policy.gait)
+        return reference_scenario(policy.gait, policy.capture_step)
     from drake_ferl.policy_io import CONFIG_FILE, read_run_config
 
     try:

@@ -50,10 +50,15 @@ class ReferenceGaitSystem(LeafSystem):
         self.phase_port = self.DeclareStateOutputPort("phase", self._phase_index)
         self.DeclarePeriodicDiscreteUpdateEvent(control_period, 0.0, self._update)
 
+    @staticmethod
+    def phase_features(gait: SinusoidalGait, t: np.ndarray | float) -> np.ndarray:
+        """[sin, cos] of the gait-cycle phase at ``t`` (the ``phase`` output)."""
+        angle = 2.0 * np.pi * np.asarray(t) / gait.config.period
+        return np.stack([np.sin(angle), np.cos(angle)], axis=-1)
+
     def _compute(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         q, v = self.gait.reference_and_rates(t)
-        angle = 2.0 * np.pi * np.asarray(t) / self.gait.config.period
-        return q, v, np.stack([np.sin(angle), np.cos(angle)], axis=-1)
+        return q, v, self.phase_features(self.gait, t)
 
     def _tabulate(self):
         h = self.control_period

@@ -1,0 +1,163 @@
+"""Capture-point stepping: the reference lands each swing foot where the trunk's measured
+velocity says it should (a variant beyond the paper, ``control.capture_step``).
+
+The linear inverted pendulum (``push_bounds``) moves its capture point xi = x + v / omega by
+e / omega when the trunk's horizontal velocity differs from the gait's own by e. A foot that
+lands that much further along e puts the support back under the capture point: the classic
+capture-point (Raibert-style) foothold rule. Here
+
+- e is the trunk's measured horizontal velocity in its heading frame minus the velocity the
+  same reference has, at the same moment of its cycle, when nothing disturbs it
+  (``PeriodicVelocity``, fitted to a simulation of the reference alone). The kinematic plan
+  is no nominal: the real trunk sways +-0.19 m/s sideways where the plan's sway is slower
+  and out of phase, which made every step a "recovery" step and the gait fall;
+- each foot's landing offset is ``gain * e / omega``, fore-aft within +-``max_forward`` and
+  sideways outward only, within ``max_sideways`` (a foot never steps across the other);
+- over a swing, the foot's offset blends (smoothstep of the swing's progress) from the offset
+  it stood on to the latest target, so the reference stays continuous at lift-off; at
+  touchdown the target of the last swing sample is kept for the whole stance.
+
+Everything here is numpy; ``systems.capture_reference`` is the Drake system around it.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from drake_ferl.config import CaptureStepConfig
+from drake_ferl.gait import SinusoidalGait, smoothstep
+from drake_ferl.kinematics import leg_ik
+
+_RATE_STEP = 1e-5  # s, central difference for the nominal velocity and the joint rates
+MEMORY_SIZE = 10  # old offsets (2 x 2), last swing targets (2 x 2), swinging flags (2)
+LEFT, RIGHT = 0, 1
+
+
+def heading_yaw(quaternion_wxyz: np.ndarray) -> float:
+    """Yaw (rad) of a body with world orientation ``quaternion_wxyz``."""
+    w, x, y, z = quaternion_wxyz
+    return float(np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z)))
+
+
+def to_heading_frame(v_world_xy: np.ndarray, yaw: float) -> np.ndarray:
+    """A horizontal world vector expressed in the frame turned by ``yaw`` about z."""
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.array([c * v_world_xy[0] + s * v_world_xy[1], -s * v_world_xy[0] + c * v_world_xy[1]])
+
+
+@dataclasses.dataclass(frozen=True)
+class PeriodicVelocity:
+    """A horizontal velocity that repeats every gait cycle: a Fourier series in the cycle's
+    phase, scaled by the gait's start-up ramp."""
+
+    period: float  # s
+    coefficients: np.ndarray  # (1 + 2 * harmonics, 2): constant, then cos k, sin k per k
+    gait: SinusoidalGait
+
+    def __call__(self, t: float) -> np.ndarray:
+        features = _fourier_features(np.atleast_1d(t), self.period, self.harmonics)
+        return self.gait.envelope(np.atleast_1d(t))[0] * (features @ self.coefficients)[0]
+
+    @property
+    def harmonics(self) -> int:
+        return (len(self.coefficients) - 1) // 2
+
+
+def _fourier_features(times: np.ndarray, period: float, harmonics: int) -> np.ndarray:
+    angle = 2.0 * np.pi * np.asarray(times)[:, None] / period
+    k = np.arange(1, harmonics + 1)[None, :]
+    return np.concatenate([np.ones((len(times), 1)), np.cos(k * angle), np.sin(k * angle)],
+                          axis=1)
+
+
+def fit_periodic_velocity(times: np.ndarray, velocities: np.ndarray, gait: SinusoidalGait,
+                          harmonics: int = 6) -> PeriodicVelocity:
+    """Least-squares Fourier fit of velocities (N, 2) sampled at ``times`` (after the ramp)."""
+    period = gait.config.period
+    features = _fourier_features(times, period, harmonics)
+    coefficients, *_ = np.linalg.lstsq(features, np.asarray(velocities), rcond=None)
+    return PeriodicVelocity(period, coefficients, gait)
+
+
+class CaptureStepper:
+    """The capture-step reference of one gait: foothold offsets and joint references."""
+
+    def __init__(self, gait: SinusoidalGait, config: CaptureStepConfig, omega: float,
+                 nominal: PeriodicVelocity) -> None:
+        """``nominal``: the trunk's velocity (heading frame) when nothing disturbs the gait."""
+        if omega <= 0:
+            raise ValueError(f"omega must be > 0 1/s, got {omega}")
+        self.gait = gait
+        self.config = config
+        self.omega = omega
+        self.nominal_trunk_velocity = nominal
+
+    def targets(self, error_xy: np.ndarray) -> np.ndarray:
+        """(2, 2): each foot's landing offset [dx, dy] for a trunk velocity error ``error_xy``."""
+        c = self.config
+        raw = c.gain * np.asarray(error_xy, dtype=float) / self.omega
+        dx = np.clip(raw[0], -c.max_forward, c.max_forward)
+        return np.array([[dx, np.clip(raw[1], 0.0, c.max_sideways)],     # left: outward is +y
+                         [dx, np.clip(raw[1], -c.max_sideways, 0.0)]])   # right: outward is -y
+
+    # --- the per-step update ----------------------------------------------------------------
+    def update(self, t: float, error_xy: np.ndarray, memory: np.ndarray
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """One control step at time ``t`` with trunk velocity error ``error_xy``.
+
+        ``memory`` (``MEMORY_SIZE``) is the feet's state from the step before (zeros at the
+        start). Returns (old offsets (2, 2), targets (2, 2), the new memory); a swinging foot's
+        offset blends between the two, a standing foot's is its old offset."""
+        old = memory[0:4].reshape(2, 2).copy()
+        last = memory[4:8].reshape(2, 2).copy()
+        swinging = memory[8:10] > 0.5
+        targets = self.targets(error_xy)
+        progress = np.array([p[0] for p in self.gait.swing_progress(t)])
+        for foot in (LEFT, RIGHT):
+            if progress[foot] >= 0:
+                last[foot] = targets[foot]
+                swinging[foot] = True
+            else:
+                if swinging[foot]:  # touched down: stand on the last swing sample's target
+                    old[foot] = last[foot]
+                    swinging[foot] = False
+                targets[foot] = old[foot]
+        memory = np.concatenate([old.ravel(), last.ravel(), swinging.astype(float)])
+        return old, targets, memory
+
+    def ankle_targets(self, times: np.ndarray, swing_at: np.ndarray, old: np.ndarray,
+                      targets: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Ankle targets (trunk frame) of both feet at ``times``, with each foot's offset blended
+        by its swing progress if it swings at the step's time (``swing_at``), else its old one."""
+        paths = self.gait.foot_paths(times)
+        feet = [paths.left.copy(), paths.right.copy()]
+        progress = self.gait.swing_progress(times)
+        for foot in (LEFT, RIGHT):
+            if swing_at[foot]:
+                blend = smoothstep(np.clip(progress[foot], 0.0, 1.0))[:, None]
+                offset = (1.0 - blend) * old[foot] + blend * targets[foot]
+            else:
+                offset = np.broadcast_to(old[foot], (len(times), 2))
+            feet[foot][:, :2] += offset
+        return feet[LEFT], feet[RIGHT]
+
+    def reference_and_rates(self, t: float, old: np.ndarray, targets: np.ndarray
+                            ) -> tuple[np.ndarray, np.ndarray]:
+        """(q_ref, qdot_ref) at ``t`` with the step's offsets. An unreachable foothold is
+        halved (up to three times, then dropped) so the leg IK always has an answer."""
+        h = _RATE_STEP
+        times = np.array([t - h, t, t + h])
+        swing_at = np.array([p[0] >= 0 for p in self.gait.swing_progress(t)])
+        robot = self.gait.robot
+        for scale in (1.0, 0.5, 0.25, 0.125, 0.0):
+            left, right = self.ankle_targets(times, swing_at, scale * old, scale * targets)
+            try:
+                q = np.concatenate([leg_ik(left, robot.legs["left"]),
+                                    leg_ik(right, robot.legs["right"])], axis=-1)
+                break
+            except ValueError:
+                if scale == 0.0:
+                    raise
+        return q[1], (q[2] - q[0]) / (2 * h)

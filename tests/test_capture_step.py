@@ -1,0 +1,192 @@
+"""The capture-step reference (a variant): footholds moved by e / omega, checked by hand and
+against Drake's forward kinematics of the SDF; with no velocity error it is the paper's."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+from pydrake.multibody.math import SpatialVelocity
+from pydrake.systems.analysis import Simulator
+
+from drake_ferl.capture_step import (
+    CaptureStepper,
+    PeriodicVelocity,
+    fit_periodic_velocity,
+    heading_yaw,
+    to_heading_frame,
+)
+from drake_ferl.config import CaptureStepConfig, ControlConfig, GaitConfig, Scenario
+from drake_ferl.config_io import ConfigError
+from drake_ferl.gait import SinusoidalGait
+from drake_ferl.robot import LEG_JOINTS, TRUNK_BODY, joint_name
+
+OMEGA = 7.2  # 1/s, about the default gait's sqrt(g / z_com)
+
+
+@pytest.fixture(scope="module")
+def gait(robot):
+    return SinusoidalGait(GaitConfig(), robot)
+
+
+@pytest.fixture(scope="module")
+def stepper(gait):
+    steady = PeriodicVelocity(gait.config.period, np.array([[0.136, 0.0], *[[0.0, 0.0]] * 4]), gait)
+    return CaptureStepper(gait, CaptureStepConfig(enabled=True), OMEGA, steady)
+
+
+def drake_ankle_in_trunk(sdf_plant, side, q_leg):
+    """The ankle (foot-roll joint) position in the trunk frame, by Drake from the SDF."""
+    plant, model = sdf_plant
+    context = plant.CreateDefaultContext()
+    for name, value in zip(LEG_JOINTS, q_leg, strict=True):
+        plant.GetJointByName(joint_name(side, name), model).set_angle(context, value)
+    trunk = plant.GetBodyByName(TRUNK_BODY, model).body_frame()
+    foot = plant.GetJointByName(joint_name(side, "foot_roll"), model).frame_on_child()
+    return plant.CalcRelativeTransform(context, trunk, foot).translation()
+
+
+def run_steps(stepper, error, steps, period=0.02):
+    """The stepper driven at the control rate with a constant velocity error."""
+    memory = np.zeros(10)
+    out = []
+    for k in range(steps):
+        t = k * period
+        old, targets, memory = stepper.update(t, error, memory)
+        q, v = stepper.reference_and_rates(t, old, targets)
+        out.append((t, q, v, old.copy(), targets.copy()))
+    return out
+
+
+def test_targets_are_the_capture_offset_by_hand(stepper):
+    # e = (0.1, 0.05) m/s: dx = 0.1 / 7.2 = 13.9 mm (under the 20 mm bound); sideways the left
+    # foot steps out by 0.05 / 7.2 = 6.9 mm, the right foot (inward) not at all.
+    targets = stepper.targets(np.array([0.1, 0.05]))
+    np.testing.assert_allclose(targets, [[0.1 / 7.2, 0.05 / 7.2], [0.1 / 7.2, 0.0]])
+    # A large backward push to the right: bounded, and only the right foot steps out.
+    np.testing.assert_allclose(stepper.targets(np.array([-1.0, -1.0])),
+                               [[-0.02, 0.0], [-0.02, -0.015]])
+
+
+def test_no_velocity_error_is_the_papers_reference(stepper):
+    gait = stepper.gait
+    for t, q, v, _, _ in run_steps(stepper, np.zeros(2), 120):
+        q_ref, v_ref = gait.reference_and_rates(t)
+        np.testing.assert_allclose(q, q_ref, atol=1e-12)
+        np.testing.assert_allclose(v, v_ref, atol=1e-6)
+
+
+def test_a_standing_foot_keeps_the_offset_it_landed_with_in_drake(stepper, sdf_plant):
+    """With a steady forward error, every foot that has swung since stands e / omega further
+    forward in the trunk frame than the paper's reference puts it (Drake's FK of the SDF)."""
+    error = np.array([0.1, 0.0])
+    expected = 0.1 / OMEGA
+    gait = stepper.gait
+    checked = 0
+    for t, q, _, old, _ in run_steps(stepper, error, 150):
+        progress = [p[0] for p in gait.swing_progress(t)]
+        nominal = gait.joint_reference(t)
+        for foot, side in enumerate(("left", "right")):
+            if progress[foot] < 0 and old[foot, 0] != 0.0:
+                leg = slice(5 * foot, 5 * foot + 5)
+                shift = (drake_ankle_in_trunk(sdf_plant, side, q[leg])
+                         - drake_ankle_in_trunk(sdf_plant, side, nominal[leg]))
+                np.testing.assert_allclose(shift, [expected, 0.0, 0.0], atol=1e-9)
+                checked += 1
+    assert checked > 50  # both feet, over several stances
+
+
+def test_the_reference_stays_continuous_when_the_error_jumps(stepper):
+    """A push mid-walk changes the target at once; the swing blends it in, so no control step
+    moves a joint reference much more than the paper's own largest step does."""
+    gait = stepper.gait
+    memory, last_q, jumps = np.zeros(10), None, []
+    for k in range(150):
+        t = k * 0.02
+        error = np.array([0.3, -0.2]) if k >= 60 else np.zeros(2)
+        old, targets, memory = stepper.update(t, error, memory)
+        q, _ = stepper.reference_and_rates(t, old, targets)
+        if last_q is not None:
+            jumps.append(np.abs(q - last_q).max())
+        last_q = q
+    plain = np.abs(np.diff(gait.joint_reference(np.arange(150) * 0.02), axis=0)).max()
+    assert max(jumps) < 1.5 * plain
+
+
+def test_the_periodic_fit_recovers_a_known_series(gait):
+    period = gait.config.period
+    times = gait.config.ramp_time + np.arange(300) * 0.02
+    angle = 2 * np.pi * times / period
+    velocities = np.stack([0.1 + 0.05 * np.cos(angle) - 0.02 * np.sin(3 * angle),
+                           0.15 * np.sin(angle)], axis=1)
+    fitted = fit_periodic_velocity(times, velocities, gait, harmonics=4)
+    for t, v in zip(times[::37], velocities[::37], strict=True):
+        np.testing.assert_allclose(fitted(t), v, atol=1e-12)  # after the ramp: envelope 1
+
+
+def test_the_undisturbed_reference_has_little_velocity_error():
+    """Walking alone, the capture-step reference (gain 0: footholds never move) sees errors
+    a fraction of the trunk's own velocity swings, which are what the fitted nominal removes."""
+    from drake_ferl.diagram import undisturbed_trunk_velocity
+
+    scenario = Scenario()
+    nominal = undisturbed_trunk_velocity(scenario.gait, scenario.sim)
+    ferl, simulator, context = _capture_step_diagram(CaptureStepConfig(enabled=True, gain=0.0))
+    plant_context = ferl.plant.GetMyContextFromRoot(context)
+    raw, errors = [], []
+    for k in range(1, 300):
+        simulator.AdvanceTo(k * 0.02)
+        state = ferl.plant.get_state_output_port().Eval(plant_context)
+        if k * 0.02 > 2.0:
+            errors.append(ferl.reference.velocity_error(k * 0.02, state))
+            raw.append(errors[-1] + nominal(k * 0.02))
+    errors, raw = np.array(errors), np.array(raw)
+    # sideways, the trunk swings +-0.1 m/s and more; the error stays within a fifth of that
+    assert np.abs(errors[:, 1]).mean() < 0.2 * np.abs(raw[:, 1] - raw[:, 1].mean()).mean()
+    assert np.abs(errors.mean(axis=0)).max() < 0.01  # m/s: no bias
+
+
+def _capture_step_diagram(capture: CaptureStepConfig):
+    from drake_ferl.diagram import build_closed_loop, set_initial_state
+
+    scenario = Scenario()
+    control = dataclasses.replace(scenario.control, weight=0.0, capture_step=capture)
+    ferl = build_closed_loop(dataclasses.replace(scenario, control=control), None,
+                             include_pusher=False)
+    simulator = Simulator(ferl.diagram)
+    context = simulator.get_mutable_context()
+    set_initial_state(ferl, context, np.random.default_rng(0))
+    simulator.Initialize()
+    return ferl, simulator, context
+
+
+def test_heading_frame_by_hand():
+    half = np.sqrt(0.5)
+    yaw = heading_yaw(np.array([half, 0.0, 0.0, half]))  # 90 deg about z
+    assert yaw == pytest.approx(np.pi / 2)
+    np.testing.assert_allclose(to_heading_frame(np.array([0.3, 0.0]), yaw), [0.0, -0.3],
+                               atol=1e-12)
+
+
+def test_capture_step_needs_the_reference():
+    with pytest.raises(ConfigError, match="capture_step"):
+        ControlConfig(reference=False, capture_step=CaptureStepConfig(enabled=True))
+    with pytest.raises(ConfigError, match="gain"):
+        CaptureStepConfig(gain=-1.0)
+
+
+def test_the_diagram_reads_the_trunk_velocity_from_the_plant():
+    """In the built diagram, the system's velocity error is the plant's trunk velocity (set
+    by hand) minus the gait's planned one."""
+    ferl, _, context = _capture_step_diagram(CaptureStepConfig(enabled=True))
+    plant_context = ferl.plant.GetMyMutableContextFromRoot(context)
+    # omega from the CoM height of the robot standing in the diagram's own plant
+    com_height = ferl.plant.CalcCenterOfMassPositionInWorld(plant_context, [ferl.model])[2]
+    assert ferl.reference.stepper.omega == pytest.approx(np.sqrt(9.81 / com_height), rel=0.01)
+    ferl.plant.SetFreeBodySpatialVelocity(
+        plant_context, ferl.trunk(), SpatialVelocity(np.zeros(3), np.array([0.25, -0.1, 0.0])))
+    state = ferl.plant.get_state_output_port().Eval(plant_context)
+    error = ferl.reference.velocity_error(0.0, state)
+    nominal = ferl.reference.stepper.nominal_trunk_velocity(0.0)
+    np.testing.assert_allclose(error, np.array([0.25, -0.1]) - nominal, atol=1e-12)
