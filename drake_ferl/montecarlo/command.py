@@ -39,7 +39,13 @@ from drake_ferl.montecarlo.records import (
     RecordWriter,
     read_records,
 )
-from drake_ferl.montecarlo.report import IMPULSE_PLOT, PHASE_DIRECTION_PLOT, summarize, write_plots
+from drake_ferl.montecarlo.report import (
+    IMPULSE_PLOT,
+    PHASE_DIRECTION_PLOT,
+    fractions_of_bound,
+    summarize,
+    write_plots,
+)
 from drake_ferl.montecarlo.sampling import push_cycle
 from drake_ferl.montecarlo.settings import (
     AXIS_DIRECTIONS,
@@ -227,6 +233,7 @@ def _finish(out: Path, settings: MonteCarloConfig, gait: GaitConfig) -> None:
 
     summary = summarize(read_records(out / RECORDS_FILE), settings)
     summary["push_bounds"] = {"gait": dataclasses.asdict(gait), **push_bounds(gait)}
+    summary["fraction_of_bound"] = fractions_of_bound(summary)
     write_json(out / SUMMARY_FILE, summary)
     write_plots(summary, out)
     print(f"{'policy':<24} {'trials':>6} {'survived':>8} {'95 % interval':>15} {'recover s':>9}")
@@ -236,6 +243,11 @@ def _finish(out: Path, settings: MonteCarloConfig, gait: GaitConfig) -> None:
         survived = f"{stats['p']:.0%}" if stats["p"] is not None else "-"
         recover = f"{s['mean_recover_time']:.2f}" if s["mean_recover_time"] is not None else "-"
         print(f"{label:<24} {s['trials']:>6} {survived:>8} {interval:>15} {recover:>9}")
+    for label, f in summary["fraction_of_bound"].items():
+        fit = summary["policies"][label]["impulse_fit"]
+        print(f"{label:<24} 50 % survival at {fit['x50']:.3f} N s = {f['x50_over_ankle']:.2f} of the "
+              f"ankle bound, {f['x50_over_one_step']:.2f} of the one-step bound ({f['bound']}); "
+              f"90 % at {fit['x90']:.3f} N s")
     print(f"wrote {out / SUMMARY_FILE}, {out / IMPULSE_PLOT}, {out / PHASE_DIRECTION_PLOT}")
 
 

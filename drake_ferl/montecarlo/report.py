@@ -9,7 +9,7 @@ import numpy as np
 
 from drake_ferl.figures import save_png
 from drake_ferl.montecarlo.settings import MonteCarloConfig
-from drake_ferl.statistics import WILSON_Z, survival_summary
+from drake_ferl.statistics import WILSON_Z, logistic_survival_fit, survival_summary
 
 IMPULSE_PLOT = "survival_vs_impulse.png"
 PHASE_DIRECTION_PLOT = "survival_vs_phase_direction.png"
@@ -49,6 +49,8 @@ def summarize(records: list[dict], settings: MonteCarloConfig) -> dict:
             "mean_distance_x_survivors": (float(np.mean([r["distance_x"] for r in survivors]))
                                           if survivors else None),
             "by_impulse": _binned(ok, "impulse", lo, hi, settings.impulse_bins),
+            "impulse_fit": logistic_survival_fit([r["impulse"] for r in ok],
+                                                 [bool(r["survived"]) for r in ok]),
             "by_direction": {d: _stats([r for r in ok if r["direction"] == d])
                              for d in settings.directions},
             "by_phase": _binned(ok, "phase", 0.0, 1.0, settings.phase_bins),
@@ -56,6 +58,30 @@ def summarize(records: list[dict], settings: MonteCarloConfig) -> dict:
     return {"settings": dataclasses.asdict(settings), "wilson_z": WILSON_Z,
             "binned_on": "the primary push (impulse = magnitude * duration)",
             "policies": policies}
+
+
+BOUND_OF_DIRECTIONS = {("x+", "x-"): "forward", ("x+",): "forward", ("x-",): "backward",
+                       ("y+", "y-"): "sideways", ("y+",): "sideways", ("y-",): "sideways"}
+
+
+def fractions_of_bound(summary: dict) -> dict:
+    """Per policy: the fitted impulse of 50 % and of 90 % survival as fractions of the ankle-
+    alone and one-step bounds (``push_bounds``), when the pushes are all forward/backward or
+    all sideways (forward and backward together are held to the smaller, forward bound)."""
+    directions = tuple(sorted(summary["settings"]["directions"]))
+    kind = BOUND_OF_DIRECTIONS.get(directions)
+    bounds = summary.get("push_bounds")
+    if kind is None or not bounds:
+        return {}
+    impulse = bounds["bounds"][kind]["impulse_Ns"]
+    out = {}
+    for label, s in summary["policies"].items():
+        fit = s.get("impulse_fit")
+        if fit is not None:
+            out[label] = {"bound": kind, **{f"{level}_over_{steps}": fit[level] / impulse[key]
+                                            for level in ("x50", "x90")
+                                            for steps, key in (("ankle", "0"), ("one_step", "1"))}}
+    return out
 
 
 def _errorbars(ax, x: np.ndarray, rows: list[dict], label: str, **style) -> None:
@@ -95,7 +121,13 @@ def write_plots(summary: dict, out: Path) -> list[Path]:
         width = bins[0]["hi"] - bins[0]["lo"]
         centres = np.array([0.5 * (b["lo"] + b["hi"]) for b in bins])
         offset = (k - (count - 1) / 2) * 0.08 * width
-        _errorbars(ax, centres + offset, bins, f"{label} (n={s['survival']['n']})", marker="o")
+        _errorbars(ax, centres + offset, bins, f"{label} (n={s['survival']['n']})", marker="o",
+                   color=f"C{k}")
+        fit = s.get("impulse_fit")
+        if fit is not None:  # the logistic fit, with its 50 % point
+            x = np.linspace(bins[0]["lo"], bins[-1]["hi"], 200)
+            ax.plot(x, 1.0 / (1.0 + np.exp((x - fit["x50"]) / fit["scale"])), color=f"C{k}",
+                    lw=0.8, alpha=0.7)
     _draw_bounds(ax, summary.get("push_bounds"))
     ax.set(xlabel="impulse of the push [N s]", ylabel="survival probability", ylim=(-0.05, 1.05),
            title="Survival against push impulse (Wilson 95 % intervals)")
