@@ -170,9 +170,44 @@ def table(result: dict) -> str:
     return "\n".join(lines)
 
 
+PAPER_FORCES = (10.0, 300.0)  # N, the paper's push range (section III-C)
+
+
+def plot_capture_jump(result: dict, path: Path) -> None:
+    """Why 300 N is beyond this robot, as a figure: the capture point's jump Delta v / omega
+    against the 5 ms push's force, beside the distances an ideal controller can take back with
+    the ankle alone and with 1, 2, 3 and any number of steps (forward and sideways)."""
+    from matplotlib.figure import Figure  # Agg canvas, no pyplot state
+
+    from drake_ferl.figures import save_png
+
+    omega, mass, seconds = result["omega_per_s"], result["mass_kg"], result["push_seconds"]
+    force = np.linspace(0.0, 1.1 * PAPER_FORCES[1], 200)
+    jump_mm = 1e3 * force * seconds / mass / omega
+    fig = Figure(figsize=(7.5, 4.5), layout="constrained")
+    ax = fig.subplots()
+    ax.plot(force, jump_mm, color="k", lw=2, label="capture-point jump of the push")
+    ax.axvspan(*PAPER_FORCES, color="0.9", label="the paper's pushes, 10-300 N")
+    for name, color in (("forward", "C0"), ("sideways", "C1")):
+        bound = result["bounds"][name]
+        for k, style in (("0", ":"), ("1", "--"), ("inf", "-")):
+            words = {"0": "ankle alone", "1": "one step", "inf": "any number of steps"}[k]
+            d_mm = 1e3 * bound["delta_v"][k] / omega
+            ax.axhline(d_mm, color=color, ls=style, lw=1.2,
+                       label=f"{name}, {words}: {d_mm:.0f} mm = {bound['force_N_for_5ms'][k]:.0f} N")
+    ax.set(xlabel="push force for 5 ms [N]", ylabel="capture point's jump [mm]",
+           xlim=(0, force[-1]), ylim=(0, jump_mm[-1]),
+           title=f"The largest recoverable push (LIPM, omega = {omega:.2f} 1/s, m = {mass:.2f} kg)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc="upper left")
+    save_png(fig, path)
+
+
 def _main(args: argparse.Namespace) -> int:
     if args.json:
         check_writable(args.json)
+    if args.plot:
+        check_writable(args.plot)
     gait = load_config(GaitConfig, args.gait) if args.gait else GaitConfig()
     result = push_bounds(gait)
     result["gait_file"] = str(args.gait) if args.gait else None
@@ -182,6 +217,9 @@ def _main(args: argparse.Namespace) -> int:
     if args.json:
         write_json(args.json, result)
         print(f"\nwrote {args.json}")
+    if args.plot:
+        plot_capture_jump(result, args.plot)
+        print(f"wrote {args.plot}")
     return 0
 
 
@@ -190,6 +228,8 @@ def main(argv: list[str] | None = None) -> int:
                                 description=describe(__doc__).split(": ", 1)[-1])
     p.add_argument("--gait", type=Path, metavar="FILE.yaml", help="the gait (default: the default)")
     p.add_argument("--json", type=Path, help="write the bounds as JSON")
+    p.add_argument("--plot", type=Path, metavar="FILE.png",
+                   help="draw the capture point's jump against the push force, with the bounds")
     return run_main(_main, p, argv)
 
 

@@ -85,9 +85,10 @@ def test_the_bounds_of_the_fast_gait():
 
 
 def test_the_command_writes_json_and_refuses_a_bad_gait(tmp_path, capsys):
-    out = tmp_path / "b.json"
-    assert push_bounds.main(["--gait", str(FAST_GAIT), "--json", str(out)]) == 0
+    out, plot = tmp_path / "b.json", tmp_path / "jump.png"
+    assert push_bounds.main(["--gait", str(FAST_GAIT), "--json", str(out), "--plot", str(plot)]) == 0
     assert "| forward |" in capsys.readouterr().out
     assert set(json.loads(out.read_text())["bounds"]) == {"forward", "backward", "sideways"}
+    assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert push_bounds.main(["--gait", str(tmp_path / "none.yaml")]) == 2
     assert "does not exist" in capsys.readouterr().err
