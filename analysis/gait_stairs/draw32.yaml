@@ -1,0 +1,10 @@
+period: 0.968123
+step_length: 0.0476802
+step_height: 0.0261462
+stance_width: 0.0100956
+stance_height: 0.196311
+stance_x: 0.0191115
+sway_amplitude: 0.0210401
+double_support_ratio: 0.337789
+sway_phase: 0.3771
+ramp_time: 0.968123
