@@ -193,6 +193,20 @@ class CaptureStepConfig:
 
 
 @dataclasses.dataclass(frozen=True)
+class StairsPlanConfig:
+    """A variant of the reference for the stairs task: each foot's target height follows the
+    flight's known geometry as a function of time (``drake_ferl.stairs_plan``); still
+    feedforward. Off by default (the paper's reference keeps the feet level)."""
+
+    enabled: bool = False
+    speed_ratio: float = 1.0  # the plan's trunk advances at this fraction of the nominal speed
+
+    def __post_init__(self) -> None:
+        _require(self.speed_ratio > 0,
+                 f"control.stairs_plan.speed_ratio must be > 0, got {self.speed_ratio}")
+
+
+@dataclasses.dataclass(frozen=True)
 class ControlConfig:
     """How the policy's action becomes a joint command: q_cmd = clip(q_ref + w * S * a)."""
 
@@ -200,6 +214,7 @@ class ControlConfig:
     reference: bool = True  # False: plain RL, q_cmd = clip(q_zero + S * a)
     span_fraction: float = 0.5  # S = span_fraction * (upper - lower) per joint
     capture_step: CaptureStepConfig = dataclasses.field(default_factory=CaptureStepConfig)
+    stairs_plan: StairsPlanConfig = dataclasses.field(default_factory=StairsPlanConfig)
 
     def __post_init__(self) -> None:
         _require(0.0 <= self.weight <= 1.0, f"weight must be in [0, 1], got {self.weight}")

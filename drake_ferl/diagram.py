@@ -112,7 +112,12 @@ def build_diagram(scenario: Scenario, *, action_source: str = "port",
     if tuple(actuated) != robot.joint_names:
         raise ConfigError(f"actuator order {actuated} differs from the joint order "
                           f"{robot.joint_names}")
-    gait = SinusoidalGait(scenario.gait, robot)
+    plan = None
+    if control.stairs_plan.enabled:
+        from drake_ferl.stairs_plan import StairsPlan
+
+        plan = StairsPlan(scenario.gait, sim, control.stairs_plan.speed_ratio)
+    gait = SinusoidalGait(scenario.gait, robot, heights=plan)
 
     adder = builder.AddNamedSystem("weighted_adder", WeightedAdder(
         span=robot.span(control.span_fraction), lower=robot.lower, upper=robot.upper,

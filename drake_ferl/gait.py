@@ -18,6 +18,8 @@ can start from standing with its feet side by side.
 from __future__ import annotations
 
 import dataclasses
+import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -26,6 +28,9 @@ from drake_ferl.config import GaitConfig
 from drake_ferl.config_io import ConfigError
 from drake_ferl.kinematics import leg_ik
 from drake_ferl.robot import RobotModel
+
+if TYPE_CHECKING:
+    from drake_ferl.stairs_plan import StairsPlan
 
 _RATE_STEP = 1e-5  # s, central-difference step for the joint rates
 
@@ -51,11 +56,15 @@ class FootPaths:
 class SinusoidalGait:
     """Ankle targets and joint references q_ref(t), qdot_ref(t) of the reference gait."""
 
-    def __init__(self, config: GaitConfig, robot: RobotModel, validate: bool = True) -> None:
+    def __init__(self, config: GaitConfig, robot: RobotModel, validate: bool = True,
+                 heights: StairsPlan | None = None) -> None:
         """``validate=False`` skips the reach and joint-limit refusal, for the feasibility
-        pass, which reports those as verdicts with margins instead."""
+        pass, which reports those as verdicts with margins instead. ``heights``: a
+        ``stairs_plan.StairsPlan`` that raises each ankle target by its foot's planned
+        height above the trunk plan's (None: the paper's level feet)."""
         self.config = config
         self.robot = robot
+        self.heights = heights
         if validate:
             self._validate()
 
@@ -80,6 +89,9 @@ class SinusoidalGait:
         right_x, right_lift, right_swing = self._one_foot(t, half, single)
         sway = c.sway_amplitude * e * np.sin(2.0 * np.pi * t / c.period - c.sway_phase)
         z = -(c.stance_height - self.robot.legs["left"].sole_drop)
+        if self.heights is not None:
+            left_rise, right_rise = self.heights.ankle_offsets(t)
+            left_lift, right_lift = left_lift + left_rise, right_lift + right_rise
         left = np.stack([c.stance_x + e * left_x, c.stance_width - sway, z + left_lift], axis=-1)
         right = np.stack([c.stance_x + e * right_x, -c.stance_width - sway, z + right_lift],
                          axis=-1)
@@ -147,7 +159,10 @@ class SinusoidalGait:
         return now.reshape(*np.shape(t), -1), rates.reshape(*np.shape(t), -1)
 
     def periodic_from(self) -> float:
-        """Time from which the gait repeats exactly every period (the end of the ramp)."""
+        """Time from which the gait repeats exactly every period (the end of the ramp; never,
+        with a stairs plan on the stairs)."""
+        if self.heights is not None and self.heights.sim.terrain == "stairs":
+            return math.inf
         return self.config.ramp_time
 
     def sample_cycle(self, samples_per_cycle: int = 400, cycle: int = 2) -> np.ndarray:

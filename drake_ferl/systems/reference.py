@@ -62,6 +62,8 @@ class ReferenceGaitSystem(LeafSystem):
 
     def _tabulate(self):
         h = self.control_period
+        if not math.isfinite(self.gait.periodic_from()):  # never repeats (a stairs plan)
+            return None
         per_cycle = self.gait.config.period / h
         for cycles in range(1, self.MAX_TABLE_CYCLES + 1):
             if abs(cycles * per_cycle - round(cycles * per_cycle)) < 1e-9:
