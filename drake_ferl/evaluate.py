@@ -299,10 +299,13 @@ def with_stairs_rise(scenario: Scenario, task: str, rise: float) -> Scenario:
 
 def run_env_config(run_dir: Path, perturb: bool | None,
                    force_range: tuple[float, float] | None = None) -> EnvConfig:
-    """The env a run trained on, with the pushes switched as asked (None: as it trained)."""
+    """The env a run trained on, with the pushes switched as asked (None: as it trained),
+    over the task's own episode length (``EnvConfig``'s, the paper's 25 s) whatever length
+    the run trained with: every evaluation scores the same episodes."""
     from drake_ferl.policy_io import read_run_config
 
     env = from_dict(TrainConfig, read_run_config(run_dir)).env
+    env = with_overrides(env, episode_seconds=EnvConfig.episode_seconds)
     if perturb is None and force_range is None:
         return env
     return with_pushes(env, bool(perturb), force_range)
