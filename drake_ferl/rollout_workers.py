@@ -23,6 +23,7 @@ stepping it. With one worker the envs live in the calling process.
 from __future__ import annotations
 
 import dataclasses
+import faulthandler
 import math
 import multiprocessing
 import os
@@ -239,6 +240,9 @@ class RolloutWorker:
 def _serve(connection, config: TrainConfig, indices: list[int]) -> None:
     """A worker process: build the envs, then answer the main process's requests."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is for the main process to handle
+    # A segfault inside Drake kills the worker with no Python traceback; this prints the
+    # Python stack of every thread to stderr first (the stairs runs' rare crashes).
+    faulthandler.enable()
     try:
         worker = RolloutWorker(config, indices)
         connection.send(("ok", worker.spaces))
