@@ -183,7 +183,8 @@ def evaluate_checkpoints(run_dir: Path, env: EnvConfig, *, episodes: int, seed: 
               f"{'max drift':>9} {'return':>8}")
     for path in paths:
         loaded = load_policy(run_dir, path)
-        summary = evaluate_episodes(loaded.scenario, env, policy=loaded.act,
+        summary = evaluate_episodes(scenario_for_task(loaded.scenario, env.task), env,
+                                    policy=loaded.act,
                                     include_phase=loaded.include_phase,
                                     episodes=episodes, seed=seed)
         m = summary["mean"]

@@ -19,3 +19,26 @@ def test_a_run_trained_on_short_episodes_is_evaluated_over_25_s(tmp_path):
     assert env.episode_seconds == 25.0
     pushed = run_env_config(tmp_path, perturb=True, force_range=(10.0, 100.0))
     assert pushed.episode_seconds == 25.0 and pushed.perturbation.force_max == 100.0
+
+
+def test_checkpoints_of_a_stairs_run_are_evaluated_on_the_stairs(tmp_path, monkeypatch):
+    """promote and evaluate --checkpoints judge a stairs run's checkpoints on the stairs (the
+    run's saved scenario is flat: the env lays the stairs for the task)."""
+    import types
+
+    import drake_ferl.evaluate as evaluate
+    import drake_ferl.policy_io as policy_io
+    from drake_ferl.config import Scenario
+
+    (tmp_path / "checkpoints").mkdir()
+    (tmp_path / "checkpoints" / "policy_000020480.pt").write_bytes(b"")
+    seen = []
+    monkeypatch.setattr(policy_io, "load_policy", lambda run_dir, path=None: types.SimpleNamespace(
+        scenario=Scenario(), act=None, include_phase=False))
+    monkeypatch.setattr(evaluate, "evaluate_episodes", lambda scenario, env, **kw: seen.append(
+        scenario) or {"mean": {"survived_fraction": 1.0, "mean_vx": 0.0, "lateral_drift": 0.0,
+                               "survival_time": 1.0, "return": 0.0},
+                      "episodes": [{"lateral_drift": 0.0}]})
+    env = dataclasses.replace(EnvConfig(), task="stairs")
+    evaluate.evaluate_checkpoints(tmp_path, env, episodes=1, seed=0, verbose=False)
+    assert [s.sim.terrain for s in seen] == ["stairs"]
