@@ -9,8 +9,8 @@ capture-point (Raibert-style) foothold rule. Here
 - e is the trunk's measured horizontal velocity in its heading frame minus the velocity the
   same reference has, at the same moment of its cycle, when nothing disturbs it
   (``PeriodicVelocity``, fitted to a simulation of the reference alone). The kinematic plan
-  is no nominal: the real trunk sways +-0.19 m/s sideways where the plan's sway is slower
-  and out of phase, which made every step a "recovery" step and the gait fall;
+  is no nominal: walking alone, the trunk's sideways velocity differs from the plan's by up
+  to +-0.19 m/s, which made every step a "recovery" step and the gait fall;
 - each foot's landing offset is ``gain * e / omega``, fore-aft within +-``max_forward`` and
   sideways outward only, within ``max_sideways`` (a foot never steps across the other);
 - over a swing, the foot's offset blends (smoothstep of the swing's progress) from the offset

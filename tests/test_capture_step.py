@@ -142,7 +142,7 @@ def test_the_undisturbed_reference_has_little_velocity_error():
             errors.append(ferl.reference.velocity_error(k * 0.02, state))
             raw.append(errors[-1] + nominal(k * 0.02))
     errors, raw = np.array(errors), np.array(raw)
-    # sideways, the trunk swings +-0.1 m/s and more; the error stays within a fifth of that
+    # the error's sideways size stays within a fifth of the trunk's own sideways swing
     assert np.abs(errors[:, 1]).mean() < 0.2 * np.abs(raw[:, 1] - raw[:, 1].mean()).mean()
     assert np.abs(errors.mean(axis=0)).max() < 0.01  # m/s: no bias
 
