@@ -1,4 +1,5 @@
-"""Test helpers: a tiny run folder with a real (untrained) SB3 PPO model and VecNormalize."""
+"""Test helpers: a tiny run folder with a real (untrained) SB3 PPO model and VecNormalize, and
+Drake's own leg kinematics of the SDF."""
 
 from __future__ import annotations
 
@@ -47,3 +48,17 @@ def make_run_folder(path: Path, scenario: Scenario | None = None, num_obs: int =
     config = {"scenario": to_dict(scenario or Scenario()), "env": {"include_phase": num_obs == 22}}
     (path / "config.yaml").write_text(yaml.safe_dump(config))
     return path
+
+
+def drake_ankle_pose(sdf_plant, side: str, q_leg):
+    """Pose of the foot-roll joint frame (on the foot) in the trunk frame, by Drake's own
+    kinematics of the SDF: the independent truth for the leg IK and FK."""
+    from drake_ferl.robot import LEG_JOINTS, TRUNK_BODY, joint_name
+
+    plant, model = sdf_plant
+    context = plant.CreateDefaultContext()
+    for name, value in zip(LEG_JOINTS, q_leg, strict=True):
+        plant.GetJointByName(joint_name(side, name), model).set_angle(context, value)
+    trunk = plant.GetBodyByName(TRUNK_BODY, model).body_frame()
+    foot = plant.GetJointByName(joint_name(side, "foot_roll"), model).frame_on_child()
+    return plant.CalcRelativeTransform(context, trunk, foot)

@@ -7,6 +7,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from helpers import drake_ankle_pose
 from pydrake.multibody.math import SpatialVelocity
 from pydrake.systems.analysis import Simulator
 
@@ -20,7 +21,6 @@ from drake_ferl.capture_step import (
 from drake_ferl.config import CaptureStepConfig, ControlConfig, GaitConfig, Scenario
 from drake_ferl.config_io import ConfigError
 from drake_ferl.gait import SinusoidalGait
-from drake_ferl.robot import LEG_JOINTS, TRUNK_BODY, joint_name
 
 OMEGA = 7.2  # 1/s, about the default gait's sqrt(g / z_com)
 
@@ -34,17 +34,6 @@ def gait(robot):
 def stepper(gait):
     steady = PeriodicVelocity(gait.config.period, np.array([[0.136, 0.0], *[[0.0, 0.0]] * 4]), gait)
     return CaptureStepper(gait, CaptureStepConfig(enabled=True), OMEGA, steady)
-
-
-def drake_ankle_in_trunk(sdf_plant, side, q_leg):
-    """The ankle (foot-roll joint) position in the trunk frame, by Drake from the SDF."""
-    plant, model = sdf_plant
-    context = plant.CreateDefaultContext()
-    for name, value in zip(LEG_JOINTS, q_leg, strict=True):
-        plant.GetJointByName(joint_name(side, name), model).set_angle(context, value)
-    trunk = plant.GetBodyByName(TRUNK_BODY, model).body_frame()
-    foot = plant.GetJointByName(joint_name(side, "foot_roll"), model).frame_on_child()
-    return plant.CalcRelativeTransform(context, trunk, foot).translation()
 
 
 def run_steps(stepper, error, steps, period=0.02):
@@ -90,8 +79,8 @@ def test_a_standing_foot_keeps_the_offset_it_landed_with_in_drake(stepper, sdf_p
         for foot, side in enumerate(("left", "right")):
             if progress[foot] < 0 and old[foot, 0] != 0.0:
                 leg = slice(5 * foot, 5 * foot + 5)
-                shift = (drake_ankle_in_trunk(sdf_plant, side, q[leg])
-                         - drake_ankle_in_trunk(sdf_plant, side, nominal[leg]))
+                shift = (drake_ankle_pose(sdf_plant, side, q[leg]).translation()
+                         - drake_ankle_pose(sdf_plant, side, nominal[leg]).translation())
                 np.testing.assert_allclose(shift, [expected, 0.0, 0.0], atol=1e-9)
                 checked += 1
     assert checked > 50  # both feet, over several stances

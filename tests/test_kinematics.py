@@ -4,21 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from helpers import drake_ankle_pose
 from pydrake.math import RotationMatrix
 
 from drake_ferl.kinematics import leg_fk, leg_ik
-from drake_ferl.robot import LEG_JOINTS, SIDES, TRUNK_BODY, joint_name
-
-
-def drake_ankle_pose(sdf_plant, side, q_leg):
-    """Pose of the foot-roll joint frame (on the foot) in the trunk frame, by Drake."""
-    plant, model = sdf_plant
-    context = plant.CreateDefaultContext()
-    for name, value in zip(LEG_JOINTS, q_leg, strict=True):
-        plant.GetJointByName(joint_name(side, name), model).set_angle(context, value)
-    trunk = plant.GetBodyByName(TRUNK_BODY, model).body_frame()
-    foot = plant.GetJointByName(joint_name(side, "foot_roll"), model).frame_on_child()
-    return plant.CalcRelativeTransform(context, trunk, foot)
+from drake_ferl.robot import SIDES
 
 
 def random_reachable_targets(leg, rng, count):
