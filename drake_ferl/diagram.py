@@ -192,8 +192,7 @@ def _reference_system(scenario: Scenario, gait: SinusoidalGait, robot: RobotMode
         return ReferenceGaitSystem(gait, period)
     from drake_ferl.push_bounds import standing_com_height
 
-    gravity = -float(plant.gravity_field().gravity_vector()[2])
-    omega = float(np.sqrt(gravity / standing_com_height(scenario.gait, robot)))
+    omega = float(np.sqrt(robot.gravity / standing_com_height(scenario.gait, robot)))
     trunk = plant.GetBodyByName(TRUNK_BODY, model)
     q_start = trunk.floating_positions_start()
     v_start = plant.num_positions() + trunk.floating_velocities_start_in_v()

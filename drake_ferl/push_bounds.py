@@ -135,7 +135,7 @@ def push_bounds(gait: GaitConfig, robot: RobotModel | None = None) -> dict:
     """The bounds for ``gait`` (see the module docstring), as plain data."""
     robot = robot or load_robot()
     z = standing_com_height(gait, robot)
-    g = 9.81
+    g = robot.gravity
     omega = math.sqrt(g / z)
     length, width = robot.legs["left"].sole_size
     bounds = {}

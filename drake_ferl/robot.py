@@ -71,6 +71,7 @@ class RobotModel:
     velocity_limit: np.ndarray
     legs: dict[str, LegGeometry]
     total_mass: float
+    gravity: float  # m/s^2, the magnitude of the plant's gravity field (Drake's default 9.81)
 
     @property
     def num_joints(self) -> int:
@@ -171,6 +172,7 @@ def load_robot(sdf_path: str | Path = DEFAULT_SDF) -> RobotModel:
         velocity_limit=np.array([jj.velocity_upper_limits()[0] for jj in joints]),
         legs=legs,
         total_mass=float(plant.CalcTotalMass(context, [model])),
+        gravity=float(np.linalg.norm(plant.gravity_field().gravity_vector())),
     )
 
 
