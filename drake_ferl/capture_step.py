@@ -35,12 +35,6 @@ MEMORY_SIZE = 10  # old offsets (2 x 2), last swing targets (2 x 2), swinging fl
 LEFT, RIGHT = 0, 1
 
 
-def heading_yaw(quaternion_wxyz: np.ndarray) -> float:
-    """Yaw (rad) of a body with world orientation ``quaternion_wxyz``."""
-    w, x, y, z = quaternion_wxyz
-    return float(np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z)))
-
-
 def to_heading_frame(v_world_xy: np.ndarray, yaw: float) -> np.ndarray:
     """A horizontal world vector expressed in the frame turned by ``yaw`` about z."""
     c, s = np.cos(yaw), np.sin(yaw)

@@ -73,10 +73,15 @@ class FerlDiagram:
     def trunk_state_slices(self) -> tuple[slice, slice]:
         """Where the trunk's floating-base [quaternion wxyz, position] (7) and [angular,
         translational velocity] (6) sit in the plant's state vector [q; v]."""
-        trunk = self.trunk()
-        q_start = trunk.floating_positions_start()
-        v_start = self.plant.num_positions() + trunk.floating_velocities_start_in_v()
-        return slice(q_start, q_start + 7), slice(v_start, v_start + 6)
+        return floating_state_slices(self.plant, self.trunk())
+
+
+def floating_state_slices(plant, body) -> tuple[slice, slice]:
+    """Where a floating ``body``'s [quaternion wxyz, position] (7) and [angular, translational
+    velocity] (6) sit in ``plant``'s state vector [q; v]."""
+    q_start = body.floating_positions_start()
+    v_start = plant.num_positions() + body.floating_velocities_start_in_v()
+    return slice(q_start, q_start + 7), slice(v_start, v_start + 6)
 
 
 def build_diagram(scenario: Scenario, *, action_source: str = "port",
@@ -193,13 +198,10 @@ def _reference_system(scenario: Scenario, gait: SinusoidalGait, robot: RobotMode
     from drake_ferl.push_bounds import standing_com_height
 
     omega = float(np.sqrt(robot.gravity / standing_com_height(scenario.gait, robot)))
-    trunk = plant.GetBodyByName(TRUNK_BODY, model)
-    q_start = trunk.floating_positions_start()
-    v_start = plant.num_positions() + trunk.floating_velocities_start_in_v()
+    trunk_q, trunk_v = floating_state_slices(plant, plant.GetBodyByName(TRUNK_BODY, model))
     nominal = undisturbed_trunk_velocity(scenario.gait, scenario.sim)
     return CaptureStepReference(CaptureStepper(gait, capture, omega, nominal), period,
-                                plant.num_positions() + plant.num_velocities(),
-                                slice(q_start, q_start + 7), slice(v_start, v_start + 6))
+                                plant.num_positions() + plant.num_velocities(), trunk_q, trunk_v)
 
 
 @functools.lru_cache(maxsize=8)
@@ -210,7 +212,8 @@ def undisturbed_trunk_velocity(gait: GaitConfig, sim: SimConfig, cycles: int = 6
     its ramp and the cycle that follows: the capture-step reference's zero error."""
     from pydrake.systems.analysis import Simulator
 
-    from drake_ferl.capture_step import fit_periodic_velocity, heading_yaw, to_heading_frame
+    from drake_ferl.capture_step import fit_periodic_velocity, to_heading_frame
+    from drake_ferl.orientation import heading_yaw
 
     scenario = Scenario(gait=gait, sim=with_overrides(sim, terrain="flat"),
                         control=ControlConfig(weight=0.0), initial_joint_noise=0.0)

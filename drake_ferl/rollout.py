@@ -17,6 +17,7 @@ from pydrake.systems.analysis import Simulator
 
 from drake_ferl.config import EnvConfig, SimConfig
 from drake_ferl.diagram import FerlDiagram, set_initial_state
+from drake_ferl.orientation import roll_pitch_yaw
 from drake_ferl.rewards import RewardFn, RewardState, fall_charge
 from drake_ferl.systems.pusher import Push
 from drake_ferl.terrain import ground_height
@@ -53,11 +54,7 @@ class TrunkState:
     @property
     def roll_pitch_yaw(self) -> tuple[float, float, float]:
         """Drake's RollPitchYaw convention, R_WT = Rz(yaw) Ry(pitch) Rx(roll)."""
-        w, x, y, z = self.quaternion.tolist()
-        roll = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
-        pitch = math.asin(min(1.0, max(-1.0, 2.0 * (w * y - z * x))))
-        yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
-        return roll, pitch, yaw
+        return roll_pitch_yaw(self.quaternion)
 
 
 def trunk_state(ferl: FerlDiagram, root_context,

@@ -15,12 +15,12 @@ from drake_ferl.capture_step import (
     CaptureStepper,
     PeriodicVelocity,
     fit_periodic_velocity,
-    heading_yaw,
     to_heading_frame,
 )
 from drake_ferl.config import CaptureStepConfig, ControlConfig, GaitConfig, Scenario
 from drake_ferl.config_io import ConfigError
 from drake_ferl.gait import SinusoidalGait
+from drake_ferl.orientation import heading_yaw
 
 OMEGA = 7.2  # 1/s, about the default gait's sqrt(g / z_com)
 

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from drake_ferl.capture_step import MEMORY_SIZE, CaptureStepper, heading_yaw, to_heading_frame
+from drake_ferl.capture_step import MEMORY_SIZE, CaptureStepper, to_heading_frame
+from drake_ferl.orientation import heading_yaw
 from drake_ferl.systems.reference import ReferenceGaitSystem
 
 
