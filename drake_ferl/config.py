@@ -443,7 +443,8 @@ class TrainConfig:
     push_curriculum: PushCurriculum = dataclasses.field(default_factory=PushCurriculum)
     stairs_curriculum: StairsCurriculum = dataclasses.field(default_factory=StairsCurriculum)
     init_from: str | None = None  # warm start: a run folder (or model .zip) whose weights and
-    # observation statistics start this run, e.g. a flat-ground walker fine-tuned with pushes
+    # observation statistics start this run, e.g. a flat-ground walker fine-tuned with pushes;
+    # from another weight w, the action head is rescaled to keep w * a (train.keep_commands)
 
     def __post_init__(self) -> None:
         _require(self.timesteps >= 1, f"timesteps must be >= 1, got {self.timesteps}")

@@ -132,7 +132,9 @@ def _warm_start_weights(config: TrainConfig, model_path: Path) -> dict:
 
 def warm_start(config: TrainConfig, run_dir: Path):
     """A new model and vector env whose weights and observation statistics come from
-    ``config.init_from``; everything else (rewards, pushes, PPO settings) is this run's."""
+    ``config.init_from``; everything else (rewards, pushes, PPO settings) is this run's. When
+    the source trained with another weight w, its action head is rescaled so that the
+    corrections w * a start out as the source's (``keep_commands``)."""
     from stable_baselines3.common.vec_env import VecNormalize
 
     from drake_ferl.policy_files import Normalizer, RunFolderError, load_state_dict
@@ -153,10 +155,41 @@ def warm_start(config: TrainConfig, run_dir: Path):
         venv.close()
         raise UsageError(f"init_from {config.init_from}: it does not fit this run's "
                          f"observations or networks ({error})") from None
+    ratio = _source_weight(config, model_path) / config.scenario.control.weight \
+        if config.scenario.control.weight > 0 else 1.0
+    if ratio != 1.0:
+        keep_commands(model.policy, ratio)
     loaded.training = True
     loaded.norm_obs, loaded.norm_reward = (config.ppo.normalize_observations,
                                            config.ppo.normalize_rewards)
     return loaded, model
+
+
+def _source_weight(config: TrainConfig, model_path: Path) -> float:
+    """The RL weight w that the warm start's source trained with (its folder's config.yaml),
+    or this run's own when the source has no config beside it."""
+    for folder in (model_path.parent, model_path.parent.parent):  # a run, or its checkpoints/
+        if (folder / CONFIG_FILE).is_file():
+            return load_config(TrainConfig, folder / CONFIG_FILE).scenario.control.weight
+    return config.scenario.control.weight
+
+
+def keep_commands(policy, ratio: float) -> None:
+    """Scale a Gaussian MlpPolicy's action head so that ``ratio`` times its actions has the
+    distribution the old head's actions had: the mean layer by ``ratio``, the log std by
+    log(ratio). A warm start from a run of weight w_source into one of weight w uses
+    ratio = w_source / w, so that w * a, the correction on the reference, starts out the same
+    (the clip to the action bounds aside) instead of jumping by w / w_source."""
+    import math
+
+    import torch
+
+    if not ratio > 0:
+        raise ValueError(f"keep_commands needs ratio > 0, got {ratio}")
+    with torch.no_grad():
+        policy.action_net.weight.mul_(ratio)
+        policy.action_net.bias.mul_(ratio)
+        policy.log_std.add_(math.log(ratio))
 
 
 def _parser() -> argparse.ArgumentParser:

@@ -248,6 +248,34 @@ def test_warm_start_copies_the_weights_and_statistics(tmp_path, small_config):
         venv.close()
 
 
+def test_warm_start_into_another_weight_keeps_the_corrections(tmp_path, small_config):
+    """From w = 0.2 into w = 0.4: the mean correction w * a on any observation and its spread
+    start out as the source's, so a warm start with more authority does not double them."""
+    import torch
+    from stable_baselines3 import PPO
+
+    source = tmp_path / "source"
+    assert train.main(["--timesteps", "64", "--n-envs", "1", "--config", str(small_config),
+                       "--run-dir", str(source)]) == 0
+    config = train.resolve_config(train._parser().parse_args(
+        ["--config", str(small_config), "--n-envs", "1", "--weight", "0.4",
+         "--init-from", str(source)]))
+    venv, model = train.warm_start(config, tmp_path / "target")
+    venv.close()
+    old = PPO.load(source / "model.zip", device="cpu").policy
+    obs = torch.as_tensor(np.random.default_rng(0).normal(size=(5, old.observation_space.shape[0])),
+                          dtype=torch.float32)
+    with torch.no_grad():
+        old_dist, new_dist = old.get_distribution(obs), model.policy.get_distribution(obs)
+        old_mean, new_mean = old_dist.distribution.mean, new_dist.distribution.mean
+        old_std, new_std = old_dist.distribution.stddev, new_dist.distribution.stddev
+    assert not torch.allclose(old_mean, torch.zeros_like(old_mean))
+    assert torch.allclose(0.4 * new_mean, 0.2 * old_mean, atol=1e-6)
+    assert torch.allclose(0.4 * new_std, 0.2 * old_std, atol=1e-6)
+    hidden = "mlp_extractor.policy_net.0.weight"  # the rest of the network is copied as it is
+    assert torch.equal(model.policy.state_dict()[hidden], old.state_dict()[hidden])
+
+
 def test_warm_start_from_a_slim_folder_copies_the_same_weights_without_unpickling(
         tmp_path, small_config):
     from drake_ferl import promote
