@@ -83,13 +83,20 @@ def policy_metadata(scenario: Scenario, *, span: np.ndarray, lower: np.ndarray,
                     source: str) -> dict[str, str]:
     """The file's metadata: every value a string (ONNX metadata is string to string)."""
     control = scenario.control
+    variant = reference_variant(scenario)
+    reference = {"paper": "q_ref(t)",
+                 "stairs_plan": "q_ref(t) (the stairs plan: the feet follow the flight in "
+                                "scenario.sim as a function of time)",
+                 "capture_step": "q_ref(t, trunk velocity) (the capture-step variant: "
+                                 "scenario.control.capture_step)"}[variant]
     return {
-        "command": ("q_cmd = clip(q_ref(t) + weight * span * action, joint_lower, joint_upper)"
-                    if control.reference else
+        "command": (f"q_cmd = clip({reference} + weight * span * action, joint_lower, "
+                    "joint_upper)" if control.reference else
                     "q_cmd = clip(span * action, joint_lower, joint_upper) (plain RL: no "
                     "reference, weight 1, about the zero pose)"),
         "weight": repr(float(control.weight) if control.reference else 1.0),
         "reference": json.dumps(bool(control.reference)),
+        "reference_variant": variant,
         "joint_names": json.dumps(joint_names),
         "span_rad": json.dumps([float(s) for s in span]),
         "joint_lower_rad": json.dumps([float(v) for v in lower]),
@@ -101,6 +108,16 @@ def policy_metadata(scenario: Scenario, *, span: np.ndarray, lower: np.ndarray,
         "scenario": json.dumps(dataclasses.asdict(scenario), default=str),
         "source": source,
     }
+
+
+def reference_variant(scenario: Scenario) -> str:
+    """Which reference the policy corrects: "paper" (the paper's function of time), or one of
+    the variants beyond it, "stairs_plan" or "capture_step" (which also reads the trunk's
+    velocity), so that a deployment knows what it must rebuild beside the network."""
+    control = scenario.control
+    if control.capture_step.enabled:
+        return "capture_step"
+    return "stairs_plan" if control.stairs_plan.enabled else "paper"
 
 
 @dataclasses.dataclass

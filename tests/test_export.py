@@ -59,6 +59,8 @@ def test_the_file_passes_the_checker_and_holds_what_rebuilds_the_command(exporte
     assert np.allclose(json.loads(meta["span_rad"]),
                        loaded.scenario.control.span_fraction * (robot.upper - robot.lower))
     assert float(meta["weight"]) == loaded.scenario.control.weight == 0.2
+    assert meta["reference_variant"] == "paper" and meta["command"].startswith(
+        "q_cmd = clip(q_ref(t) + weight")
     assert float(meta["control_period_s"]) == 0.02 and float(meta["physics_step_s"]) == 0.005
     assert json.loads(meta["gait"])["period"] == loaded.scenario.gait.period
     assert policy.scenario() == loaded.scenario
@@ -141,3 +143,20 @@ def test_sim2sim_takes_the_onnx_file_in_place_of_its_run_folder(exported):
     assert runs[0]["fell"] == runs[1]["fell"] is False
     assert runs[0]["distance_x"] > 0.1
     assert abs(runs[0]["distance_x"] - runs[1]["distance_x"]) < 1e-3
+
+
+def test_the_metadata_names_a_reference_variant_that_a_deployment_must_rebuild():
+    from drake_ferl.config import CaptureStepConfig, ControlConfig, Scenario, StairsPlanConfig
+    from drake_ferl.onnx_policy import policy_metadata
+
+    def metadata(control):
+        zeros = np.zeros(10)
+        return policy_metadata(Scenario(control=control), span=zeros, lower=zeros, upper=zeros,
+                               joint_names=[], include_phase=False, source="test")
+
+    capture = metadata(ControlConfig(capture_step=CaptureStepConfig(enabled=True)))
+    assert capture["reference_variant"] == "capture_step"
+    assert "trunk velocity" in capture["command"]
+    stairs = metadata(ControlConfig(stairs_plan=StairsPlanConfig(enabled=True)))
+    assert stairs["reference_variant"] == "stairs_plan" and "stairs plan" in stairs["command"]
+    assert metadata(ControlConfig())["reference_variant"] == "paper"
