@@ -3,11 +3,18 @@ actions (zero mean), as PPO's initial policy does: a feasible gait with thin mar
 alone and still fall under the initial exploration, and then training starts from falls.
 
 Usage: python scripts/walk_under_noise.py GAIT.yaml STD [--episodes N] [--seed S]
+       python scripts/walk_under_noise.py --screen DIR STD   (every walker of a gait_screen
+       folder, fastest first, one JSON line each)
 """
 
 from __future__ import annotations
 
 import argparse
+import csv
+import dataclasses
+import gzip
+import json
+from pathlib import Path
 
 import numpy as np
 
@@ -36,15 +43,37 @@ def noisy_episodes(gait: GaitConfig, std: float, episodes: int, seed: int
     return results
 
 
+def screen_walkers(folder: Path) -> list[tuple[int, float, GaitConfig]]:
+    """(draw index, nominal speed, gait) of every walker of a ``gait_screen`` folder,
+    fastest first (its walkers.json, with the parameters from screen.csv or screen.csv.gz)."""
+    table = folder / "screen.csv"
+    opened = open(table) if table.is_file() else gzip.open(folder / "screen.csv.gz", "rt")
+    with opened as stream:
+        rows = {int(r["index"]): r for r in csv.DictReader(stream)}
+    names = [f.name for f in dataclasses.fields(GaitConfig)]
+    walkers = json.loads((folder / "walkers.json").read_text())["walkers"]
+    return [(w["index"], w["nominal_speed"],
+             GaitConfig(**{k: float(rows[w["index"]][k]) for k in names}))
+            for w in sorted(walkers, key=lambda w: -w["nominal_speed"])]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("gait")
+    parser.add_argument("gait", help="a gait YAML, or with --screen a gait_screen folder")
     parser.add_argument("std", type=float)
+    parser.add_argument("--screen", action="store_true", help="GAIT is a gait_screen folder")
     parser.add_argument("--episodes", type=int, default=4)
     parser.add_argument("--seed", type=int, default=0, help="noise seed; episodes from 100 + i")
     args = parser.parse_args()
     if args.std < 0 or args.episodes < 1:
         parser.error(f"std must be >= 0 and episodes >= 1, got {args.std} and {args.episodes}")
+    if args.screen:
+        for index, speed, gait in screen_walkers(Path(args.gait)):
+            results = noisy_episodes(gait, args.std, args.episodes, args.seed)
+            print(json.dumps({"index": index, "nominal_speed": speed, "std": args.std,
+                              "seconds": [s for s, _ in results],
+                              "fell": [f for _, f in results]}), flush=True)
+        return
     gait = load_config(GaitConfig, args.gait)
     for episode, (seconds, fell) in enumerate(noisy_episodes(gait, args.std, args.episodes,
                                                               args.seed)):
