@@ -4,6 +4,7 @@
 # REPORT.md shows this list as a table (`python -m drake_ferl.verify --table`).
 # Intervals: for a count of k in n episodes, the Wilson 95 % interval of k/n; for a speed,
 # +-5 %; for a drift or a gait measure, the bound that the verdict states.
+# A figure measured at another commit than the file's names it (commit:).
 # Seeds: evaluate's 1000-1009 (push_ceiling's 1000-1019), which neither training (envs seeded
 # from 0 up) nor checkpoint selection (promote's validation seeds from 2000) used.
 date: "2026-12-17"
@@ -202,6 +203,30 @@ figures:
     stated: 0.0
     interval: [0.0, 0.161]
     format: ".2f"
+  - claim: III-C
+    what: "push-recovery walker (issue 18): share of 100 single pushes forward or backward, 10-175 N x 5 ms, survived (target 0.9)"
+    command: montecarlo analysis/policies/ferl_push_recovery analysis/policies/ferl_w0.2 --reference-only --trials 100 --seed 8000 --force-range 10 175 --directions x+ x- --horizon 5
+    value: [policies, ferl_push_recovery, survival, p]
+    stated: 0.73
+    interval: [0.636, 0.807]
+    format: ".2f"
+    commit: "76ab458"
+  - claim: III-C
+    what: "the same walker, sideways pushes 10-100 N x 5 ms (target 0.9)"
+    command: montecarlo analysis/policies/ferl_push_recovery analysis/policies/ferl_w0.2 --reference-only --trials 100 --seed 8000 --force-range 10 100 --directions y+ y- --horizon 5
+    value: [policies, ferl_push_recovery, survival, p]
+    stated: 0.93
+    interval: [0.863, 0.966]
+    format: ".2f"
+    commit: "76ab458"
+  - claim: III-C
+    what: "the same walker, the paper's schedule for 25 s up to 100 N: share of 20 episodes (target 0.9)"
+    command: push_ceiling analysis/policies/ferl_push_recovery analysis/policies/ferl_w0.2 --ceilings 100 --episodes 20
+    value: [policies, ferl_push_recovery, "0", p]
+    stated: 0.25
+    interval: [0.112, 0.469]
+    format: ".2f"
+    commit: "76ab458"
   - claim: III-D
     what: "FERL w = 0.2 with the riser curriculum (seed 0): share of 10 episodes reaching the top of 6 mm steps"
     command: evaluate analysis/policies/ferl_w0.2_stairs_curriculum --episodes 10 --rise 0.006
@@ -237,3 +262,19 @@ figures:
     stated: 0.0
     interval: [0.0, 0.278]
     format: ".2f"
+  - claim: III-D
+    what: "FERL w = 0.2 on the stairs reference (gait_stairs.yaml, issue 19): share of 10 episodes reaching the top of 10 mm steps"
+    command: evaluate analysis/policies/ferl_w0.2_stairs_high_lift --episodes 10 --rise 0.01
+    value: [mean, reached_top_fraction]
+    stated: 0.7
+    interval: [0.397, 0.892]
+    format: ".2f"
+    commit: "e182781"
+  - claim: III-D
+    what: "the same, the task's 15 mm steps"
+    command: evaluate analysis/policies/ferl_w0.2_stairs_high_lift --episodes 10
+    value: [mean, reached_top_fraction]
+    stated: 0.0
+    interval: [0.0, 0.278]
+    format: ".2f"
+    commit: "e182781"

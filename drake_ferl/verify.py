@@ -49,6 +49,7 @@ class Figure:
     stated: float  # the value that REPORT.md states
     interval: tuple[float, float]  # the values that still bear REPORT.md's verdict out
     format: str = ".3f"  # how the value is printed
+    commit: str | None = None  # the commit that measured it, when not the file's own
 
     def __post_init__(self) -> None:
         tool = self.command.split()[0] if self.command.split() else ""
@@ -102,12 +103,13 @@ def pick(data: dict, keys: tuple[str, ...]) -> float:
 def table(figures: Figures) -> str:
     """The Markdown table of the stated figures, as REPORT.md shows it."""
     lines = [TABLE_BEGIN,
-             f"Measured on {figures.date} at commit {figures.commit}; re-measure them all with "
-             "`python -m drake_ferl.verify`.",
+             f"Measured on {figures.date} at commit {figures.commit} (a figure measured at "
+             "another commit names it); re-measure them all with `python -m drake_ferl.verify`.",
              "", "| claim | figure | stated | interval | measured by `python -m drake_ferl.` |",
              "|---|---|---|---|---|"]
     for f in figures.figures:
-        lines.append(f"| {f.claim} | {f.what} | {f.show(f.stated)} | "
+        stated = f.show(f.stated) + (f" (at {f.commit})" if f.commit else "")
+        lines.append(f"| {f.claim} | {f.what} | {stated} | "
                      f"{f.show(f.interval[0])}–{f.show(f.interval[1])} | `{f.command}` |")
     return "\n".join([*lines, TABLE_END])
 

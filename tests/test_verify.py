@@ -78,3 +78,14 @@ def test_bad_input_is_named_with_exit_status_two(tmp_path, capsys, args, figure,
 def test_a_missing_figures_file_is_named(tmp_path, capsys):
     assert verify.main(["--figures", str(tmp_path / "none.yaml"), "--table"]) == 2
     assert "none.yaml does not exist" in capsys.readouterr().err
+
+
+def test_a_figure_measured_at_another_commit_names_it_in_the_table(tmp_path):
+    path = _figures(tmp_path, 0.0, 1.0, 1.0)
+    data = yaml.safe_load(path.read_text())
+    data["figures"].append({**data["figures"][0], "what": "later", "commit": "abc1234"})
+    path.write_text(yaml.safe_dump(data))
+    rows = [line for line in verify.table(verify.load_figures(path)).splitlines()
+            if line.startswith("| T |")]
+    assert len(rows) == 2
+    assert "(at abc1234)" in rows[1] and "(at " not in rows[0]
