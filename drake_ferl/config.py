@@ -216,6 +216,11 @@ class ControlConfig:
     capture_step: CaptureStepConfig = dataclasses.field(default_factory=CaptureStepConfig)
     stairs_plan: StairsPlanConfig = dataclasses.field(default_factory=StairsPlanConfig)
 
+    @property
+    def action_weight(self) -> float:
+        """The factor on S * a in q_cmd: w with the reference, 1 for plain RL."""
+        return float(self.weight) if self.reference else 1.0
+
     def __post_init__(self) -> None:
         _require(0.0 <= self.weight <= 1.0, f"weight must be in [0, 1], got {self.weight}")
         _require(0.0 < self.span_fraction <= 1.0,

@@ -94,7 +94,7 @@ def policy_metadata(scenario: Scenario, *, span: np.ndarray, lower: np.ndarray,
                     "joint_upper)" if control.reference else
                     "q_cmd = clip(span * action, joint_lower, joint_upper) (plain RL: no "
                     "reference, weight 1, about the zero pose)"),
-        "weight": repr(float(control.weight) if control.reference else 1.0),
+        "weight": repr(control.action_weight),
         "reference": json.dumps(bool(control.reference)),
         "reference_variant": variant,
         "joint_names": json.dumps(joint_names),

@@ -155,23 +155,22 @@ def warm_start(config: TrainConfig, run_dir: Path):
         venv.close()
         raise UsageError(f"init_from {config.init_from}: it does not fit this run's "
                          f"observations or networks ({error})") from None
-    ratio = _source_weight(config, model_path) / config.scenario.control.weight \
-        if config.scenario.control.weight > 0 else 1.0
-    if ratio != 1.0:
-        keep_commands(model.policy, ratio)
+    source, target = _source_action_weight(config, model_path), config.scenario.control.action_weight
+    if source > 0 and target > 0 and source != target:
+        keep_commands(model.policy, source / target)
     loaded.training = True
     loaded.norm_obs, loaded.norm_reward = (config.ppo.normalize_observations,
                                            config.ppo.normalize_rewards)
     return loaded, model
 
 
-def _source_weight(config: TrainConfig, model_path: Path) -> float:
-    """The RL weight w that the warm start's source trained with (its folder's config.yaml),
-    or this run's own when the source has no config beside it."""
+def _source_action_weight(config: TrainConfig, model_path: Path) -> float:
+    """The weight on the actions that the warm start's source trained with (its folder's
+    config.yaml; 1 for plain RL), or this run's own when the source has no config beside it."""
     for folder in (model_path.parent, model_path.parent.parent):  # a run, or its checkpoints/
         if (folder / CONFIG_FILE).is_file():
-            return load_config(TrainConfig, folder / CONFIG_FILE).scenario.control.weight
-    return config.scenario.control.weight
+            return load_config(TrainConfig, folder / CONFIG_FILE).scenario.control.action_weight
+    return config.scenario.control.action_weight
 
 
 def keep_commands(policy, ratio: float) -> None:
