@@ -74,18 +74,18 @@ def plot(series: dict[str, list[RisePoint]], title: str):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(7.5, 4.5))
+    fig, ax = plt.subplots(figsize=(7.5, 4.5 + 0.25 * len(series)))
     for index, (label, points) in enumerate(series.items()):
         x = [p.rise_mm + 0.08 * (index - (len(series) - 1) / 2) for p in points]  # no overlap
         y = [p.fraction for p in points]
         low = [p.fraction - p.interval[0] for p in points]
         high = [p.interval[1] - p.fraction for p in points]
-        ax.errorbar(x, y, yerr=[low, high], marker="o", capsize=3, label=label)
+        ax.errorbar(x, y, yerr=[low, high], marker="o", capsize=3, linestyle=":", label=label)
     ax.set_xlabel("riser height [mm]")
     ax.set_ylabel("episodes reaching the top landing")
     ax.set_ylim(-0.05, 1.05)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=1)
     ax.set_title(title, fontsize=10)
     fig.tight_layout()
     return fig
