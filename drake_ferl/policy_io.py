@@ -88,6 +88,8 @@ def load_policy(run_dir: str | Path, model_path: str | Path | None = None) -> Lo
     include_phase = bool((data.get("env") or {}).get("include_phase", False))
     policy_path, statistics_path = safe_files_for(Path(model_path) if model_path
                                                   else run_dir / MODEL_FILE)
+    if model_path is not None and not Path(model_path).is_file() and not policy_path.is_file():
+        raise RunFolderError(f"checkpoint {model_path} does not exist")
     if not policy_path.is_file():
         raise RunFolderError(
             f"run folder {run_dir} has no {policy_path.name}: it was written before policies "

@@ -66,6 +66,13 @@ def test_observation_size_mismatch_is_refused(tmp_path):
         load_policy(run)
 
 
+def test_a_checkpoint_that_does_not_exist_is_named_as_missing(tmp_path):
+    run = make_run_folder(tmp_path / "run")
+    missing = run / "checkpoints" / "model_000122880.zip"
+    with pytest.raises(RunFolderError, match=f"checkpoint {missing} does not exist"):
+        load_policy(run, missing)
+
+
 def test_missing_run_folder(tmp_path):
     with pytest.raises(RunFolderError, match="does not exist"):
         load_policy(tmp_path / "nothing")
