@@ -69,9 +69,10 @@ def warm_start_files(config: TrainConfig) -> tuple[Path, Path]:
     fit this run's observations and networks before anything is written: a run folder's
     ``model.zip`` and ``vecnormalize.pkl`` (SB3's pickles, opened only from folders one
     trusts), or one model ``.zip`` with its statistics beside it, or a slim folder's
-    ``policy.pt`` and ``normalization.json`` (safe files; the optimiser's state starts fresh)."""
+    ``policy.pt`` and ``normalization.json`` (safe files; the optimiser's state starts fresh).
+    A source without the phase observation may start a run with it (``grow_observations``)."""
     from drake_ferl.policy_files import policy_paths
-    from drake_ferl.policy_io import normalization_path_for
+    from drake_ferl.policy_io import normalization_path_for, safe_files_for
     from drake_ferl.systems.observer import observation_size
 
     path = Path(config.init_from)
@@ -91,7 +92,18 @@ def warm_start_files(config: TrainConfig) -> tuple[Path, Path]:
     arch = {net: _hidden_widths(state, f"mlp_extractor.{net}_net.") for net in ("policy", "value")}
     expected = observation_size(config.env.include_phase)
     layers = [config.ppo.hidden_units] * config.ppo.hidden_layers
-    if num_obs != expected or arch != {"policy": layers, "value": layers}:
+    if num_obs == observation_size(False) < expected and model_path.suffix == ".zip":
+        # Growing by the phase observation: the weights are padded (warm_start), which goes
+        # through the safe files that stand beside every SB3 model train writes.
+        model_path, stats_path = safe_files_for(model_path)
+        for required in (model_path, stats_path):
+            if not required.is_file():
+                raise UsageError(f"init_from {config.init_from}: adding the phase observation "
+                                 f"needs {required}, which does not exist")
+        num_obs = int(_warm_start_weights(config, model_path)[
+            "mlp_extractor.policy_net.0.weight"].shape[1])
+    if num_obs not in (expected, observation_size(False)) \
+            or arch != {"policy": layers, "value": layers}:
         raise UsageError(
             f"init_from {config.init_from} does not fit this run: its model takes {num_obs} "
             f"observations with networks pi {arch['policy']}, vf {arch['value']}; this run "
@@ -148,9 +160,13 @@ def warm_start(config: TrainConfig, run_dir: Path):
             model.set_parameters(str(model_path), exact_match=True, device="cpu")
         else:
             loaded = venv
-            Normalizer.load(stats_path).apply_to(loaded)
+            statistics, state = Normalizer.load(stats_path), load_state_dict(model_path)
+            extra = loaded.obs_rms.mean.size - statistics.mean.size
+            if extra > 0:
+                statistics, state = grow_observations(statistics, state, extra)
+            statistics.apply_to(loaded)
             model = build_model(config, loaded, run_dir)
-            model.policy.load_state_dict(load_state_dict(model_path), strict=True)
+            model.policy.load_state_dict(state, strict=True)
     except (RuntimeError, ValueError, KeyError, AssertionError, RunFolderError) as error:
         venv.close()
         raise UsageError(f"init_from {config.init_from}: it does not fit this run's "
@@ -162,6 +178,28 @@ def warm_start(config: TrainConfig, run_dir: Path):
     loaded.norm_obs, loaded.norm_reward = (config.ppo.normalize_observations,
                                            config.ppo.normalize_rewards)
     return loaded, model
+
+
+def grow_observations(statistics, state: dict, extra: int):
+    """The statistics and policy state of a source with ``extra`` more observations appended
+    (the phase features): the new inputs get zero weights in both networks' first layers, so
+    the actions and values start out as the source's whatever they read, and statistics of
+    mean 0 and variance 1 (the phase's sin and cos have mean 0 and variance 1/2)."""
+    import dataclasses
+
+    import numpy as np
+    import torch
+
+    grown = dict(state)
+    for net in ("policy", "value"):
+        key = f"mlp_extractor.{net}_net.0.weight"
+        weight = state[key]
+        grown[key] = torch.cat([weight, torch.zeros(weight.shape[0], extra, dtype=weight.dtype)],
+                               dim=1)
+    statistics = dataclasses.replace(statistics,
+                                     mean=np.concatenate([statistics.mean, np.zeros(extra)]),
+                                     var=np.concatenate([statistics.var, np.ones(extra)]))
+    return statistics, grown
 
 
 def _source_action_weight(config: TrainConfig, model_path: Path) -> float:

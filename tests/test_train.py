@@ -276,6 +276,38 @@ def test_warm_start_into_another_weight_keeps_the_corrections(tmp_path, small_co
     assert torch.equal(model.policy.state_dict()[hidden], old.state_dict()[hidden])
 
 
+def test_warm_start_adding_the_phase_observation_keeps_actions_and_values(tmp_path, small_config):
+    """From a 20-observation walker into a run with the phase (22): the new inputs get zero
+    weights, so for any phase the actions and values are the source's, and the statistics of
+    the first 20 observations are the source's."""
+    import torch
+    from stable_baselines3 import PPO
+
+    from drake_ferl.policy_files import Normalizer
+
+    source = tmp_path / "source"
+    assert train.main(["--timesteps", "64", "--n-envs", "1", "--config", str(small_config),
+                       "--run-dir", str(source)]) == 0
+    with_phase = tmp_path / "phase.yaml"
+    with_phase.write_text(yaml.safe_dump({**SMALL, "env": {**SMALL.get("env", {}),
+                                                           "include_phase": True}}))
+    config = train.resolve_config(train._parser().parse_args(
+        ["--config", str(with_phase), "--n-envs", "1", "--init-from", str(source)]))
+    venv, model = train.warm_start(config, tmp_path / "target")
+    grown = Normalizer.from_vec_normalize(venv)
+    venv.close()
+    old = PPO.load(source / "model.zip", device="cpu").policy
+    saved = Normalizer.load(source / "normalization.json")
+    assert np.array_equal(grown.mean[:20], saved.mean) and np.array_equal(grown.var[:20], saved.var)
+    obs = np.random.default_rng(1).normal(size=(4, 20)).astype(np.float32)
+    phase = np.random.default_rng(2).uniform(-1, 1, size=(4, 2)).astype(np.float32)
+    with torch.no_grad():
+        for net in (lambda p, x: p.get_distribution(x).distribution.mean, lambda p, x: p.predict_values(x)):
+            expected = net(old, torch.as_tensor(obs))
+            assert torch.allclose(net(model.policy, torch.as_tensor(np.hstack([obs, phase]))),
+                                  expected, atol=1e-6)
+
+
 def test_warm_start_from_a_slim_folder_copies_the_same_weights_without_unpickling(
         tmp_path, small_config):
     from drake_ferl import promote
