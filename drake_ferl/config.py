@@ -200,10 +200,35 @@ class StairsPlanConfig:
 
     enabled: bool = False
     speed_ratio: float = 1.0  # the plan's trunk advances at this fraction of the nominal speed
+    # The foothold variant (issue 19; all off by default, which is the plan above):
+    x_offset: float = 0.0  # m, added to the plan's trunk x (the measured start-up lag)
+    footholds: bool = False  # shift each touchdown so the whole sole lands on one tread
+    edge_margin: float = 0.01  # m, kept between a sole and the riser edges by those shifts
+    per_tread: int = 0  # 0: each touchdown shifted least; n >= 2: n touchdowns per tread, spread
+    # evenly over the free part of each tread (a fixed cadence, the same on every step)
+    rise_fraction: float = 1.0  # share of a swing over which the foot changes tread height
+    edge_lift: float = 0.0  # m, extra lift of a rising swing (flat-topped, so it lasts
+    # until late in the swing, when the heel passes over the edge)
+    transfer: float = 0.0  # share of the way from between the feet to over the new stance
+    # foot that the trunk's shift moves in each double support (0: it stays between the feet)
+    trunk_share: float = 0.5  # the trunk plan's height: the lower foot's plus this share of
+    # the difference to the higher (0.5: their mean, as above; 0: the lower leg keeps its length)
 
     def __post_init__(self) -> None:
         _require(self.speed_ratio > 0,
                  f"control.stairs_plan.speed_ratio must be > 0, got {self.speed_ratio}")
+        _require(self.edge_margin >= 0,
+                 f"control.stairs_plan.edge_margin must be >= 0 m, got {self.edge_margin}")
+        _require(self.per_tread == 0 or self.per_tread >= 2,
+                 f"control.stairs_plan.per_tread must be 0 or >= 2, got {self.per_tread}")
+        _require(0 <= self.transfer <= 1,
+                 f"control.stairs_plan.transfer must be in [0, 1], got {self.transfer}")
+        _require(self.edge_lift >= 0,
+                 f"control.stairs_plan.edge_lift must be >= 0 m, got {self.edge_lift}")
+        _require(0 <= self.trunk_share <= 1,
+                 f"control.stairs_plan.trunk_share must be in [0, 1], got {self.trunk_share}")
+        _require(0 < self.rise_fraction <= 1,
+                 f"control.stairs_plan.rise_fraction must be in (0, 1], got {self.rise_fraction}")
 
 
 @dataclasses.dataclass(frozen=True)

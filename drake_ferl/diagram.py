@@ -116,7 +116,7 @@ def build_diagram(scenario: Scenario, *, action_source: str = "port",
     if control.stairs_plan.enabled:
         from drake_ferl.stairs_plan import StairsPlan
 
-        plan = StairsPlan(scenario.gait, sim, control.stairs_plan.speed_ratio)
+        plan = StairsPlan.from_config(scenario.gait, sim, control.stairs_plan)
     gait = SinusoidalGait(scenario.gait, robot, heights=plan)
 
     adder = builder.AddNamedSystem("weighted_adder", WeightedAdder(

@@ -295,8 +295,19 @@ def _main(args: argparse.Namespace) -> int:
     if args.walk_seconds < 0 or args.walk_seeds < 1:
         raise UsageError(f"--walk-seconds must be >= 0 and --walk-seeds >= 1, got "
                          f"{args.walk_seconds} and {args.walk_seeds}")
-    report = check_gait(config, robot, args.samples, model=whole_body_model(robot.sdf_path),
+    stairs = _stairs_input(args)
+    model = whole_body_model(robot.sdf_path)
+    report = check_gait(config, robot, args.samples, model=model,
                         zmp_model=args.zmp.replace("-", "_"), support=args.support)
+    if stairs is not None:
+        from drake_ferl.feasibility_stairs import check_stairs
+
+        sim, plan = stairs
+        print(f"on the flight: {sim.stairs.count} steps of {1e3 * sim.stairs.rise:g} mm rise and "
+              f"{1e3 * sim.stairs.run:g} mm run from x = {sim.stairs.start_x} m; stairs plan "
+              + (f"on ({to_dict(plan)})" if plan.enabled else "off (the paper's level feet)"))
+        flight = check_stairs(config, plan, sim, model, args.clearance / 1e3)
+        report = dataclasses.replace(report, checks={**report.checks, **flight})
     if args.walk_seconds > 0:
         report = with_walk_check(report, args.walk_seconds, range(args.walk_seeds))
     print(report.summary())
@@ -311,6 +322,27 @@ def _main(args: argparse.Namespace) -> int:
         for path in plot_report(report, args.plots):
             print(f"wrote {path}")
     return 0 if report.feasible else 1
+
+
+def _stairs_input(args: argparse.Namespace):
+    """(SimConfig on the stairs, StairsPlanConfig) for ``--task stairs``, else None; refuses
+    stairs options without it."""
+    from drake_ferl.config import SimConfig, StairsConfig, StairsPlanConfig
+    from drake_ferl.config_io import with_overrides
+
+    if args.task != "stairs":
+        given = [name for name, value in (("--rise", args.rise), ("--stairs-plan", args.stairs_plan))
+                 if value is not None]
+        if given:
+            raise UsageError(f"{' and '.join(given)} need --task stairs")
+        return None
+    if args.clearance < 0:
+        raise UsageError(f"--clearance must be >= 0 mm, got {args.clearance}")
+    stairs = StairsConfig() if args.rise is None else with_overrides(StairsConfig(), rise=args.rise)
+    plan = StairsPlanConfig()
+    if args.stairs_plan is not None:
+        plan = with_overrides(load_config(StairsPlanConfig, args.stairs_plan), enabled=True)
+    return SimConfig(terrain="stairs", stairs=stairs), plan
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -337,6 +369,18 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--walk-seeds", type=int, default=len(WALK_SEEDS),
                         help=f"rollouts of the walks_alone check, seeds 0..N-1 of the initial "
                              f"joint noise (default {len(WALK_SEEDS)})")
+    parser.add_argument("--task", choices=("walk", "stairs"), default="walk",
+                        help="stairs: also check the reference over the stairs task's flight "
+                             "(footholds, swing clearance over each edge, torques with one foot "
+                             "a riser higher; drake_ferl.feasibility_stairs)")
+    parser.add_argument("--rise", type=float, metavar="M",
+                        help="with --task stairs: the steps' rise [m] (default the task's 0.015)")
+    parser.add_argument("--stairs-plan", type=Path, metavar="FILE.yaml",
+                        help="with --task stairs: the stairs plan (control.stairs_plan fields) "
+                             "the reference follows (default: none, the paper's level feet)")
+    parser.add_argument("--clearance", type=float, default=5.0, metavar="MM",
+                        help="with --task stairs: the swing sole's least clearance over an edge "
+                             "[mm] (default 5)")
     return run_main(_main, parser, argv)
 
 

@@ -89,12 +89,15 @@ class SinusoidalGait:
         right_x, right_lift, right_swing = self._one_foot(t, half, single)
         sway = c.sway_amplitude * e * np.sin(2.0 * np.pi * t / c.period - c.sway_phase)
         z = -(c.stance_height - self.robot.legs["left"].sole_drop)
+        left_x, right_x = c.stance_x + e * left_x, c.stance_x + e * right_x
         if self.heights is not None:
             left_rise, right_rise = self.heights.ankle_offsets(t)
             left_lift, right_lift = left_lift + left_rise, right_lift + right_rise
-        left = np.stack([c.stance_x + e * left_x, c.stance_width - sway, z + left_lift], axis=-1)
-        right = np.stack([c.stance_x + e * right_x, -c.stance_width - sway, z + right_lift],
-                         axis=-1)
+            if self.heights.footholds:
+                left_shift, right_shift = self.heights.fore_aft_offsets(t)
+                left_x, right_x = left_x + left_shift, right_x + right_shift
+        left = np.stack([left_x, c.stance_width - sway, z + left_lift], axis=-1)
+        right = np.stack([right_x, -c.stance_width - sway, z + right_lift], axis=-1)
         return FootPaths(t, left, right, sway, left_swing, right_swing)
 
     def _one_foot(self, t: np.ndarray, touchdown: float, single: float

@@ -13,69 +13,261 @@ foot that lands a riser higher then has to lift and tilt the trunk. This plan in
   ``foot height - trunk plan``).
 
 On flat ground every height is 0 and the gait is the paper's.
+
+The foothold variant (issue 19; ``footholds``, ``x_offset``, ``rise_fraction``, all off by
+default) answers what the plan above got wrong on the 15 mm flight
+(analysis/stairs_reference/README.md): the feet of the time-based gait land every ~40 mm
+whatever the treads are, so nearly every touchdown at the flight straddled a riser edge, and
+the plan's trunk ran 40-100 mm ahead of the real one, so it raised feet that were still
+below the riser. With it,
+- the plan's trunk is the measured one (``speed_ratio`` and ``x_offset`` calibrated on flat
+  ground), so the plan knows where each foot will land;
+- each touchdown is shifted fore and aft (``shift``) just enough that the whole sole lies on
+  one tread, ``edge_margin`` clear of both edges, keeping the previous shift when it still
+  fits; the trunk moves with the shifts (between touchdowns it blends from one to the next),
+  so a constant shift changes nothing and only the step lengths change;
+- a rising swing reaches its new tread's height within the first ``rise_fraction`` of the
+  swing, so the gait's lift bump is on top of the new height when the sole crosses the edge.
+On flat ground no touchdown needs a shift and every height is 0: the paper's gait again.
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from drake_ferl.config import GaitConfig, SimConfig
+from drake_ferl.config import GaitConfig, SimConfig, StairsPlanConfig
 from drake_ferl.gait import smoothstep
 from drake_ferl.terrain import ground_height
 
+HORIZON = 120.0  # s of touchdowns whose shifts are planned (episodes last 25 s)
+
 
 class StairsPlan:
-    """Planned support height of each foot (world z of its sole) at any time."""
+    """Planned support height (world z of its sole) and fore-aft shift of each foot at any
+    time."""
 
-    def __init__(self, gait: GaitConfig, sim: SimConfig, speed_ratio: float = 1.0) -> None:
+    def __init__(self, gait: GaitConfig, sim: SimConfig, speed_ratio: float = 1.0, *,
+                 x_offset: float = 0.0, footholds: bool = False, edge_margin: float = 0.01,
+                 rise_fraction: float = 1.0, trunk_share: float = 0.5, edge_lift: float = 0.0,
+                 per_tread: int = 0, transfer: float = 0.0,
+                 sole: tuple[float, float] | None = None) -> None:
+        """``sole``: the fore-aft extent (rear, front) of the sole's outline from the ankle
+        point, in m (``from_config`` reads it from the SDF); needed with ``footholds``."""
         if speed_ratio <= 0:
             raise ValueError(f"speed_ratio must be > 0, got {speed_ratio}")
+        if not 0 < rise_fraction <= 1:
+            raise ValueError(f"rise_fraction must be in (0, 1], got {rise_fraction}")
+        if not 0 <= trunk_share <= 1:
+            raise ValueError(f"trunk_share must be in [0, 1], got {trunk_share}")
+        if footholds and (sole is None or sole[1] <= sole[0]):
+            raise ValueError(f"footholds need the sole's extent (rear < front), got {sole}")
         self.gait = gait
         self.sim = sim
         self.speed_ratio = speed_ratio
+        self.x_offset = x_offset
+        self.edge_margin = edge_margin
+        self.rise_fraction = rise_fraction
+        self.trunk_share = trunk_share
+        self.edge_lift = edge_lift
+        self.per_tread = per_tread
+        self.transfer = transfer
+        self.sole = sole
+        self.half = 0.5 * gait.period
+        self.footholds = footholds and sim.terrain == "stairs"
+        count = int(math.ceil(HORIZON / self.half))
+        self._shifts = self._plan_shifts(count) if self.footholds else np.zeros(count + 1)
 
+    @classmethod
+    def from_config(cls, gait: GaitConfig, sim: SimConfig, config: StairsPlanConfig
+                    ) -> StairsPlan:
+        """The plan that ``control.stairs_plan`` describes, with the sole read from the SDF."""
+        sole = None
+        if config.footholds:
+            from drake_ferl.robot import load_robot
+
+            leg = load_robot(sim.sdf_path).legs["left"]
+            centre, half_length = float(leg.p_F_sole_center[0]), 0.5 * leg.sole_size[0]
+            sole = (centre - half_length, centre + half_length)
+        return cls(gait, sim, config.speed_ratio, x_offset=config.x_offset,
+                   footholds=config.footholds, edge_margin=config.edge_margin,
+                   rise_fraction=config.rise_fraction, trunk_share=config.trunk_share,
+                   edge_lift=config.edge_lift, per_tread=config.per_tread,
+                   transfer=config.transfer,
+                   sole=sole)
+
+    # --- where the trunk and the feet go --------------------------------------------------
     def trunk_x(self, t: np.ndarray) -> np.ndarray:
-        """Planned world x of the trunk: the integral of speed_ratio * V * ramp(t) from 0."""
+        """Planned world x of the trunk before the foothold shifts: the integral of
+        speed_ratio * V * ramp(t) from 0, plus ``x_offset`` (grown in over the ramp)."""
         c = self.gait
         speed = self.speed_ratio * c.nominal_speed
         t = np.asarray(t, dtype=float)
         ramp = c.ramp_time
         if ramp <= 0:
-            return speed * np.maximum(t, 0.0)
+            return speed * np.maximum(t, 0.0) + self.x_offset * (t > 0)
         s = np.clip(t / ramp, 0.0, 1.0)
         during = ramp * (s**3 - 0.5 * s**4)  # the integral of smoothstep(t / ramp)
-        return speed * (during + np.maximum(t - ramp, 0.0))
+        return speed * (during + np.maximum(t - ramp, 0.0)) + self.x_offset * smoothstep(s)
 
-    def foothold_height(self, touchdown: np.ndarray) -> np.ndarray:
-        """World height of the tread under the foothold of a touchdown at time ``touchdown``
-        (before t = 0 the feet stand where they start, at x = stance_x)."""
+    def natural_ankle_x(self, touchdown: np.ndarray) -> np.ndarray:
+        """World x of the ankle at a touchdown at time ``touchdown``, unshifted (before t = 0
+        the feet stand where they start, at x = stance_x)."""
         c = self.gait
         touchdown = np.asarray(touchdown, dtype=float)
         single = (1.0 - c.double_support_ratio) * 0.5 * c.period
         reach = 0.5 * c.nominal_speed * (c.period - single)  # as SinusoidalGait._one_foot
         ramp = smoothstep(touchdown / c.ramp_time) if c.ramp_time > 0 else np.ones_like(touchdown)
-        x = self.trunk_x(touchdown) + c.stance_x + np.where(touchdown > 0, ramp * reach, 0.0)
+        start = touchdown > 0
+        return np.where(start, self.trunk_x(touchdown) + c.stance_x + ramp * reach, c.stance_x)
+
+    def shift(self, index: np.ndarray) -> np.ndarray:
+        """Fore-aft shift (m) of touchdown ``index`` (touchdown i at t = i * period / 2; even:
+        left, odd: right; none at i <= 0, the standing start)."""
+        index = np.asarray(index)
+        return np.where(index > 0, self._shifts[np.clip(index, 0, len(self._shifts) - 1)], 0.0)
+
+    def _plan_shifts(self, count: int) -> np.ndarray:
+        """Shift of touchdowns 0..count: the smallest that puts the sole on one tread, or
+        (``per_tread``) the one of a fixed cadence of n touchdowns per tread."""
+        rear, front = self.sole
+        heels = np.array([float(self.natural_ankle_x(i * self.half)) + rear
+                          for i in range(count + 1)])
+        if self.per_tread:
+            return self._cadence_shifts(heels, front - rear)
+        free = self._free_heel_intervals(front - rear)
+        shifts = np.zeros(count + 1)
+        for i in range(1, count + 1):
+            shifts[i] = _nearest_in(heels[i], free) - heels[i]
+        return shifts
+
+    def _cadence_shifts(self, heels: np.ndarray, length: float) -> np.ndarray:
+        """Shifts of a fixed cadence: the free part of tread k (width w = run - sole - 2
+        margins; tread 0's is the w just before the first riser) starts at a_0 + k run, and
+        its n touchdowns land at a_k + j w / (n - 1). The cadence starts with the natural
+        touchdown nearest a_0 (unshifted before it); past the landing's first n the last shift
+        is kept."""
+        st, m, n = self.sim.stairs, self.edge_margin, self.per_tread
+        width = st.run - length - 2 * m
+        if width < 0:
+            raise ValueError(f"a sole of {length} m with margins {m} m does not fit a tread of "
+                             f"{st.run} m")
+        a0 = st.start_x - m - length - width
+        shifts = np.zeros(len(heels))
+        first = int(np.argmin(np.abs(heels[1:] - a0))) + 1
+        for i in range(first, len(heels)):
+            k, j = divmod(i - first, n)
+            if k > st.count:
+                shifts[i] = shifts[i - 1]
+                continue
+            shifts[i] = a0 + k * st.run + j * width / (n - 1) - heels[i]
+        return shifts
+
+    def _free_heel_intervals(self, length: float) -> list[tuple[float, float]]:
+        """Heel x at which a sole of ``length`` lies on one tread, ``edge_margin`` clear of
+        its edges."""
+        st, m = self.sim.stairs, self.edge_margin
+        edges = st.start_x + st.run * np.arange(st.count)
+        out = [(-math.inf, float(edges[0]) - m - length)]
+        for lo, hi in zip(edges[:-1], edges[1:], strict=True):
+            if hi - lo >= length + 2 * m:
+                out.append((float(lo) + m, float(hi) - m - length))
+        out.append((float(edges[-1]) + m, math.inf))
+        return out
+
+    def foothold_height(self, touchdown: np.ndarray) -> np.ndarray:
+        """World height of the tread under the foothold of a touchdown at time ``touchdown``
+        (with footholds: under the shifted sole's middle)."""
+        touchdown = np.asarray(touchdown, dtype=float)
+        x = self.natural_ankle_x(touchdown)
+        if self.footholds:
+            index = np.rint(touchdown / self.half).astype(int)
+            x = x + self.shift(index) + 0.5 * (self.sole[0] + self.sole[1])
         return np.asarray(ground_height(x, self.sim), dtype=float)
+
+    def _feet(self, t: np.ndarray):
+        """Per foot (left, right): (index of its last touchdown, time since it, swing
+        progress in [0, 1])."""
+        c = self.gait
+        single = (1.0 - c.double_support_ratio) * self.half
+        stance_time = c.period - single
+        out = []
+        for parity in (0, 1):  # left touches down at 0, right half a cycle later
+            first = parity * self.half
+            last = first + np.floor((t - first) / c.period) * c.period  # latest touchdown
+            u = t - last
+            out.append((np.rint(last / self.half).astype(int), u,
+                        np.clip((u - stance_time) / single, 0.0, 1.0), stance_time, single))
+        return out
 
     def foot_heights(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(left, right) planned sole heights at times ``t``."""
-        c = self.gait
         t = np.atleast_1d(np.asarray(t, dtype=float))
-        single = (1.0 - c.double_support_ratio) * 0.5 * c.period
-        stance_time = c.period - single
         heights = []
-        for first in (0.0, 0.5 * c.period):  # left touches down at 0, right half a cycle later
-            last = first + np.floor((t - first) / c.period) * c.period  # latest touchdown
-            u = t - last
+        for index, u, s, stance_time, single in self._feet(t):
+            last = index * self.half
             before = self.foothold_height(last)
-            after = self.foothold_height(last + c.period)
-            blend = smoothstep(np.clip((u - stance_time) / single, 0.0, 1.0))
-            heights.append(before + blend * (after - before))
+            after = self.foothold_height(last + self.gait.period)
+            blend = smoothstep(np.clip((u - stance_time) / (self.rise_fraction * single),
+                                       0.0, 1.0))
+            extra = self.edge_lift * (after > before) * (1.0 - (2.0 * s - 1.0) ** 4)
+            heights.append(before + blend * (after - before) + extra)
         return heights[0], heights[1]
 
     def ankle_offsets(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(left, right) change of each ankle target's height in the trunk frame: the foot's
-        planned height minus the trunk plan's (the mean of the two)."""
+        planned height minus the trunk plan's (the lower foot's plus ``trunk_share`` of the
+        difference; 0.5: the mean of the two)."""
         left, right = self.foot_heights(t)
-        trunk = 0.5 * (left + right)
+        low = np.minimum(left, right)
+        trunk = low + self.trunk_share * (np.maximum(left, right) - low)
         return left - trunk, right - trunk
+
+    def foot_shifts(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(left, right) fore-aft shift of each foot at ``t``: its last touchdown's, blended
+        to its next one's over its swing (smoothstep, as the gait's own swing)."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        out = []
+        for index, _, s, _, _ in self._feet(t):
+            out.append(self.shift(index) + smoothstep(s) * (self.shift(index + 2)
+                                                            - self.shift(index)))
+        return out[0], out[1]
+
+    def trunk_shift(self, t: np.ndarray) -> np.ndarray:
+        """How far the shifts move the trunk at ``t``. At touchdown i it is midway between the
+        two feet's shifts, m_i = (s_(i-1) + s_i) / 2; through the double support that follows
+        it moves ``transfer`` of the way to s_i (over the new stance foot), and through the
+        single support on to m_(i+1) (smoothstep each). With transfer 0 it is the mean of the
+        feet's shifts at every moment."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        c = self.gait
+        double = c.double_support_ratio * self.half
+        i = np.floor(t / self.half).astype(int)
+        u = t - i * self.half
+        here, before, after = self.shift(i), self.shift(i - 1), self.shift(i + 1)
+        mid, next_mid = 0.5 * (before + here), 0.5 * (here + after)
+        over = mid + self.transfer * (here - mid)
+        in_double = u < double
+        through = smoothstep(u / double) if double > 0 else np.ones_like(u)
+        single = smoothstep((u - double) / (self.half - double))
+        return np.where(in_double, mid + through * (over - mid),
+                        over + single * (next_mid - over))
+
+    def fore_aft_offsets(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(left, right) change of each ankle target's x in the trunk frame: the foot's shift
+        minus the trunk's (where a foot lands depends only on its own shift, not on the
+        trunk's)."""
+        left, right = self.foot_shifts(t)
+        trunk = self.trunk_shift(t)
+        return left - trunk, right - trunk
+
+
+def _nearest_in(x: float, intervals: list[tuple[float, float]]) -> float:
+    """The point of the union of closed ``intervals`` nearest to ``x``."""
+    best, gap = x, math.inf
+    for lo, hi in intervals:
+        y = min(max(x, lo), hi)
+        if abs(y - x) < gap:
+            best, gap = y, abs(y - x)
+    return best

@@ -1,0 +1,144 @@
+"""The stairs plan's foothold variant and the riser geometry of the stairs probe, checked
+against the terrain's own heights, by hand, and against the paper's gait on flat ground."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from drake_ferl.config import GaitConfig, SimConfig, StairsConfig, StairsPlanConfig
+from drake_ferl.config_io import ConfigError, load_config
+from drake_ferl.gait import SinusoidalGait
+from drake_ferl.stairs_plan import StairsPlan
+from drake_ferl.stairs_probe import edge_clearance, foothold, riser_edges, tread_of
+from drake_ferl.terrain import ground_height
+
+STAIRS = SimConfig(terrain="stairs", stairs=StairsConfig(rise=0.015, run=0.14, start_x=0.25))
+GAIT_STAIRS = "drake_ferl/configs/gait_stairs.yaml"
+FOOTHOLDS = StairsPlanConfig(enabled=True, speed_ratio=0.92, x_offset=-0.03, footholds=True,
+                             edge_margin=0.02, rise_fraction=0.5, edge_lift=0.008)
+
+
+def test_riser_edges_and_treads_agree_with_the_terrain():
+    s = STAIRS.stairs
+    np.testing.assert_allclose(riser_edges(s), [0.25, 0.39, 0.53, 0.67, 0.81])
+    x = np.linspace(-0.1, 1.3, 1401)
+    np.testing.assert_allclose(tread_of(x, s) * s.rise, ground_height(x, STAIRS))
+
+
+def test_foothold_classification_by_hand():
+    s = STAIRS.stairs
+    on = foothold(0.27, 0.365, s)  # heel 20 mm past riser 1, toe 25 mm before riser 2
+    assert (on.heel_tread, on.toe_tread, on.straddles) == (1, 1, False)
+    assert on.to_next_riser == pytest.approx(0.025) and on.from_last_edge == pytest.approx(0.02)
+    across = foothold(0.2, 0.295, s)
+    assert across.straddles and (across.heel_tread, across.toe_tread) == (0, 1)
+    with pytest.raises(ValueError):
+        foothold(0.3, 0.2, s)
+
+
+def test_edge_clearance_of_a_hand_computed_swing():
+    """A 0.1 m sole moving from heel 0.10 to 0.28 m while its lowest point descends linearly
+    from 30 to 10 mm: it overlaps the first edge (0.25 m) for heel x in [0.15, 0.25], where the
+    lowest point is lowest at heel 0.25: 30 - 20 * 0.15 / 0.18 = 13.33 mm, so -1.67 mm over a
+    15 mm riser; its toe (0.38 m at most) never reaches the second edge (0.39 m)."""
+    heel = np.linspace(0.10, 0.28, 1801)
+    z = 0.030 - 0.020 * (heel - 0.10) / 0.18
+    out = edge_clearance(heel, heel + 0.1, z, STAIRS.stairs)
+    assert set(out) == {0}
+    assert out[0] == pytest.approx(0.030 - 0.020 * 0.15 / 0.18 - 0.015, abs=1e-6)
+
+
+def test_every_planned_foothold_lies_on_one_tread(robot):
+    gait = load_config(GaitConfig, GAIT_STAIRS)
+    plan = StairsPlan.from_config(gait, STAIRS, FOOTHOLDS)
+    rear, front = plan.sole
+    leg = robot.legs["left"]
+    assert front - rear == pytest.approx(leg.sole_size[0])  # the SDF's sole, not a copy
+    m = FOOTHOLDS.edge_margin
+    for i in range(1, 80):
+        t = i * plan.half
+        heel = float(plan.natural_ankle_x(t) + plan.shift(i)) + rear
+        toe = heel + (front - rear)
+        # the terrain under the heel and under the toe (each a margin inward) is one tread
+        assert ground_height(heel - m + 1e-9, STAIRS) == ground_height(toe + m - 1e-9, STAIRS)
+        assert plan.foothold_height(t) == pytest.approx(ground_height(0.5 * (heel + toe), STAIRS))
+    assert plan.foothold_height(79 * plan.half) == pytest.approx(STAIRS.stairs.top_height)
+
+
+def test_a_foot_lands_where_its_shift_says_whatever_the_trunk_does(robot):
+    """World x of the ankle at a touchdown = trunk (plan + its shift) + its trunk-frame x
+    = the natural foothold + its own shift (the trunk's part cancels), however the trunk's
+    shift moves; with transfer 0 the trunk's shift is the mean of the feet's."""
+    gait = load_config(GaitConfig, GAIT_STAIRS)
+    plan = StairsPlan.from_config(gait, STAIRS, FOOTHOLDS)
+    t = np.linspace(0.0, 15.0, 3001)
+    np.testing.assert_allclose(plan.trunk_shift(t), 0.5 * np.add(*plan.foot_shifts(t)),
+                               atol=1e-12)
+    plan = StairsPlan.from_config(gait, STAIRS, dataclasses.replace(FOOTHOLDS, transfer=0.7))
+    ref = SinusoidalGait(gait, robot, heights=plan)
+    for i in range(4, 30):
+        t = i * plan.half
+        side = "left" if i % 2 == 0 else "right"
+        foot = getattr(ref.foot_paths(t), side)[0]
+        trunk = plan.trunk_x(t) + plan.trunk_shift(t)[0]
+        assert float(trunk + foot[0]) == pytest.approx(
+            float(plan.natural_ankle_x(t) + plan.shift(i)), abs=1e-9)
+
+
+def test_on_flat_ground_the_foothold_plan_is_the_papers_gait(robot):
+    gait = load_config(GaitConfig, GAIT_STAIRS)
+    plain = SinusoidalGait(gait, robot)
+    planned = SinusoidalGait(gait, robot, heights=StairsPlan.from_config(gait, SimConfig(),
+                                                                         FOOTHOLDS))
+    t = np.linspace(0.0, 6.0, 601)
+    np.testing.assert_array_equal(planned.joint_reference(t), plain.joint_reference(t))
+
+
+def test_a_rising_swing_is_at_its_new_height_early_and_lifted_extra():
+    gait = load_config(GaitConfig, GAIT_STAIRS)
+    plan = StairsPlan.from_config(gait, STAIRS, FOOTHOLDS)
+    single = (1 - gait.double_support_ratio) * plan.half
+    rises = [i for i in range(2, 60) if plan.foothold_height(i * plan.half)
+             > plan.foothold_height((i - 2) * plan.half)]
+    assert rises
+    i = rises[0]
+    start = i * plan.half - single  # the swing of touchdown i starts here
+    side = i % 2  # 0 left, 1 right
+    before = float(plan.foothold_height((i - 2) * plan.half))
+    after = float(plan.foothold_height(i * plan.half))
+    halfway = plan.foot_heights(start + 0.5 * single)[side][0]
+    # rise_fraction 0.5: the new height is reached half-way, plus the whole extra lift there
+    assert halfway == pytest.approx(after + FOOTHOLDS.edge_lift)
+    at_80 = plan.foot_heights(start + 0.8 * single)[side][0]
+    assert at_80 == pytest.approx(after + FOOTHOLDS.edge_lift * (1 - 0.6**4))
+    assert plan.foot_heights(i * plan.half)[side][0] == pytest.approx(after)
+    assert after - before == pytest.approx(STAIRS.stairs.rise)
+
+
+def test_trunk_share_sets_the_trunk_plan_between_the_feet():
+    gait = GaitConfig()
+    t = np.linspace(0.0, 12.0, 1201)
+    for share in (0.0, 0.5, 1.0):
+        plan = StairsPlan(gait, STAIRS, trunk_share=share)
+        left, right = plan.foot_heights(t)
+        d_left, _ = plan.ankle_offsets(t)
+        trunk = left - d_left
+        expected = np.minimum(left, right) + share * np.abs(left - right)
+        np.testing.assert_allclose(trunk, expected)
+
+
+def test_bad_settings_are_refused():
+    with pytest.raises(ConfigError, match="rise_fraction"):
+        StairsPlanConfig(rise_fraction=0.0)
+    with pytest.raises(ConfigError, match="trunk_share"):
+        StairsPlanConfig(trunk_share=1.5)
+    with pytest.raises(ConfigError, match="edge_lift"):
+        StairsPlanConfig(edge_lift=-0.01)
+    with pytest.raises(ValueError, match="sole"):
+        StairsPlan(GaitConfig(), STAIRS, footholds=True)
+    assert math.isfinite(StairsPlan(GaitConfig(), STAIRS, footholds=True,
+                                    sole=(-0.07, 0.03)).shift(10))
