@@ -209,6 +209,10 @@ class StairsPlanConfig:
     rise_fraction: float = 1.0  # share of a swing over which the foot changes tread height
     edge_lift: float = 0.0  # m, extra lift of a rising swing (flat-topped, so it lasts
     # until late in the swing, when the heel passes over the edge)
+    shift_delay: float = 0.0  # share of a swing before its foothold shift starts (so a foot
+    # lifts before it reaches for a far tread)
+    flight_crouch: float = 0.0  # m, the trunk lowers this much over the cycle before the
+    # first touchdown the flight changes (more reach for the long steps between treads)
     transfer: float = 0.0  # share of the way from between the feet to over the new stance
     # foot that the trunk's shift moves in each double support (0: it stays between the feet)
     trunk_share: float = 0.5  # the trunk plan's height: the lower foot's plus this share of
@@ -221,6 +225,10 @@ class StairsPlanConfig:
                  f"control.stairs_plan.edge_margin must be >= 0 m, got {self.edge_margin}")
         _require(self.per_tread == 0 or self.per_tread >= 2,
                  f"control.stairs_plan.per_tread must be 0 or >= 2, got {self.per_tread}")
+        _require(0 <= self.shift_delay < 1,
+                 f"control.stairs_plan.shift_delay must be in [0, 1), got {self.shift_delay}")
+        _require(self.flight_crouch >= 0,
+                 f"control.stairs_plan.flight_crouch must be >= 0 m, got {self.flight_crouch}")
         _require(0 <= self.transfer <= 1,
                  f"control.stairs_plan.transfer must be in [0, 1], got {self.transfer}")
         _require(self.edge_lift >= 0,

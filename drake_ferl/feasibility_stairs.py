@@ -89,7 +89,7 @@ def flight_motion(gait: GaitConfig, plan: StairsPlanConfig, sim: SimConfig, robo
     if plan.enabled:
         left_h, right_h = world.foot_heights(t)
         low = np.minimum(left_h, right_h)
-        z = z + low + world.trunk_share * (np.maximum(left_h, right_h) - low)
+        z = z + low + world.trunk_share * (np.maximum(left_h, right_h) - low) - world.crouch(t)
         if world.footholds:
             x = x + world.trunk_shift(t)
     p_WT = np.stack([x, np.zeros_like(t), z], axis=1)

@@ -51,7 +51,8 @@ class StairsPlan:
     def __init__(self, gait: GaitConfig, sim: SimConfig, speed_ratio: float = 1.0, *,
                  x_offset: float = 0.0, footholds: bool = False, edge_margin: float = 0.01,
                  rise_fraction: float = 1.0, trunk_share: float = 0.5, edge_lift: float = 0.0,
-                 per_tread: int = 0, transfer: float = 0.0,
+                 per_tread: int = 0, transfer: float = 0.0, shift_delay: float = 0.0,
+                 flight_crouch: float = 0.0,
                  sole: tuple[float, float] | None = None) -> None:
         """``sole``: the fore-aft extent (rear, front) of the sole's outline from the ankle
         point, in m (``from_config`` reads it from the SDF); needed with ``footholds``."""
@@ -73,11 +74,14 @@ class StairsPlan:
         self.edge_lift = edge_lift
         self.per_tread = per_tread
         self.transfer = transfer
+        self.shift_delay = shift_delay
         self.sole = sole
         self.half = 0.5 * gait.period
         self.footholds = footholds and sim.terrain == "stairs"
         count = int(math.ceil(HORIZON / self.half))
         self._shifts = self._plan_shifts(count) if self.footholds else np.zeros(count + 1)
+        self.flight_crouch = flight_crouch
+        self.flight_start = self._flight_start(count)
 
     @classmethod
     def from_config(cls, gait: GaitConfig, sim: SimConfig, config: StairsPlanConfig
@@ -94,7 +98,8 @@ class StairsPlan:
                    footholds=config.footholds, edge_margin=config.edge_margin,
                    rise_fraction=config.rise_fraction, trunk_share=config.trunk_share,
                    edge_lift=config.edge_lift, per_tread=config.per_tread,
-                   transfer=config.transfer,
+                   transfer=config.transfer, shift_delay=config.shift_delay,
+                   flight_crouch=config.flight_crouch,
                    sole=sole)
 
     # --- where the trunk and the feet go --------------------------------------------------
@@ -176,6 +181,23 @@ class StairsPlan:
         out.append((float(edges[-1]) + m, math.inf))
         return out
 
+    def _flight_start(self, count: int) -> float:
+        """Time of the first touchdown that the flight changes (shifted, or on a raised
+        tread), less one period; infinite when none does (flat ground)."""
+        times = np.arange(1, count + 1) * self.half
+        changed = (np.abs(self._shifts[1:]) > 0) | (self.foothold_height(times) > 0)
+        if not changed.any():
+            return np.inf
+        return float(times[np.argmax(changed)] - self.gait.period)
+
+    def crouch(self, t: np.ndarray) -> np.ndarray:
+        """How much lower the trunk goes on the flight at ``t`` (``flight_crouch``, grown in
+        over one period from ``flight_start``)."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        if not np.isfinite(self.flight_start):
+            return np.zeros_like(t)
+        return self.flight_crouch * smoothstep((t - self.flight_start) / self.gait.period)
+
     def foothold_height(self, touchdown: np.ndarray) -> np.ndarray:
         """World height of the tread under the foothold of a touchdown at time ``touchdown``
         (with footholds: under the shifted sole's middle)."""
@@ -221,17 +243,19 @@ class StairsPlan:
         difference; 0.5: the mean of the two)."""
         left, right = self.foot_heights(t)
         low = np.minimum(left, right)
-        trunk = low + self.trunk_share * (np.maximum(left, right) - low)
+        trunk = low + self.trunk_share * (np.maximum(left, right) - low) - self.crouch(t)
         return left - trunk, right - trunk
 
     def foot_shifts(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(left, right) fore-aft shift of each foot at ``t``: its last touchdown's, blended
-        to its next one's over its swing (smoothstep, as the gait's own swing)."""
+        to its next one's over its swing after the first ``shift_delay`` of it (smoothstep, as
+        the gait's own swing)."""
         t = np.atleast_1d(np.asarray(t, dtype=float))
+        d = self.shift_delay
         out = []
         for index, _, s, _, _ in self._feet(t):
-            out.append(self.shift(index) + smoothstep(s) * (self.shift(index + 2)
-                                                            - self.shift(index)))
+            blend = smoothstep((s - d) / (1.0 - d))
+            out.append(self.shift(index) + blend * (self.shift(index + 2) - self.shift(index)))
         return out[0], out[1]
 
     def trunk_shift(self, t: np.ndarray) -> np.ndarray:

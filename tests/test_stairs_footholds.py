@@ -18,6 +18,7 @@ from drake_ferl.terrain import ground_height
 
 STAIRS = SimConfig(terrain="stairs", stairs=StairsConfig(rise=0.015, run=0.14, start_x=0.25))
 GAIT_STAIRS = "drake_ferl/configs/gait_stairs.yaml"
+REFERENCE_PLAN = "drake_ferl/configs/stairs_reference_plan.yaml"
 FOOTHOLDS = StairsPlanConfig(enabled=True, speed_ratio=0.92, x_offset=-0.03, footholds=True,
                              edge_margin=0.02, rise_fraction=0.5, edge_lift=0.008)
 
@@ -52,13 +53,15 @@ def test_edge_clearance_of_a_hand_computed_swing():
     assert out[0] == pytest.approx(0.030 - 0.020 * 0.15 / 0.18 - 0.015, abs=1e-6)
 
 
-def test_every_planned_foothold_lies_on_one_tread(robot):
+@pytest.mark.parametrize("which", ["least shift", "cadence of the stairs reference"])
+def test_every_planned_foothold_lies_on_one_tread(robot, which):
     gait = load_config(GaitConfig, GAIT_STAIRS)
-    plan = StairsPlan.from_config(gait, STAIRS, FOOTHOLDS)
+    config = FOOTHOLDS if which == "least shift" else load_config(StairsPlanConfig, REFERENCE_PLAN)
+    plan = StairsPlan.from_config(gait, STAIRS, config)
     rear, front = plan.sole
     leg = robot.legs["left"]
     assert front - rear == pytest.approx(leg.sole_size[0])  # the SDF's sole, not a copy
-    m = FOOTHOLDS.edge_margin
+    m = config.edge_margin
     for i in range(1, 80):
         t = i * plan.half
         heel = float(plan.natural_ankle_x(t) + plan.shift(i)) + rear
@@ -92,10 +95,11 @@ def test_a_foot_lands_where_its_shift_says_whatever_the_trunk_does(robot):
 def test_on_flat_ground_the_foothold_plan_is_the_papers_gait(robot):
     gait = load_config(GaitConfig, GAIT_STAIRS)
     plain = SinusoidalGait(gait, robot)
-    planned = SinusoidalGait(gait, robot, heights=StairsPlan.from_config(gait, SimConfig(),
-                                                                         FOOTHOLDS))
     t = np.linspace(0.0, 6.0, 601)
-    np.testing.assert_array_equal(planned.joint_reference(t), plain.joint_reference(t))
+    for config in (FOOTHOLDS, load_config(StairsPlanConfig, REFERENCE_PLAN)):
+        planned = SinusoidalGait(gait, robot, heights=StairsPlan.from_config(gait, SimConfig(),
+                                                                             config))
+        np.testing.assert_array_equal(planned.joint_reference(t), plain.joint_reference(t))
 
 
 def test_a_rising_swing_is_at_its_new_height_early_and_lifted_extra():
@@ -142,3 +146,44 @@ def test_bad_settings_are_refused():
         StairsPlan(GaitConfig(), STAIRS, footholds=True)
     assert math.isfinite(StairsPlan(GaitConfig(), STAIRS, footholds=True,
                                     sole=(-0.07, 0.03)).shift(10))
+
+
+def test_the_probe_simulates_what_evaluate_does():
+    """The probe steps the same diagram 5 ms at a time (evaluate: 20 ms), so its fall is the
+    same fall, found up to one control period earlier; and on the 15 mm flight the default
+    gait's feet land straddling riser 1 (the diagnosis), which the terrain's heights confirm."""
+    import dataclasses
+
+    from drake_ferl.config import EnvConfig, Scenario
+    from drake_ferl.config_io import with_overrides
+    from drake_ferl.evaluate import evaluate_episodes
+    from drake_ferl.stairs_probe import probe_episode
+
+    base = Scenario()
+    scenario = dataclasses.replace(base, sim=STAIRS,
+                                   control=with_overrides(base.control, weight=0.0))
+    probed = probe_episode(scenario, 7000, 6.0)
+    evaluated = evaluate_episodes(scenario, EnvConfig(task="stairs", episode_seconds=6.0),
+                                  episodes=1, seed=7000)["episodes"][0]
+    assert evaluated["fell"] and probed["fall"] is not None
+    assert evaluated["survival_time"] - 0.02 < probed["fall"]["time"] <= evaluated["survival_time"]
+    touchdowns = [td for f in probed["feet"].values() for td in f["touchdowns"]]
+    straddling = [td for td in touchdowns if td["straddles"]]
+    assert straddling
+    for td in straddling:
+        assert ground_height(td["heel_x"], STAIRS) != ground_height(td["toe_x"], STAIRS)
+
+
+def test_the_cadence_lands_n_touchdowns_per_tread_and_the_trunk_crouches_on_the_flight():
+    gait = load_config(GaitConfig, GAIT_STAIRS)
+    config = load_config(StairsPlanConfig, REFERENCE_PLAN)
+    plan = StairsPlan.from_config(gait, STAIRS, config)
+    heights = plan.foothold_height(np.arange(1, 60) * plan.half)
+    for k in range(1, STAIRS.stairs.count):  # each inner tread holds exactly per_tread touchdowns
+        assert np.sum(np.isclose(heights, k * STAIRS.stairs.rise)) == config.per_tread
+    # the crouch: none before the flight starts, all of it one period later, none on flat ground
+    start = plan.flight_start
+    assert plan.crouch(start - 0.1)[0] == 0.0
+    assert plan.crouch(start + gait.period)[0] == pytest.approx(config.flight_crouch)
+    flat = StairsPlan.from_config(gait, SimConfig(), config)
+    assert not np.isfinite(flat.flight_start) and flat.crouch(20.0)[0] == 0.0

@@ -2,8 +2,9 @@
 drake_ferl.evaluate's own episode loop (seeds SEED.., the same fall and top rules); prints one
 JSON line per rise: reached the top of N, mean steps climbed, mean time to the fall.
 
-    PYTHONPATH=. python analysis/stairs_reference/evaluate_plan.py [--gait G] [--plan]
-        [--speed-ratio R] [--set key=value ...] --rises 0.006 0.010 0.015 [--episodes 10]
+    PYTHONPATH=. python analysis/stairs_reference/evaluate_plan.py [--gait G] [--plan
+        [--speed-ratio R] [--set key=value ...] | --plan-file P.yaml]
+        --rises 0.006 0.010 0.015 [--episodes 10] [--seed 7000]
 """
 
 from __future__ import annotations
@@ -29,6 +30,7 @@ def main() -> None:
     p = argparse.ArgumentParser()
     p.add_argument("--gait", type=Path)
     p.add_argument("--plan", action="store_true")
+    p.add_argument("--plan-file", type=Path, help="a control.stairs_plan YAML (enables it)")
     p.add_argument("--speed-ratio", type=float, default=1.0)
     p.add_argument("--set", nargs="*")
     p.add_argument("--rises", type=float, nargs="+", default=[0.015])
@@ -44,7 +46,7 @@ def main() -> None:
         eps = summary["episodes"]
         falls = [e["survival_time"] for e in eps if e["fell"]]
         print(json.dumps({
-            "label": args.label, "rise_mm": round(1e3 * rise, 1),
+            "label": args.label, "seed": args.seed, "rise_mm": round(1e3 * rise, 1),
             "reached_top": sum(e["reached_top"] for e in eps), "of": len(eps),
             "steps_climbed_mean": float(np.mean([e["steps_climbed"] for e in eps])),
             "falls": len(falls), "time_to_fall_mean": float(np.mean(falls)) if falls else None,

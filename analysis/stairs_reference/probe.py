@@ -1,6 +1,7 @@
 """Throwaway driver of drake_ferl.stairs_probe: print what the feet did at the risers.
 
-    PYTHONPATH=. python analysis/stairs_reference/probe.py [--gait G.yaml] [--plan [--speed-ratio R]]
+    PYTHONPATH=. python analysis/stairs_reference/probe.py [--gait G.yaml] [--plan [--speed-ratio R]
+        | --plan-file P.yaml]
         [--rise 0.015] [--seed 7000] [--episodes 3] [--json OUT.json] [--set key=value ...]
 """
 
@@ -22,8 +23,13 @@ def scenario_from(args) -> Scenario:
     s = Scenario()
     if args.gait:
         s = dataclasses.replace(s, gait=load_config(GaitConfig, args.gait))
-    plan = with_overrides(s.control.stairs_plan, enabled=args.plan,
-                          speed_ratio=args.speed_ratio)
+    if getattr(args, "plan_file", None):
+        from drake_ferl.config import StairsPlanConfig
+
+        plan = with_overrides(load_config(StairsPlanConfig, args.plan_file), enabled=True)
+    else:
+        plan = with_overrides(s.control.stairs_plan, enabled=args.plan,
+                              speed_ratio=args.speed_ratio)
     extra = {}
     for item in args.set or []:
         key, value = item.split("=")
@@ -39,6 +45,7 @@ def main() -> None:
     p = argparse.ArgumentParser()
     p.add_argument("--gait", type=Path)
     p.add_argument("--plan", action="store_true")
+    p.add_argument("--plan-file", type=Path, help="a control.stairs_plan YAML (enables it)")
     p.add_argument("--speed-ratio", type=float, default=1.0)
     p.add_argument("--rise", type=float, default=0.015)
     p.add_argument("--seed", type=int, default=7000)
