@@ -213,6 +213,9 @@ class StairsPlanConfig:
     # lifts before it reaches for a far tread)
     flight_crouch: float = 0.0  # m, the trunk lowers this much over the cycle before the
     # first touchdown the flight changes (more reach for the long steps between treads)
+    trunk_spline: bool = False  # the trunk's shift through its knots (midway at each
+    # touchdown, over the stance foot after the double support) as a C1 spline that keeps
+    # moving through them, instead of stopping at each (smoothstep)
     transfer: float = 0.0  # share of the way from between the feet to over the new stance
     # foot that the trunk's shift moves in each double support (0: it stays between the feet)
     trunk_share: float = 0.5  # the trunk plan's height: the lower foot's plus this share of

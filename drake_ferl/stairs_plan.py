@@ -52,7 +52,7 @@ class StairsPlan:
                  x_offset: float = 0.0, footholds: bool = False, edge_margin: float = 0.01,
                  rise_fraction: float = 1.0, trunk_share: float = 0.5, edge_lift: float = 0.0,
                  per_tread: int = 0, transfer: float = 0.0, shift_delay: float = 0.0,
-                 flight_crouch: float = 0.0,
+                 flight_crouch: float = 0.0, trunk_spline: bool = False,
                  sole: tuple[float, float] | None = None) -> None:
         """``sole``: the fore-aft extent (rear, front) of the sole's outline from the ankle
         point, in m (``from_config`` reads it from the SDF); needed with ``footholds``."""
@@ -81,6 +81,8 @@ class StairsPlan:
         count = int(math.ceil(HORIZON / self.half))
         self._shifts = self._plan_shifts(count) if self.footholds else np.zeros(count + 1)
         self.flight_crouch = flight_crouch
+        self.trunk_spline = trunk_spline
+        self._spline = self._trunk_spline(count) if trunk_spline and self.footholds else None
         self.flight_start = self._flight_start(count)
 
     @classmethod
@@ -99,7 +101,7 @@ class StairsPlan:
                    rise_fraction=config.rise_fraction, trunk_share=config.trunk_share,
                    edge_lift=config.edge_lift, per_tread=config.per_tread,
                    transfer=config.transfer, shift_delay=config.shift_delay,
-                   flight_crouch=config.flight_crouch,
+                   flight_crouch=config.flight_crouch, trunk_spline=config.trunk_spline,
                    sole=sole)
 
     # --- where the trunk and the feet go --------------------------------------------------
@@ -265,6 +267,8 @@ class StairsPlan:
         single support on to m_(i+1) (smoothstep each). With transfer 0 it is the mean of the
         feet's shifts at every moment."""
         t = np.atleast_1d(np.asarray(t, dtype=float))
+        if self._spline is not None:
+            return self._spline(np.clip(t, 0.0, self._spline.x[-1]))
         c = self.gait
         double = c.double_support_ratio * self.half
         i = np.floor(t / self.half).astype(int)
@@ -277,6 +281,22 @@ class StairsPlan:
         single = smoothstep((u - double) / (self.half - double))
         return np.where(in_double, mid + through * (over - mid),
                         over + single * (next_mid - over))
+
+    def _trunk_spline(self, count: int):
+        """The trunk's shift as a shape-preserving C1 spline (scipy's PCHIP) through the same
+        knots as ``trunk_shift``: m_i at touchdown i, m_i + transfer (s_i - m_i) at the end
+        of the double support that follows."""
+        from scipy.interpolate import PchipInterpolator
+
+        double = self.gait.double_support_ratio * self.half
+        i = np.arange(count)
+        here, before = self.shift(i), self.shift(i - 1)
+        mid = 0.5 * (before + here)
+        over = mid + self.transfer * (here - mid)
+        times = np.stack([i * self.half, i * self.half + double], axis=1).ravel()
+        values = np.stack([mid, over], axis=1).ravel()
+        keep = np.concatenate([[True], np.diff(times) > 1e-12])
+        return PchipInterpolator(times[keep], values[keep])
 
     def fore_aft_offsets(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(left, right) change of each ankle target's x in the trunk frame: the foot's shift

@@ -187,3 +187,38 @@ def test_the_cadence_lands_n_touchdowns_per_tread_and_the_trunk_crouches_on_the_
     assert plan.crouch(start + gait.period)[0] == pytest.approx(config.flight_crouch)
     flat = StairsPlan.from_config(gait, SimConfig(), config)
     assert not np.isfinite(flat.flight_start) and flat.crouch(20.0)[0] == 0.0
+
+
+def test_the_trunk_spline_passes_through_the_same_knots_and_keeps_moving(robot):
+    """With trunk_spline the trunk's shift meets the smoothstep version at every knot (midway
+    at each touchdown, ``transfer`` of the way over the stance foot after the double
+    support), is C1, and at a long step's touchdown still moves (the smoothstep stops); feet
+    still land where their own shifts say."""
+    gait = load_config(GaitConfig, "drake_ferl/configs/stairs_reference_gait.yaml")
+    config = load_config(StairsPlanConfig, REFERENCE_PLAN)
+    spline = StairsPlan.from_config(gait, STAIRS, config)
+    steps = StairsPlan.from_config(gait, STAIRS, dataclasses.replace(config, trunk_spline=False))
+    double = gait.double_support_ratio * spline.half
+    knots = np.concatenate([np.arange(1, 40) * spline.half, np.arange(1, 40) * spline.half
+                            + double])
+    np.testing.assert_allclose(spline.trunk_shift(knots), steps.trunk_shift(knots), atol=1e-12)
+    def largest_velocity_change(samples: int) -> float:
+        t = np.linspace(0.5, 20.0, samples)
+        return float(np.abs(np.diff(np.diff(spline.trunk_shift(t)) / np.diff(t))).max())
+
+    # C1: the largest change of velocity between samples halves with the step (a jump would not)
+    assert largest_velocity_change(78001) / largest_velocity_change(39001) < 0.6
+    big = [i for i in range(2, 40) if spline.shift(i) - spline.shift(i - 1) > 0.05]
+    assert big
+    for i in big:
+        h = 1e-4
+        moving = (spline.trunk_shift(i * spline.half + h) - spline.trunk_shift(i * spline.half - h))
+        stopped = (steps.trunk_shift(i * spline.half + h) - steps.trunk_shift(i * spline.half - h))
+        assert abs(moving[0]) > 10 * abs(stopped[0])
+    ref = SinusoidalGait(gait, robot, heights=spline)
+    for i in range(4, 30):
+        t_i = i * spline.half
+        foot = getattr(ref.foot_paths(t_i), "left" if i % 2 == 0 else "right")[0]
+        world = spline.trunk_x(t_i) + spline.trunk_shift(t_i)[0] + foot[0]
+        assert float(world) == pytest.approx(
+            float(spline.natural_ankle_x(t_i) + spline.shift(i)), abs=1e-9)
