@@ -27,7 +27,15 @@ below the riser. With it,
   fits; the trunk moves with the shifts (between touchdowns it blends from one to the next),
   so a constant shift changes nothing and only the step lengths change;
 - a rising swing reaches its new tread's height within the first ``rise_fraction`` of the
-  swing, so the gait's lift bump is on top of the new height when the sole crosses the edge.
+  swing, so the gait's lift bump is on top of the new height when the sole crosses the edge,
+  plus ``edge_lift`` (flat-topped, until late in the swing);
+- ``per_tread`` n: instead of the least shifts, a fixed cadence of n touchdowns per tread
+  spread over its free part; a sole cannot step 25-115 mm and stay on the treads, so every
+  n-th stride is a long one (~128 mm for n = 3);
+- the trunk's shift: midway between the feet at a touchdown, ``transfer`` of the way over the
+  new stance foot by the end of the double support, and (``trunk_spline``) through those
+  knots on a C1 spline that keeps moving through touchdown; ``flight_crouch`` lowers it on
+  the flight, for the long steps' reach.
 On flat ground no touchdown needs a shift and every height is 0: the paper's gait again.
 """
 
