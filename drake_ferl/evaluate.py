@@ -23,7 +23,14 @@ from drake_ferl.cli import (
     run_main,
     write_json,
 )
-from drake_ferl.config import EnvConfig, GaitConfig, Scenario, StairsConfig, TrainConfig
+from drake_ferl.config import (
+    EnvConfig,
+    GaitConfig,
+    Scenario,
+    StairsConfig,
+    StairsPlanConfig,
+    TrainConfig,
+)
 from drake_ferl.config_io import ConfigError, atomic_write_text, from_dict, load_config, with_overrides
 from drake_ferl.diagram import build_closed_loop
 from drake_ferl.env import episode_pushes
@@ -93,7 +100,9 @@ def evaluate_episodes(scenario: Scenario, env: EnvConfig, *, policy=None,
                          "weight": scenario.control.weight, "reference": scenario.control.reference,
                          "task": env.task, "reward": env.reward,
                          **({"stairs_rise": scenario.sim.stairs.rise} if env.task == "stairs"
-                            else {})}}
+                            else {}),
+                         **({"stairs_plan": dataclasses.asdict(scenario.control.stairs_plan)}
+                            if scenario.control.stairs_plan.enabled else {})}}
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -105,6 +114,9 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--gait", type=Path, metavar="FILE.yaml", help="with --reference-only: the gait")
     p.add_argument("--capture-step", action="store_true",
                    help="with --reference-only: its capture-point-foothold variant")
+    p.add_argument("--stairs-plan", type=Path, metavar="PLAN.yaml",
+                   help="with --reference-only: follow this stairs plan (a control.stairs_plan "
+                        "YAML, e.g. drake_ferl/configs/stairs_reference_plan.yaml)")
     p.add_argument("--model", type=Path, help="a checkpoint (default: RUN_DIR/model.zip)")
     p.add_argument("--checkpoints", action="store_true",
                    help="evaluate every checkpoint of RUN_DIR (one line each) instead of the model")
@@ -133,8 +145,11 @@ def _evaluate(args: argparse.Namespace) -> int:
     if args.capture_step and not args.reference_only:
         raise UsageError("--capture-step goes with --reference-only (a run folder's policy "
                          "walks on its own config's reference)")
+    if args.stairs_plan is not None and not args.reference_only:
+        raise UsageError("--stairs-plan goes with --reference-only (a run folder's policy "
+                         "walks on its own config's reference)")
     if args.reference_only:
-        scenario = reference_scenario(args.gait, args.capture_step)
+        scenario = reference_scenario(args.gait, args.capture_step, args.stairs_plan)
         env = with_overrides(EnvConfig(), task=args.task)
     elif args.checkpoints:
         if args.rise is not None:
@@ -264,9 +279,11 @@ def policies_under_test(run_dirs: list[Path], *, reference_only: bool,
     return policies
 
 
-def reference_scenario(gait: str | Path | None = None, capture_step: bool = False) -> Scenario:
+def reference_scenario(gait: str | Path | None = None, capture_step: bool = False,
+                       stairs_plan: str | Path | None = None) -> Scenario:
     """The default scenario with w = 0: the reference gait alone (``gait``: a GaitConfig YAML;
-    None: the default gait; ``capture_step``: its capture-point-foothold variant)."""
+    None: the default gait; ``capture_step``: its capture-point-foothold variant;
+    ``stairs_plan``: a StairsPlanConfig YAML that it follows)."""
     scenario = Scenario()
     if gait is not None:
         try:
@@ -277,6 +294,12 @@ def reference_scenario(gait: str | Path | None = None, capture_step: bool = Fals
     if capture_step:
         control = dataclasses.replace(
             control, capture_step=with_overrides(control.capture_step, enabled=True))
+    if stairs_plan is not None:
+        try:
+            plan = load_config(StairsPlanConfig, stairs_plan)
+        except ConfigError as error:
+            raise UsageError(f"--stairs-plan {stairs_plan}: {error}") from None
+        control = dataclasses.replace(control, stairs_plan=plan)
     return dataclasses.replace(scenario, control=control)
 
 

@@ -42,3 +42,22 @@ def test_checkpoints_of_a_stairs_run_are_evaluated_on_the_stairs(tmp_path, monke
     env = dataclasses.replace(EnvConfig(), task="stairs")
     evaluate.evaluate_checkpoints(tmp_path, env, episodes=1, seed=0, verbose=False)
     assert [s.sim.terrain for s in seen] == ["stairs"]
+
+
+def test_the_reference_alone_can_follow_a_stairs_plan_file(tmp_path, capsys):
+    from pathlib import Path
+
+    import drake_ferl.evaluate as evaluate
+    from drake_ferl.config import StairsPlanConfig
+    from drake_ferl.config_io import load_config
+
+    plan_file = Path(evaluate.__file__).parent / "configs" / "stairs_reference_plan.yaml"
+    scenario = evaluate.reference_scenario(stairs_plan=plan_file)
+    assert scenario.control.stairs_plan == load_config(StairsPlanConfig, plan_file)
+    assert scenario.control.stairs_plan.enabled and scenario.control.weight == 0.0
+    bad = tmp_path / "plan.yaml"
+    bad.write_text("speed_ratio: -1\n")
+    assert evaluate.main(["--reference-only", "--stairs-plan", str(bad)]) == 2
+    assert "plan.yaml" in capsys.readouterr().err
+    assert evaluate.main([str(tmp_path), "--stairs-plan", str(plan_file)]) == 2
+    assert "--stairs-plan goes with --reference-only" in capsys.readouterr().err
