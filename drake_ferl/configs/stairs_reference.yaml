@@ -1,4 +1,4 @@
-# III-D, issue 19's stairs reference for training (not trained here): the riser curriculum of
+# III-D, issue 19's stairs reference for training, with a riser curriculum: the riser curriculum of
 # stairs_high_lift.yaml on a reference that climbs the task's flight alone: the gait
 # configs/stairs_reference_gait.yaml (gait_stairs slowed to a 1.1 s cycle with 40 % double
 # support) following the stairs plan configs/stairs_reference_plan.yaml (control.stairs_plan;
