@@ -105,6 +105,22 @@ class GaitConfig:
         """Forward speed of the trunk if the stance foot never slips (m/s)."""
         return 2.0 * self.step_length / self.period
 
+    @property
+    def single_support_time(self) -> float:
+        """How long each foot swings (s): the single support of the other leg."""
+        return (1.0 - self.double_support_ratio) * 0.5 * self.period
+
+    @property
+    def stance_time(self) -> float:
+        """How long each foot stands per cycle (s), from its touchdown to its lift-off."""
+        return self.period - self.single_support_time
+
+    @property
+    def touchdown_reach(self) -> float:
+        """How far ahead of its mid-stance a foot lands (m): half the distance the trunk
+        covers at the nominal speed while the foot stands."""
+        return 0.5 * self.nominal_speed * self.stance_time
+
 
 @dataclasses.dataclass(frozen=True)
 class StairsConfig:

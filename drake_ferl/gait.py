@@ -81,7 +81,7 @@ class SinusoidalGait:
         c = self.config
         t = np.atleast_1d(np.asarray(t, dtype=float))
         half = 0.5 * c.period
-        single = (1.0 - c.double_support_ratio) * half
+        single = c.single_support_time
         e = self.envelope(t)
         # Left touches down at t = 0 (mod period), right half a period later; each swings
         # during the single support of the other leg, just before its own touchdown.
@@ -111,8 +111,8 @@ class SinusoidalGait:
         """
         c = self.config
         speed = c.nominal_speed
-        stance_time = c.period - single
-        reach = 0.5 * speed * stance_time  # foot x at touchdown (front) is +reach
+        stance_time = c.stance_time
+        reach = c.touchdown_reach  # foot x at touchdown (front) is +reach
         u = np.mod(t - touchdown, c.period)  # time since this foot's last touchdown
         swing = u >= stance_time
         s = np.clip((u - stance_time) / single, 0.0, 1.0)
@@ -131,8 +131,7 @@ class SinusoidalGait:
         c = self.config
         t = np.atleast_1d(np.asarray(t, dtype=float))
         half = 0.5 * c.period
-        single = (1.0 - c.double_support_ratio) * half
-        stance_time = c.period - single
+        single, stance_time = c.single_support_time, c.stance_time
         progress = []
         for touchdown in (0.0, half):
             u = np.mod(t - touchdown, c.period)

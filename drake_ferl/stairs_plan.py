@@ -131,8 +131,7 @@ class StairsPlan:
         the feet stand where they start, at x = stance_x)."""
         c = self.gait
         touchdown = np.asarray(touchdown, dtype=float)
-        single = (1.0 - c.double_support_ratio) * 0.5 * c.period
-        reach = 0.5 * c.nominal_speed * (c.period - single)  # as SinusoidalGait._one_foot
+        reach = c.touchdown_reach
         ramp = smoothstep(touchdown / c.ramp_time) if c.ramp_time > 0 else np.ones_like(touchdown)
         start = touchdown > 0
         return np.where(start, self.trunk_x(touchdown) + c.stance_x + ramp * reach, c.stance_x)
@@ -222,8 +221,7 @@ class StairsPlan:
         """Per foot (left, right): (index of its last touchdown, time since it, swing
         progress in [0, 1])."""
         c = self.gait
-        single = (1.0 - c.double_support_ratio) * self.half
-        stance_time = c.period - single
+        single, stance_time = c.single_support_time, c.stance_time
         out = []
         for parity in (0, 1):  # left touches down at 0, right half a cycle later
             first = parity * self.half
