@@ -1,7 +1,7 @@
 # III-D, issue 19, the exploration lever on stairs_reference_direct.yaml: std 0.018
 # (log_std_init -4) and target_kl 0.02 instead of std 0.05. The stairs reference alone reaches
 # the top of the 15 mm flight 8 of 10 times (seeds 1000-1009), but under std 0.05 action noise
-# only 7-21 % of the training episodes did, and after the paper's budget (245,760 env steps)
+# only 5-21 % of the training episodes did, and after the paper's budget (245,760 env steps)
 # the std-0.05 policy reached it 0 of 10 times, falling at 7-10 s: the noise hid the climb
 # that the policy was to refine. The budget is the paper's 1 M steps (245,760 env steps);
 # everything else as stairs_reference_direct.yaml.
