@@ -78,7 +78,7 @@ def flight_motion(gait: GaitConfig, plan: StairsPlanConfig, sim: SimConfig, robo
         raise ValueError("the stairs checks need sim.terrain: stairs")
     world = StairsPlan.from_config(gait, sim, plan) if plan.enabled else StairsPlan(gait, sim)
     reference = SinusoidalGait(gait, robot, validate=False, heights=world if plan.enabled else None)
-    speed = world.speed_ratio * gait.nominal_speed
+    speed = world.config.speed_ratio * gait.nominal_speed
     end = gait.ramp_time + (sim.stairs.success_x - float(world.trunk_x(gait.ramp_time))) / speed
     t = np.arange(0.0, end + AFTER_TOP, step)
     paths = reference.foot_paths(t)
@@ -89,7 +89,7 @@ def flight_motion(gait: GaitConfig, plan: StairsPlanConfig, sim: SimConfig, robo
     if plan.enabled:
         left_h, right_h = world.foot_heights(t)
         low = np.minimum(left_h, right_h)
-        z = z + low + world.trunk_share * (np.maximum(left_h, right_h) - low) - world.crouch(t)
+        z = z + low + world.config.trunk_share * (np.maximum(left_h, right_h) - low) - world.crouch(t)
         if world.footholds:
             x = x + world.trunk_shift(t)
     p_WT = np.stack([x, np.zeros_like(t), z], axis=1)

@@ -56,41 +56,24 @@ class StairsPlan:
     """Planned support height (world z of its sole) and fore-aft shift of each foot at any
     time."""
 
-    def __init__(self, gait: GaitConfig, sim: SimConfig, speed_ratio: float = 1.0, *,
-                 x_offset: float = 0.0, footholds: bool = False, edge_margin: float = 0.01,
-                 rise_fraction: float = 1.0, trunk_share: float = 0.5, edge_lift: float = 0.0,
-                 per_tread: int = 0, transfer: float = 0.0, shift_delay: float = 0.0,
-                 flight_crouch: float = 0.0, trunk_spline: bool = False,
+    def __init__(self, gait: GaitConfig, sim: SimConfig, config: StairsPlanConfig | None = None,
                  sole: tuple[float, float] | None = None) -> None:
-        """``sole``: the fore-aft extent (rear, front) of the sole's outline from the ankle
-        point, in m (``from_config`` reads it from the SDF); needed with ``footholds``."""
-        if speed_ratio <= 0:
-            raise ValueError(f"speed_ratio must be > 0, got {speed_ratio}")
-        if not 0 < rise_fraction <= 1:
-            raise ValueError(f"rise_fraction must be in (0, 1], got {rise_fraction}")
-        if not 0 <= trunk_share <= 1:
-            raise ValueError(f"trunk_share must be in [0, 1], got {trunk_share}")
-        if footholds and (sole is None or sole[1] <= sole[0]):
+        """``config``: the plan's settings (``control.stairs_plan``; its ``enabled`` is not
+        read here); ``sole``: the fore-aft extent (rear, front) of the sole's outline from the
+        ankle point, in m (``from_config`` reads it from the SDF); needed with ``footholds``."""
+        config = config or StairsPlanConfig()
+        if config.footholds and (sole is None or sole[1] <= sole[0]):
             raise ValueError(f"footholds need the sole's extent (rear < front), got {sole}")
         self.gait = gait
         self.sim = sim
-        self.speed_ratio = speed_ratio
-        self.x_offset = x_offset
-        self.edge_margin = edge_margin
-        self.rise_fraction = rise_fraction
-        self.trunk_share = trunk_share
-        self.edge_lift = edge_lift
-        self.per_tread = per_tread
-        self.transfer = transfer
-        self.shift_delay = shift_delay
+        self.config = config
         self.sole = sole
         self.half = 0.5 * gait.period
-        self.footholds = footholds and sim.terrain == "stairs"
+        self.footholds = config.footholds and sim.terrain == "stairs"
         count = int(math.ceil(HORIZON / self.half))
         self._shifts = self._plan_shifts(count) if self.footholds else np.zeros(count + 1)
-        self.flight_crouch = flight_crouch
-        self.trunk_spline = trunk_spline
-        self._spline = self._trunk_spline(count) if trunk_spline and self.footholds else None
+        self._spline = self._trunk_spline(count) if config.trunk_spline and self.footholds \
+            else None
         self.flight_start = self._flight_start(count)
 
     @classmethod
@@ -104,27 +87,21 @@ class StairsPlan:
             leg = load_robot(sim.sdf_path).legs["left"]
             centre, half_length = float(leg.p_F_sole_center[0]), 0.5 * leg.sole_size[0]
             sole = (centre - half_length, centre + half_length)
-        return cls(gait, sim, config.speed_ratio, x_offset=config.x_offset,
-                   footholds=config.footholds, edge_margin=config.edge_margin,
-                   rise_fraction=config.rise_fraction, trunk_share=config.trunk_share,
-                   edge_lift=config.edge_lift, per_tread=config.per_tread,
-                   transfer=config.transfer, shift_delay=config.shift_delay,
-                   flight_crouch=config.flight_crouch, trunk_spline=config.trunk_spline,
-                   sole=sole)
+        return cls(gait, sim, config, sole)
 
     # --- where the trunk and the feet go --------------------------------------------------
     def trunk_x(self, t: np.ndarray) -> np.ndarray:
         """Planned world x of the trunk before the foothold shifts: the integral of
         speed_ratio * V * ramp(t) from 0, plus ``x_offset`` (grown in over the ramp)."""
         c = self.gait
-        speed = self.speed_ratio * c.nominal_speed
+        speed = self.config.speed_ratio * c.nominal_speed
         t = np.asarray(t, dtype=float)
         ramp = c.ramp_time
         if ramp <= 0:
-            return speed * np.maximum(t, 0.0) + self.x_offset * (t > 0)
+            return speed * np.maximum(t, 0.0) + self.config.x_offset * (t > 0)
         s = np.clip(t / ramp, 0.0, 1.0)
         during = ramp * (s**3 - 0.5 * s**4)  # the integral of smoothstep(t / ramp)
-        return speed * (during + np.maximum(t - ramp, 0.0)) + self.x_offset * smoothstep(s)
+        return speed * (during + np.maximum(t - ramp, 0.0)) + self.config.x_offset * smoothstep(s)
 
     def natural_ankle_x(self, touchdown: np.ndarray) -> np.ndarray:
         """World x of the ankle at a touchdown at time ``touchdown``, unshifted (before t = 0
@@ -148,7 +125,7 @@ class StairsPlan:
         rear, front = self.sole
         heels = np.array([float(self.natural_ankle_x(i * self.half)) + rear
                           for i in range(count + 1)])
-        if self.per_tread:
+        if self.config.per_tread:
             return self._cadence_shifts(heels, front - rear)
         free = self._free_heel_intervals(front - rear)
         shifts = np.zeros(count + 1)
@@ -162,7 +139,7 @@ class StairsPlan:
         its n touchdowns land at a_k + j w / (n - 1). The cadence starts with the natural
         touchdown nearest a_0 (unshifted before it); past the landing's first n the last shift
         is kept."""
-        st, m, n = self.sim.stairs, self.edge_margin, self.per_tread
+        st, m, n = self.sim.stairs, self.config.edge_margin, self.config.per_tread
         width = st.run - length - 2 * m
         if width < 0:
             raise ValueError(f"a sole of {length} m with margins {m} m does not fit a tread of "
@@ -181,7 +158,7 @@ class StairsPlan:
     def _free_heel_intervals(self, length: float) -> list[tuple[float, float]]:
         """Heel x at which a sole of ``length`` lies on one tread, ``edge_margin`` clear of
         its edges."""
-        st, m = self.sim.stairs, self.edge_margin
+        st, m = self.sim.stairs, self.config.edge_margin
         edges = st.start_x + st.run * np.arange(st.count)
         out = [(-math.inf, float(edges[0]) - m - length)]
         for lo, hi in zip(edges[:-1], edges[1:], strict=True):
@@ -205,7 +182,7 @@ class StairsPlan:
         t = np.atleast_1d(np.asarray(t, dtype=float))
         if not np.isfinite(self.flight_start):
             return np.zeros_like(t)
-        return self.flight_crouch * smoothstep((t - self.flight_start) / self.gait.period)
+        return self.config.flight_crouch * smoothstep((t - self.flight_start) / self.gait.period)
 
     def foothold_height(self, touchdown: np.ndarray) -> np.ndarray:
         """World height of the tread under the foothold of a touchdown at time ``touchdown``
@@ -239,9 +216,9 @@ class StairsPlan:
             last = index * self.half
             before = self.foothold_height(last)
             after = self.foothold_height(last + self.gait.period)
-            blend = smoothstep(np.clip((u - stance_time) / (self.rise_fraction * single),
+            blend = smoothstep(np.clip((u - stance_time) / (self.config.rise_fraction * single),
                                        0.0, 1.0))
-            extra = self.edge_lift * (after > before) * (1.0 - (2.0 * s - 1.0) ** 4)
+            extra = self.config.edge_lift * (after > before) * (1.0 - (2.0 * s - 1.0) ** 4)
             heights.append(before + blend * (after - before) + extra)
         return heights[0], heights[1]
 
@@ -251,7 +228,7 @@ class StairsPlan:
         difference; 0.5: the mean of the two)."""
         left, right = self.foot_heights(t)
         low = np.minimum(left, right)
-        trunk = low + self.trunk_share * (np.maximum(left, right) - low) - self.crouch(t)
+        trunk = low + self.config.trunk_share * (np.maximum(left, right) - low) - self.crouch(t)
         return left - trunk, right - trunk
 
     def foot_shifts(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -259,7 +236,7 @@ class StairsPlan:
         to its next one's over its swing after the first ``shift_delay`` of it (smoothstep, as
         the gait's own swing)."""
         t = np.atleast_1d(np.asarray(t, dtype=float))
-        d = self.shift_delay
+        d = self.config.shift_delay
         out = []
         for index, _, s, _, _ in self._feet(t):
             blend = smoothstep((s - d) / (1.0 - d))
@@ -281,7 +258,7 @@ class StairsPlan:
         u = t - i * self.half
         here, before, after = self.shift(i), self.shift(i - 1), self.shift(i + 1)
         mid, next_mid = 0.5 * (before + here), 0.5 * (here + after)
-        over = mid + self.transfer * (here - mid)
+        over = mid + self.config.transfer * (here - mid)
         in_double = u < double
         through = smoothstep(u / double) if double > 0 else np.ones_like(u)
         single = smoothstep((u - double) / (self.half - double))
@@ -298,7 +275,7 @@ class StairsPlan:
         i = np.arange(count)
         here, before = self.shift(i), self.shift(i - 1)
         mid = 0.5 * (before + here)
-        over = mid + self.transfer * (here - mid)
+        over = mid + self.config.transfer * (here - mid)
         times = np.stack([i * self.half, i * self.half + double], axis=1).ravel()
         values = np.stack([mid, over], axis=1).ravel()
         keep = np.concatenate([[True], np.diff(times) > 1e-12])

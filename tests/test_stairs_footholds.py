@@ -127,7 +127,7 @@ def test_trunk_share_sets_the_trunk_plan_between_the_feet():
     gait = GaitConfig()
     t = np.linspace(0.0, 12.0, 1201)
     for share in (0.0, 0.5, 1.0):
-        plan = StairsPlan(gait, STAIRS, trunk_share=share)
+        plan = StairsPlan(gait, STAIRS, StairsPlanConfig(trunk_share=share))
         left, right = plan.foot_heights(t)
         d_left, _ = plan.ankle_offsets(t)
         trunk = left - d_left
@@ -143,8 +143,8 @@ def test_bad_settings_are_refused():
     with pytest.raises(ConfigError, match="edge_lift"):
         StairsPlanConfig(edge_lift=-0.01)
     with pytest.raises(ValueError, match="sole"):
-        StairsPlan(GaitConfig(), STAIRS, footholds=True)
-    assert math.isfinite(StairsPlan(GaitConfig(), STAIRS, footholds=True,
+        StairsPlan(GaitConfig(), STAIRS, StairsPlanConfig(footholds=True))
+    assert math.isfinite(StairsPlan(GaitConfig(), STAIRS, StairsPlanConfig(footholds=True),
                                     sole=(-0.07, 0.03)).shift(10))
 
 

@@ -6,7 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from drake_ferl.config import GaitConfig, SimConfig, StairsConfig
+from drake_ferl.config import GaitConfig, SimConfig, StairsConfig, StairsPlanConfig
+from drake_ferl.config_io import ConfigError
 from drake_ferl.gait import SinusoidalGait
 from drake_ferl.stairs_plan import StairsPlan
 from drake_ferl.terrain import ground_height
@@ -16,7 +17,7 @@ STAIRS = SimConfig(terrain="stairs", stairs=StairsConfig(rise=0.015, run=0.14, s
 
 def test_the_planned_trunk_walks_at_the_ratio_of_the_nominal_speed():
     gait = GaitConfig()
-    plan = StairsPlan(gait, STAIRS, speed_ratio=0.8)
+    plan = StairsPlan(gait, STAIRS, StairsPlanConfig(speed_ratio=0.8))
     ramp = gait.ramp_time
     # through the ramp the trunk covers half of what it would at full speed (the integral of
     # smoothstep over [0, 1] is 1/2), then 0.8 V per second
@@ -89,8 +90,8 @@ def test_on_the_stairs_the_leg_on_the_higher_tread_is_shorter(robot):
 
 
 def test_bad_ratio():
-    with pytest.raises(ValueError, match="speed_ratio"):
-        StairsPlan(GaitConfig(), STAIRS, speed_ratio=0.0)
+    with pytest.raises(ConfigError, match="speed_ratio"):
+        StairsPlanConfig(speed_ratio=0.0)
 
 
 def _robot():
