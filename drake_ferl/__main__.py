@@ -8,7 +8,7 @@ import sys
 VERBS = ("train", "evaluate", "promote", "play", "diagram", "plot_gait", "curves", "bench",
          "feasibility", "optimize_gait", "gait_screen", "montecarlo", "sweep", "sweep_report",
          "gait_quality", "push_ceiling", "push_bounds", "verify", "export", "mujoco_model",
-         "sim2sim", "convert_run")
+         "sim2sim", "convert_run", "rise_plot")
 
 
 def main(argv: list[str] | None = None) -> int:
