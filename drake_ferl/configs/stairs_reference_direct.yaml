@@ -2,8 +2,10 @@
 # 15 mm flight 28 of 30 times) trained on the task's 15 mm flight from the start: no riser
 # curriculum, since the plan is tuned to that flight (alone it climbs 10 mm steps 14 of 30
 # times and 6 mm 23 of 30). 500 k env steps; the paper's budget is the 245,760-step checkpoint.
-# Everything else as stairs_reference.yaml, whose notes follow:
-# III-D, issue 19's stairs reference for training (not trained here): the riser curriculum of
+# Measured in REPORT III-D (best checkpoint within the paper's budget 8/10 to the top, as its
+# reference alone; more training unlearned it). Everything else as stairs_reference.yaml, whose
+# notes follow:
+# III-D, issue 19's stairs reference for training, with a riser curriculum: the riser curriculum of
 # stairs_high_lift.yaml on a reference that climbs the task's flight alone: the gait
 # configs/stairs_reference_gait.yaml (gait_stairs slowed to a 1.1 s cycle with 40 % double
 # support) following the stairs plan configs/stairs_reference_plan.yaml (control.stairs_plan;
