@@ -111,6 +111,11 @@ class GaitConfig:
         return (1.0 - self.double_support_ratio) * 0.5 * self.period
 
     @property
+    def double_support_time(self) -> float:
+        """How long both feet stand after each touchdown (s)."""
+        return self.double_support_ratio * 0.5 * self.period
+
+    @property
     def stance_time(self) -> float:
         """How long each foot stands per cycle (s), from its touchdown to its lift-off."""
         return self.period - self.single_support_time

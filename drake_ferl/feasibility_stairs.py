@@ -45,8 +45,8 @@ from drake_ferl.gait_posing import contact_wrenches, evaluate_poses, joint_refer
 from drake_ferl.kinematics import leg_fk
 from drake_ferl.robot import SIDES, RobotModel
 from drake_ferl.stairs_plan import StairsPlan
-from drake_ferl.stairs_probe import edge_clearance, riser_edges
-from drake_ferl.terrain import ground_height
+from drake_ferl.stairs_probe import edge_clearance
+from drake_ferl.terrain import ground_height, riser_edges
 from drake_ferl.whole_body import WholeBodyModel
 
 DEFAULT_CLEARANCE = 0.005  # m, the swing sole's lowest point over an edge, at least
@@ -87,16 +87,14 @@ def flight_motion(gait: GaitConfig, plan: StairsPlanConfig, sim: SimConfig, robo
     x = world.trunk_x(t)
     z = np.full_like(t, gait.stance_height)
     if plan.enabled:
-        left_h, right_h = world.foot_heights(t)
-        low = np.minimum(left_h, right_h)
-        z = z + low + world.config.trunk_share * (np.maximum(left_h, right_h) - low) - world.crouch(t)
+        z = z + world.trunk_height(t)
         if world.footholds:
             x = x + world.trunk_shift(t)
     p_WT = np.stack([x, np.zeros_like(t), z], axis=1)
     lo, hi, low_z = (np.full((len(t), 2), np.nan) for _ in range(3))
+    ok = reachable.all(axis=1)
     for k, side in enumerate(SIDES):
         leg = robot.legs[side]
-        ok = reachable.all(axis=1)
         p_ankle, R_foot = leg_fk(np.nan_to_num(q[:, robot.leg_slice(side)]), leg)
         half = 0.5 * np.array(leg.sole_size)
         corners = np.array([leg.p_F_sole_center + [dx, dy, 0.0]

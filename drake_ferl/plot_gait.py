@@ -46,7 +46,7 @@ def plot(gait: SinusoidalGait, cycles: int = 2):
     axes[4].set_ylabel("left-leg q_ref [deg]")
     axes[4].legend(loc="upper right", fontsize=7, ncol=3)
     axes[4].set_xlabel("time in the gait [s]")
-    half, double = c.period / 2, c.double_support_ratio * c.period / 2
+    half, double = c.period / 2, c.double_support_time
     for ax in axes:
         for k in range(2 * cycles):
             ax.axvspan(k * half, k * half + double, color="0.9", zorder=0)

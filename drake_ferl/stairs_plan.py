@@ -47,7 +47,7 @@ import numpy as np
 
 from drake_ferl.config import GaitConfig, SimConfig, StairsPlanConfig
 from drake_ferl.gait import smoothstep
-from drake_ferl.terrain import ground_height
+from drake_ferl.terrain import ground_height, riser_edges
 
 HORIZON = 120.0  # s of touchdowns whose shifts are planned (episodes last 25 s)
 
@@ -159,7 +159,7 @@ class StairsPlan:
         """Heel x at which a sole of ``length`` lies on one tread, ``edge_margin`` clear of
         its edges."""
         st, m = self.sim.stairs, self.config.edge_margin
-        edges = st.start_x + st.run * np.arange(st.count)
+        edges = riser_edges(st)
         out = [(-math.inf, float(edges[0]) - m - length)]
         for lo, hi in zip(edges[:-1], edges[1:], strict=True):
             if hi - lo >= length + 2 * m:
@@ -222,13 +222,21 @@ class StairsPlan:
             heights.append(before + blend * (after - before) + extra)
         return heights[0], heights[1]
 
+    def trunk_height(self, t: np.ndarray) -> np.ndarray:
+        """The trunk plan's height change at ``t``: the lower foot's planned height plus
+        ``trunk_share`` of the difference to the higher (0.5: the mean of the two), less the
+        flight's crouch."""
+        return self._trunk_height(t, *self.foot_heights(t))
+
+    def _trunk_height(self, t: np.ndarray, left: np.ndarray, right: np.ndarray) -> np.ndarray:
+        low = np.minimum(left, right)
+        return low + self.config.trunk_share * (np.maximum(left, right) - low) - self.crouch(t)
+
     def ankle_offsets(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(left, right) change of each ankle target's height in the trunk frame: the foot's
-        planned height minus the trunk plan's (the lower foot's plus ``trunk_share`` of the
-        difference; 0.5: the mean of the two)."""
+        planned height minus the trunk plan's (``trunk_height``)."""
         left, right = self.foot_heights(t)
-        low = np.minimum(left, right)
-        trunk = low + self.config.trunk_share * (np.maximum(left, right) - low) - self.crouch(t)
+        trunk = self._trunk_height(t, left, right)
         return left - trunk, right - trunk
 
     def foot_shifts(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -253,7 +261,7 @@ class StairsPlan:
         if self._spline is not None:
             return self._spline(np.clip(t, 0.0, self._spline.x[-1]))
         c = self.gait
-        double = c.double_support_ratio * self.half
+        double = c.double_support_time
         i = np.floor(t / self.half).astype(int)
         u = t - i * self.half
         here, before, after = self.shift(i), self.shift(i - 1), self.shift(i + 1)
@@ -271,7 +279,7 @@ class StairsPlan:
         of the double support that follows."""
         from scipy.interpolate import PchipInterpolator
 
-        double = self.gait.double_support_ratio * self.half
+        double = self.gait.double_support_time
         i = np.arange(count)
         here, before = self.shift(i), self.shift(i - 1)
         mid = 0.5 * (before + here)

@@ -23,21 +23,11 @@ import numpy as np
 
 from drake_ferl.config import Scenario, StairsConfig
 from drake_ferl.robot import SIDES
+from drake_ferl.terrain import riser_edges, tread_of
 
 STUB_NORMAL = 0.5  # |n_x| of a contact normal above this: the sphere touches a riser face
 CONTACT_FORCE = 0.2  # N, a foot with more normal force than this is on the ground
 AIR_STEPS = 4  # plant steps (20 ms) without contact before a new contact counts as touchdown
-
-
-def riser_edges(stairs: StairsConfig) -> np.ndarray:
-    """World x of the flight's risers (the front edges of steps 1..count)."""
-    return stairs.start_x + stairs.run * np.arange(stairs.count)
-
-
-def tread_of(x: float | np.ndarray, stairs: StairsConfig) -> np.ndarray:
-    """Index of the tread under world x: 0 below the first riser, ``count`` on the landing."""
-    return np.clip(np.floor((np.asarray(x) - stairs.start_x) / stairs.run) + 1, 0,
-                   stairs.count).astype(int)
 
 
 @dataclasses.dataclass(frozen=True)

@@ -98,10 +98,19 @@ def add_terrain(plant, sim: SimConfig, scene_graph=None, robot_body=None) -> Non
         plant.CollectRegisteredGeometries([robot_body]), steps))
 
 
+def riser_edges(stairs: StairsConfig) -> np.ndarray:
+    """World x of the flight's risers (the front edges of steps 1..count)."""
+    return stairs.start_x + stairs.run * np.arange(stairs.count)
+
+
+def tread_of(x: float | np.ndarray, stairs: StairsConfig) -> np.ndarray:
+    """Index of the tread under world x: 0 below the first riser, ``count`` on the landing."""
+    return np.clip(np.floor((np.asarray(x) - stairs.start_x) / stairs.run) + 1, 0,
+                   stairs.count).astype(int)
+
+
 def ground_height(x: float | np.ndarray, sim: SimConfig) -> float | np.ndarray:
     """Height of the walking surface below world x (0 on flat ground)."""
     if sim.terrain != "stairs":
         return np.zeros_like(x) if isinstance(x, np.ndarray) else 0.0
-    s = sim.stairs
-    steps = np.clip(np.floor((np.asarray(x) - s.start_x) / s.run) + 1, 0, s.count)
-    return steps * s.rise
+    return tread_of(x, sim.stairs) * sim.stairs.rise

@@ -13,8 +13,8 @@ from drake_ferl.config import GaitConfig, SimConfig, StairsConfig, StairsPlanCon
 from drake_ferl.config_io import ConfigError, load_config
 from drake_ferl.gait import SinusoidalGait
 from drake_ferl.stairs_plan import StairsPlan
-from drake_ferl.stairs_probe import edge_clearance, foothold, riser_edges, tread_of
-from drake_ferl.terrain import ground_height
+from drake_ferl.stairs_probe import edge_clearance, foothold
+from drake_ferl.terrain import ground_height, riser_edges, stairs_sdf, tread_of
 
 STAIRS = SimConfig(terrain="stairs", stairs=StairsConfig(rise=0.015, run=0.14, start_x=0.25))
 GAIT_STAIRS = "drake_ferl/configs/gait_stairs.yaml"
@@ -23,11 +23,24 @@ FOOTHOLDS = StairsPlanConfig(enabled=True, speed_ratio=0.92, x_offset=-0.03, foo
                              edge_margin=0.02, rise_fraction=0.5, edge_lift=0.008)
 
 
-def test_riser_edges_and_treads_agree_with_the_terrain():
+def test_riser_edges_and_treads_agree_with_the_generated_stairs_sdf():
+    """The flight's geometry against the boxes that the plant gets (stairs_sdf's poses and
+    sizes): the height under x is the highest box top whose span holds x."""
+    import re
+
     s = STAIRS.stairs
     np.testing.assert_allclose(riser_edges(s), [0.25, 0.39, 0.53, 0.67, 0.81])
+    boxes = re.findall(r'<collision name="step_\d+">\s*<pose>([\d.e-]+) 0 ([\d.e-]+) 0 0 0</pose>'
+                       r'\s*<geometry><box><size>([\d.e-]+) [\d.e-]+ ([\d.e-]+)</size>',
+                       stairs_sdf(s))
+    assert len(boxes) == s.count
+    spans = [(float(cx) - float(length) / 2, float(cx) + float(length) / 2,
+              float(cz) + float(height) / 2) for cx, cz, length, height in boxes]
     x = np.linspace(-0.1, 1.3, 1401)
-    np.testing.assert_allclose(tread_of(x, s) * s.rise, ground_height(x, STAIRS))
+    x = x[np.min(np.abs(x[:, None] - riser_edges(s)[None, :]), axis=1) > 1e-6]  # not on an edge
+    expected = [max([top for lo, hi, top in spans if lo <= xi <= hi], default=0.0) for xi in x]
+    np.testing.assert_allclose(ground_height(x, STAIRS), expected, atol=1e-9)
+    np.testing.assert_allclose(tread_of(x, s) * s.rise, expected, atol=1e-9)
 
 
 def test_foothold_classification_by_hand():
