@@ -22,7 +22,7 @@
 # (python -m drake_ferl.feasibility --gait drake_ferl/configs/stairs_reference_gait.yaml
 # --task stairs --stairs-plan drake_ferl/configs/stairs_reference_plan.yaml) puts every sole
 # on a tread and clears every edge, but the long steps need 1.42 N m at a stance ankle in the
-# nominal motion, over the 1.373 N m servo (the simulated servo saturates and it climbs).
+# nominal motion, over the 1.373 N m servo (the simulated robot climbs anyway).
 # Everything else as stairs_high_lift.yaml: w = 0.2, gamma 0.99, normalised rewards, initial
 # std 0.05, the fall charge capped at 100 steps, riser curriculum from 2 mm by 1 mm at 30 %.
 scenario:
