@@ -74,15 +74,25 @@ def test_weight_outside_unit_interval_is_refused():
 
 
 # 0.8 s: 40 control periods per cycle; 0.69 s: 34.5, so two cycles repeat; 0.7311 s: no
-# whole number of cycles up to 50 is a whole number of periods, so every sample is computed.
-@pytest.mark.parametrize(("period", "tabulated"), [(0.8, True), (0.69, True), (0.7311, False)])
-def test_reference_system_samples_the_gait(robot, period, tabulated):
-    gait = SinusoidalGait(GaitConfig(period=period), robot)
+# whole number of cycles up to 50 is a whole number of periods, and a stairs plan never
+# repeats: those are tabulated for HORIZON seconds and computed after it.
+@pytest.mark.parametrize(("period", "stairs_plan", "repeats"),
+                         [(0.8, False, True), (0.69, False, True), (0.7311, False, False),
+                          (0.69, True, False)])
+def test_reference_system_samples_the_gait(robot, period, stairs_plan, repeats):
+    from drake_ferl.config import SimConfig
+    from drake_ferl.stairs_plan import StairsPlan
+
+    config = GaitConfig(period=period)
+    plan = StairsPlan(config, SimConfig(terrain="stairs")) if stairs_plan else None
+    gait = SinusoidalGait(config, robot, heights=plan)
     system = ReferenceGaitSystem(gait, control_period=0.02)
-    assert system.tabulated == tabulated
+    assert system.repeats == repeats
     simulator = Simulator(system)
     context = simulator.get_mutable_context()
-    for t in [0.0, 0.02, 0.5, 1.34, 1.36, 2.04, 7.3, 20.02, 24.98]:
+    times = [0.0, 0.02, 0.5, 1.34, 1.36, 2.04, 7.3, 20.02, 24.98]
+    beyond = [system.HORIZON - 0.02, system.HORIZON + 0.04] if not repeats else []
+    for t in times + beyond:
         simulator.AdvanceTo(t + 1e-4)  # just past the update at t
         k = round(t / 0.02)
         q, v = gait.reference_and_rates(k * 0.02)

@@ -27,14 +27,17 @@ class ReferenceGaitSystem(LeafSystem):
 
     The values are held in discrete state and refreshed every ``control_period`` seconds
     (the update at time t_k stores the gait at t_k). Outputs are state outputs, so reading
-    them costs no Python call. When a whole number of gait cycles (up to
-    ``MAX_TABLE_CYCLES``) is a whole number of control periods, the samples are tabulated
-    once (the start-up ramp, then those cycles, which repeat exactly), so an update is a table
-    look-up instead of an IK solve: the default gait's 0.69 s cycle is 34.5 control periods,
-    so two cycles (69 samples) repeat.
+    them costs no Python call. The samples are tabulated once, in one vectorised evaluation,
+    so an update is a table look-up instead of an IK solve (0.87 ms a step with a stairs plan):
+    when a whole number of gait cycles (up to ``MAX_TABLE_CYCLES``) is a whole number of control
+    periods, the start-up ramp and those cycles, which then repeat (the default gait's 0.69 s
+    cycle is 34.5 control periods, so two cycles, 69 samples, repeat); otherwise (another
+    period, or a stairs plan, which never repeats) the first ``HORIZON`` seconds, past which
+    each update computes its sample.
     """
 
     MAX_TABLE_CYCLES = 50
+    HORIZON = 60.0  # s tabulated for a gait that does not repeat in whole control periods
 
     def __init__(self, gait: SinusoidalGait, control_period: float) -> None:
         super().__init__()
@@ -62,30 +65,36 @@ class ReferenceGaitSystem(LeafSystem):
 
     def _tabulate(self):
         h = self.control_period
-        if not math.isfinite(self.gait.periodic_from()):  # never repeats (a stairs plan)
-            return None
-        per_cycle = self.gait.config.period / h
-        for cycles in range(1, self.MAX_TABLE_CYCLES + 1):
-            if abs(cycles * per_cycle - round(cycles * per_cycle)) < 1e-9:
-                break
+        self._cycle_steps = self._repeat_steps()
+        if self._cycle_steps is None:
+            count = int(math.ceil(self.HORIZON / h))
         else:
-            return None
-        self._cycle_steps = int(round(cycles * per_cycle))  # samples before the table repeats
-        self._periodic_from = math.ceil(self.gait.periodic_from() / h - 1e-9)
-        count = self._periodic_from + self._cycle_steps
+            self._periodic_from = math.ceil(self.gait.periodic_from() / h - 1e-9)
+            count = self._periodic_from + self._cycle_steps
         return self._compute(np.arange(count) * h)
 
+    def _repeat_steps(self) -> int | None:
+        """Control periods after which the gait repeats exactly (None: it does not, within
+        ``MAX_TABLE_CYCLES`` cycles, or never, with a stairs plan)."""
+        if not math.isfinite(self.gait.periodic_from()):
+            return None
+        per_cycle = self.gait.config.period / self.control_period
+        for cycles in range(1, self.MAX_TABLE_CYCLES + 1):
+            if abs(cycles * per_cycle - round(cycles * per_cycle)) < 1e-9:
+                return int(round(cycles * per_cycle))
+        return None
+
     @property
-    def tabulated(self) -> bool:
-        """Whether updates are table look-ups (else each one solves the IK)."""
-        return self._table is not None
+    def repeats(self) -> bool:
+        """Whether the table repeats for ever (else it covers ``HORIZON`` seconds)."""
+        return self._cycle_steps is not None
 
     def _sample(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        if self._table is not None:
-            k = round(t / self.control_period)
-            if abs(k * self.control_period - t) < 1e-9:
-                if k >= self._periodic_from + self._cycle_steps:
-                    k = self._periodic_from + (k - self._periodic_from) % self._cycle_steps
+        k = round(t / self.control_period)
+        if abs(k * self.control_period - t) < 1e-9:
+            if self._cycle_steps is not None and k >= self._periodic_from + self._cycle_steps:
+                k = self._periodic_from + (k - self._periodic_from) % self._cycle_steps
+            if k < len(self._table[0]):
                 return tuple(column[k] for column in self._table)
         return self._compute(np.asarray(t))
 
