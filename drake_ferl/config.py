@@ -61,6 +61,9 @@ def resolve_sdf(value: str) -> Path:
     raise ConfigError(f"sim.sdf: robot model {value} does not exist")
 
 
+TRUNK_PLANS = ("sinusoid", "zmp")  # GaitConfig.trunk_plan
+
+
 @dataclasses.dataclass(frozen=True)
 class GaitConfig:
     """The sinusoidal reference gait of the paper's section II-C.
@@ -86,6 +89,12 @@ class GaitConfig:
     double_support_ratio: float = 0.31  # fraction of each half cycle with both feet down
     sway_phase: float = 0.45  # rad, phase lag of the sway; 0 peaks it a quarter cycle after touchdown
     ramp_time: float = 0.69  # s, smooth start: step length and sway grow from 0 over this time
+    # How the trunk moves over the feet. "sinusoid" (the paper's): it sways on a sinusoid of
+    # sway_amplitude and sway_phase and advances steadily. "zmp" (a variant, beyond the
+    # paper): Drake's ZmpPlanner moves it (sideways and fore-aft) so that the cart-table ZMP
+    # follows the support sole (drake_ferl/zmp_plan.py); sway_amplitude and sway_phase are
+    # then unused. Either way the reference stays a function of time.
+    trunk_plan: str = "sinusoid"
 
     def __post_init__(self) -> None:
         _require(self.period > 0, f"gait.period must be > 0 s, got {self.period}")
@@ -99,6 +108,8 @@ class GaitConfig:
         _require(0 <= self.double_support_ratio < 1,
                  f"gait.double_support_ratio must be in [0, 1), got {self.double_support_ratio}")
         _require(self.ramp_time >= 0, f"gait.ramp_time must be >= 0 s, got {self.ramp_time}")
+        _require(self.trunk_plan in TRUNK_PLANS, f"unknown gait.trunk_plan {self.trunk_plan!r} "
+                 f"(known: {', '.join(TRUNK_PLANS)})")
 
     @property
     def nominal_speed(self) -> float:

@@ -18,6 +18,7 @@ can start from standing with its feet side by side.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from typing import TYPE_CHECKING
 
@@ -31,6 +32,7 @@ from drake_ferl.robot import RobotModel
 
 if TYPE_CHECKING:
     from drake_ferl.stairs_plan import StairsPlan
+    from drake_ferl.zmp_plan import ZmpTrunkPlan
 
 _RATE_STEP = 1e-5  # s, central-difference step for the joint rates
 
@@ -65,6 +67,9 @@ class SinusoidalGait:
         self.config = config
         self.robot = robot
         self.heights = heights
+        if config.trunk_plan == "zmp" and heights is not None:
+            raise ConfigError("gait.trunk_plan zmp plans flat ground only; it cannot be combined "
+                              "with control.stairs_plan")
         if validate:
             self._validate()
 
@@ -80,6 +85,30 @@ class SinusoidalGait:
         """Ankle targets (trunk frame) at times ``t`` (s; scalar or array)."""
         c = self.config
         t = np.atleast_1d(np.asarray(t, dtype=float))
+        if c.trunk_plan == "zmp":
+            shift = self.zmp_plan.trunk_shift(t)
+        else:
+            sway = c.sway_amplitude * self.envelope(t) * np.sin(
+                2.0 * np.pi * t / c.period - c.sway_phase)
+            shift = np.stack([np.zeros_like(t), sway], axis=-1)
+        return self._paths(t, shift)
+
+    def nominal_paths(self, t: ArrayLike) -> FootPaths:
+        """The ankle targets with the trunk advancing steadily and never swaying."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        return self._paths(t, np.zeros((len(t), 2)))
+
+    @functools.cached_property
+    def zmp_plan(self) -> ZmpTrunkPlan:
+        """The ``trunk_plan: zmp`` variant's planned trunk motion (planned on first use)."""
+        from drake_ferl.zmp_plan import ZmpTrunkPlan
+
+        return ZmpTrunkPlan(self)
+
+    def _paths(self, t: np.ndarray, shift: np.ndarray) -> FootPaths:
+        """Ankle targets with the trunk moved by ``shift`` (N, 2): x forward of the steady
+        advance, y to the left (the sway); the ankles move the other way in the trunk frame."""
+        c = self.config
         half = 0.5 * c.period
         single = c.single_support_time
         e = self.envelope(t)
@@ -87,15 +116,16 @@ class SinusoidalGait:
         # during the single support of the other leg, just before its own touchdown.
         left_x, left_lift, left_swing = self._one_foot(t, 0.0, single)
         right_x, right_lift, right_swing = self._one_foot(t, half, single)
-        sway = c.sway_amplitude * e * np.sin(2.0 * np.pi * t / c.period - c.sway_phase)
         z = -(c.stance_height - self.robot.legs["left"].sole_drop)
-        left_x, right_x = c.stance_x + e * left_x, c.stance_x + e * right_x
+        left_x = c.stance_x + e * left_x - shift[:, 0]
+        right_x = c.stance_x + e * right_x - shift[:, 0]
         if self.heights is not None:
             left_rise, right_rise = self.heights.ankle_offsets(t)
             left_lift, right_lift = left_lift + left_rise, right_lift + right_rise
             if self.heights.footholds:
                 left_shift, right_shift = self.heights.fore_aft_offsets(t)
                 left_x, right_x = left_x + left_shift, right_x + right_shift
+        sway = shift[:, 1]
         left = np.stack([left_x, c.stance_width - sway, z + left_lift], axis=-1)
         right = np.stack([right_x, -c.stance_width - sway, z + right_lift], axis=-1)
         return FootPaths(t, left, right, sway, left_swing, right_swing)
@@ -141,11 +171,13 @@ class SinusoidalGait:
     # --- joint references -------------------------------------------------------------------
     def joint_reference(self, t: ArrayLike) -> np.ndarray:
         """q_ref at times ``t``: (10,) for a scalar time, (N, 10) for an array (SDF order)."""
-        scalar = np.ndim(t) == 0
-        paths = self.foot_paths(t)
-        q = np.concatenate([leg_ik(paths.left, self.robot.legs["left"]),
-                            leg_ik(paths.right, self.robot.legs["right"])], axis=-1)
-        return q[0] if scalar else q
+        q = self.joints_of(self.foot_paths(t))
+        return q[0] if np.ndim(t) == 0 else q
+
+    def joints_of(self, paths: FootPaths) -> np.ndarray:
+        """(N, 10) joint angles (SDF order) that put the ankles on ``paths`` (the leg IK)."""
+        return np.concatenate([leg_ik(paths.left, self.robot.legs["left"]),
+                               leg_ik(paths.right, self.robot.legs["right"])], axis=-1)
 
     def joint_rates(self, t: ArrayLike) -> np.ndarray:
         """qdot_ref at times ``t`` by a central difference of the (smooth) references."""
@@ -161,17 +193,24 @@ class SinusoidalGait:
         return now.reshape(*np.shape(t), -1), rates.reshape(*np.shape(t), -1)
 
     def periodic_from(self) -> float:
-        """Time from which the gait repeats exactly every period (the end of the ramp; never,
-        with a stairs plan on the stairs)."""
+        """Time from which the gait repeats exactly every period (the end of the ramp, or with
+        the ZMP trunk plan the start of its repeated cycle; never, with a stairs plan on the
+        stairs)."""
         if self.heights is not None and self.heights.sim.terrain == "stairs":
             return math.inf
+        if self.config.trunk_plan == "zmp":
+            return self.zmp_plan.periodic_from
         return self.config.ramp_time
+
+    def cycle_start(self, cycle: int = 2) -> float:
+        """Start (s) of the ``cycle``-th whole cycle after the start-up ramp (1: the first)."""
+        start = np.ceil(self.config.ramp_time / self.config.period) + cycle - 1
+        return float(max(start, 0) * self.config.period)
 
     def sample_cycle(self, samples_per_cycle: int = 400, cycle: int = 2) -> np.ndarray:
         """Times covering one whole cycle after the start-up ramp (for checks and plots)."""
-        start = np.ceil(self.config.ramp_time / self.config.period) + cycle - 1
-        start = max(start, 0) * self.config.period
-        return start + np.arange(samples_per_cycle) * self.config.period / samples_per_cycle
+        return (self.cycle_start(cycle)
+                + np.arange(samples_per_cycle) * self.config.period / samples_per_cycle)
 
     # --- validation -------------------------------------------------------------------------
     def _validate(self) -> None:

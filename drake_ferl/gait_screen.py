@@ -31,7 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from drake_ferl.cli import UsageError, describe, run_main, write_json
-from drake_ferl.config import GaitConfig
+from drake_ferl.config import TRUNK_PLANS, GaitConfig
 from drake_ferl.config_io import atomic_write_bytes, atomic_write_text
 from drake_ferl.feasibility import DEFAULT_SAMPLES, check_gait
 from drake_ferl.feasibility_checks import CHECKS
@@ -71,28 +71,35 @@ class ScreenSettings:
     min_balance: float = 1.5  # mm, stage 3
     verify_seconds: float = 25.0
     verify_seeds: int = 5
+    trunk_plan: str = "sinusoid"  # GaitConfig.trunk_plan of every draw
 
     def __post_init__(self) -> None:
         if self.draws < 1 or self.walk_seeds < 1 or self.verify < 1 or self.verify_seeds < 1:
             raise ValueError(f"--draws, --walk-seeds, --verify and --verify-seeds must be >= 1, "
                              f"got {self.draws}, {self.walk_seeds}, {self.verify}, "
                              f"{self.verify_seeds}")
+        if self.trunk_plan not in TRUNK_PLANS:
+            raise ValueError(f"--trunk-plan must be one of {', '.join(TRUNK_PLANS)}, got "
+                             f"{self.trunk_plan!r}")
         if self.walk_seconds <= 0 or self.verify_seconds <= 0:
             raise ValueError(f"--walk-seconds and --verify-seconds must be > 0, got "
                              f"{self.walk_seconds} and {self.verify_seconds}")
 
 
-def draw_gait(rng: np.random.Generator, box: ScreenBox) -> GaitConfig:
-    """One gait uniform in the box, its ramp one cycle long."""
+def draw_gait(rng: np.random.Generator, box: ScreenBox, trunk_plan: str = "sinusoid"
+              ) -> GaitConfig:
+    """One gait uniform in the box, its ramp one cycle long. With ``trunk_plan`` "zmp" the
+    sway fields are still drawn (the draws stay those of the same seed) but unused."""
     values = {f.name: float(rng.uniform(*getattr(box, f.name))) for f in dataclasses.fields(box)}
     speed = values.pop("speed")
     values["step_length"] = speed * values["period"] / 2.0
-    return GaitConfig(**values, ramp_time=values["period"])
+    return GaitConfig(**values, ramp_time=values["period"], trunk_plan=trunk_plan)
 
 
 def rounded(config: GaitConfig) -> GaitConfig:
-    """The gait with 4 significant digits per field, as it is written to YAML."""
-    return GaitConfig(**{k: float(f"{v:.4g}") for k, v in dataclasses.asdict(config).items()})
+    """The gait with 4 significant digits per number, as it is written to YAML."""
+    return GaitConfig(**{k: float(f"{v:.4g}") if isinstance(v, float) else v
+                         for k, v in dataclasses.asdict(config).items()})
 
 
 def screen(box: ScreenBox, settings: ScreenSettings, progress=print) -> dict:
@@ -106,7 +113,7 @@ def screen(box: ScreenBox, settings: ScreenSettings, progress=print) -> dict:
     model = whole_body_model()
     rows = []
     for index in tqdm(range(settings.draws), desc="stage 1: nominal checks", unit="gait"):
-        config = draw_gait(rng, box)
+        config = draw_gait(rng, box, settings.trunk_plan)
         try:
             report = check_gait(config, model=model, samples=settings.samples)
         except ValueError as error:  # the edge of reach; counted as infeasible
@@ -164,7 +171,8 @@ def _main(args: argparse.Namespace) -> int:
             "draws": args.draws, "seed": args.seed, "samples": args.samples,
             "walk_seconds": args.walk_seconds, "walk_seeds": args.walk_seeds,
             "verify": args.verify, "min_balance": args.min_balance,
-            "verify_seconds": args.verify_seconds, "verify_seeds": args.verify_seeds}.items()
+            "verify_seconds": args.verify_seconds, "verify_seeds": args.verify_seeds,
+            "trunk_plan": args.trunk_plan}.items()
             if v is not None})
         box = dataclasses.replace(ScreenBox(), **{name: (float(lo), float(hi))
                                                   for name, lo, hi in args.box or ()})
@@ -212,6 +220,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--verify-seeds", type=int, help=f"stage 3 seeds (default {s.verify_seeds})")
     p.add_argument("--min-balance", type=float,
                    help=f"stage 3 needs this balance margin, mm (default {s.min_balance:g})")
+    p.add_argument("--trunk-plan", help=f"gait.trunk_plan of every draw: {', '.join(TRUNK_PLANS)} "
+                   f"(default {s.trunk_plan})")
     p.add_argument("--box", nargs=3, action="append", metavar=("NAME", "LOW", "HIGH"),
                    help="replace one interval of the box (repeatable; defaults: ScreenBox)")
     return run_main(_main, p, argv)

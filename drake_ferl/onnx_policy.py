@@ -88,7 +88,9 @@ def policy_metadata(scenario: Scenario, *, span: np.ndarray, lower: np.ndarray,
                  "stairs_plan": "q_ref(t) (the stairs plan: the feet follow the flight in "
                                 "scenario.sim as a function of time)",
                  "capture_step": "q_ref(t, trunk velocity) (the capture-step variant: "
-                                 "scenario.control.capture_step)"}[variant]
+                                 "scenario.control.capture_step)",
+                 "zmp_trunk_plan": "q_ref(t) (the trunk moved by the ZMP plan of "
+                                   "drake_ferl.zmp_plan: gait.trunk_plan zmp)"}[variant]
     return {
         "command": (f"q_cmd = clip({reference} + weight * span * action, joint_lower, "
                     "joint_upper)" if control.reference else
@@ -112,12 +114,15 @@ def policy_metadata(scenario: Scenario, *, span: np.ndarray, lower: np.ndarray,
 
 def reference_variant(scenario: Scenario) -> str:
     """Which reference the policy corrects: "paper" (the paper's function of time), or one of
-    the variants beyond it, "stairs_plan" or "capture_step" (which also reads the trunk's
-    velocity), so that a deployment knows what it must rebuild beside the network."""
+    the variants beyond it, "stairs_plan", "zmp_trunk_plan" or "capture_step" (which also
+    reads the trunk's velocity), so that a deployment knows what it must rebuild beside the
+    network."""
     control = scenario.control
     if control.capture_step.enabled:
         return "capture_step"
-    return "stairs_plan" if control.stairs_plan.enabled else "paper"
+    if control.stairs_plan.enabled:
+        return "stairs_plan"
+    return "zmp_trunk_plan" if scenario.gait.trunk_plan == "zmp" else "paper"
 
 
 @dataclasses.dataclass

@@ -72,6 +72,7 @@ class RobotModel:
     legs: dict[str, LegGeometry]
     total_mass: float
     gravity: float  # m/s^2, the magnitude of the plant's gravity field (Drake's default 9.81)
+    com_in_trunk: np.ndarray  # (3,) m, the whole robot's centre of mass in T at the zero pose
 
     @property
     def num_joints(self) -> int:
@@ -173,6 +174,8 @@ def load_robot(sdf_path: str | Path = DEFAULT_SDF) -> RobotModel:
         legs=legs,
         total_mass=float(plant.CalcTotalMass(context, [model])),
         gravity=float(np.linalg.norm(plant.gravity_field().gravity_vector())),
+        com_in_trunk=trunk.EvalPoseInWorld(context).inverse().multiply(
+            plant.CalcCenterOfMassPositionInWorld(context, [model])),
     )
 
 

@@ -146,12 +146,13 @@ def test_sim2sim_takes_the_onnx_file_in_place_of_its_run_folder(exported):
 
 
 def test_the_metadata_names_a_reference_variant_that_a_deployment_must_rebuild():
-    from drake_ferl.config import CaptureStepConfig, ControlConfig, Scenario, StairsPlanConfig
+    from drake_ferl.config import CaptureStepConfig, ControlConfig, GaitConfig, Scenario, StairsPlanConfig
     from drake_ferl.onnx_policy import policy_metadata
 
-    def metadata(control):
+    def metadata(control, gait=None):
         zeros = np.zeros(10)
-        return policy_metadata(Scenario(control=control), span=zeros, lower=zeros, upper=zeros,
+        scenario = Scenario(control=control, **({"gait": gait} if gait else {}))
+        return policy_metadata(scenario, span=zeros, lower=zeros, upper=zeros,
                                joint_names=[], include_phase=False, source="test")
 
     capture = metadata(ControlConfig(capture_step=CaptureStepConfig(enabled=True)))
@@ -160,3 +161,5 @@ def test_the_metadata_names_a_reference_variant_that_a_deployment_must_rebuild()
     stairs = metadata(ControlConfig(stairs_plan=StairsPlanConfig(enabled=True)))
     assert stairs["reference_variant"] == "stairs_plan" and "stairs plan" in stairs["command"]
     assert metadata(ControlConfig())["reference_variant"] == "paper"
+    zmp = metadata(ControlConfig(), GaitConfig(trunk_plan="zmp"))
+    assert zmp["reference_variant"] == "zmp_trunk_plan" and "ZMP plan" in zmp["command"]

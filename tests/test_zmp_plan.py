@@ -1,0 +1,105 @@
+"""The ZMP trunk plan (gait.trunk_plan: zmp): its ZMP against Drake's centre of mass of the
+posed robot, the stance feet, the repetition, and where it refuses."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from drake_ferl.config import GaitConfig, SimConfig, StairsPlanConfig
+from drake_ferl.config_io import ConfigError
+from drake_ferl.gait import SinusoidalGait
+from drake_ferl.gait_posing import stance_soles, trunk_positions
+from drake_ferl.whole_body import whole_body_model
+from drake_ferl.zmp_plan import left_support_share
+
+
+@pytest.fixture(scope="module")
+def zmp_gait(robot):
+    return SinusoidalGait(GaitConfig(trunk_plan="zmp"), robot)
+
+
+def test_left_support_share_by_hand():
+    # period 1 s, double support 0.1 s: left touches down at 0, 1, ...; right at 0.5, 1.5, ...
+    t = np.array([0.0, 0.05, 0.1, 0.3, 0.5, 0.55, 0.6, 0.9, 1.0, 1.05, 1.2])
+    expected = [0.5, 0.75, 1.0, 1.0, 1.0, 0.5, 0.0, 0.0, 0.0, 0.5, 1.0]
+    np.testing.assert_allclose(left_support_share(t, 1.0, 0.1), expected, atol=1e-12)
+
+
+def _zmp_error(gait, plan, robot, dt=0.002) -> np.ndarray:
+    """(N, 2) the cart-table ZMP of ``gait`` posed over the plan's repeated cycle (Drake's
+    centre of mass of every pose, twice differentiated) less where the plan wants it: on the
+    support sole's centre, moved forward by the steady offset that the plan leaves out."""
+    t = plan.periodic_from + np.arange(0.0, gait.config.period, dt)
+    paths = gait.foot_paths(t)
+    p_WT, _ = trunk_positions(paths, stance_soles(paths), robot.legs["left"].sole_drop)
+    model = whole_body_model(robot.sdf_path)
+    com = []
+    for p, q in zip(p_WT, gait.joints_of(paths), strict=True):
+        model.set_state(p, q)
+        com.append(model.com()[:2])
+    com = np.array(com)
+    zmp = com - plan.com_height / robot.gravity * np.gradient(
+        np.gradient(com, dt, axis=0), dt, axis=0)
+    soles = np.stack([p_WT[:, :2] + paths.left[:, :2] + robot.legs["left"].p_F_sole_center[:2],
+                      p_WT[:, :2] + paths.right[:, :2] + robot.legs["right"].p_F_sole_center[:2]],
+                     axis=1)
+    share = left_support_share(t, gait.config.period, gait.config.double_support_time)
+    desired = share[:, None] * soles[:, 0] + (1 - share[:, None]) * soles[:, 1]
+    desired[:, 0] -= plan.mean_forward_offset
+    return (zmp - desired)[5:-5]  # np.gradient's one-sided ends left out
+
+
+def test_the_planned_zmp_follows_the_support_sole(zmp_gait, robot):
+    """Measured on the posed robot, not on the plan's pendulum: the legs' own motion, the
+    Fourier series and the pendulum's approximations all show. The paper's sinusoid, judged
+    against the same target, misses it three times as far (the check has teeth)."""
+    plan = zmp_gait.zmp_plan
+    error = np.abs(_zmp_error(zmp_gait, plan, robot))
+    sinusoid = np.abs(_zmp_error(SinusoidalGait(GaitConfig(), robot), plan, robot))
+    for axis, name in enumerate(("fore-aft", "lateral")):
+        assert error[:, axis].mean() < 4e-3, f"{name} ZMP error {1000 * error[:, axis].mean():.1f} mm"
+        assert error[:, axis].max() < 20e-3, f"{name} ZMP error {1000 * error[:, axis].max():.1f} mm"
+        assert sinusoid[:, axis].mean() > 2.5 * error[:, axis].mean()
+
+
+def test_the_stance_feet_stay_still_and_the_plan_repeats(zmp_gait, robot):
+    c = zmp_gait.config
+    # after the start-up ramp (whose growing steps slip with or without the plan)
+    t = np.arange(c.ramp_time, zmp_gait.zmp_plan.periodic_from + 4 * c.period, 0.005)
+    paths = zmp_gait.foot_paths(t)
+    _, slip = trunk_positions(paths, stance_soles(paths), robot.legs["left"].sole_drop)
+    assert slip < 1e-6, f"stance feet disagree by {slip} m"
+    late = t[t > zmp_gait.periodic_from() + 1e-6]
+    np.testing.assert_allclose(zmp_gait.joint_reference(late),
+                               zmp_gait.joint_reference(late + 7 * c.period), atol=1e-9)
+    assert zmp_gait.zmp_plan.cycle_mismatch < 1e-4  # the pendulum has converged
+    # Smooth where the start hands over to the repeated cycle and where the cycle repeats:
+    # the trunk's acceleration (what the ZMP feels) changes by < 0.1 m/s^2 over 0.2 ms.
+    h = 1e-4
+    for edge in (zmp_gait.periodic_from() - c.period, zmp_gait.periodic_from(),
+                 zmp_gait.periodic_from() + c.period):
+        shift = zmp_gait.zmp_plan.trunk_shift(edge + h * np.arange(-2, 3))
+        acceleration = np.diff(shift, 2, axis=0) / h**2
+        assert np.abs(np.diff(acceleration, axis=0)).max() < 0.1, edge
+
+
+def test_the_feasibility_pass_accepts_the_default_gait_with_the_zmp_plan(robot):
+    from drake_ferl.feasibility import check_gait
+
+    report = check_gait(GaitConfig(trunk_plan="zmp"))
+    assert report.feasible, report.failed
+    assert report.checks["balance"].worst_margin > 2.0  # mm inside the sole
+
+
+def test_bad_trunk_plans_are_refused(robot):
+    with pytest.raises(ConfigError, match="trunk_plan 'zig'"):
+        GaitConfig(trunk_plan="zig")
+    from drake_ferl.stairs_plan import StairsPlan
+
+    sim = SimConfig(terrain="stairs")
+    plan = StairsPlan(GaitConfig(), sim, StairsPlanConfig(enabled=True))
+    with pytest.raises(ConfigError, match="flat ground only"):
+        SinusoidalGait(dataclasses.replace(GaitConfig(), trunk_plan="zmp"), robot, heights=plan)
