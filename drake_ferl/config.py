@@ -241,6 +241,9 @@ class StairsPlanConfig:
     rise_fraction: float = 1.0  # share of a swing over which the foot changes tread height
     edge_lift: float = 0.0  # m, extra lift of a rising swing (flat-topped, so it lasts
     # until late in the swing, when the heel passes over the edge)
+    soft_landing: bool = False  # the edge lift's bump squared, so the foot lands with no
+    # vertical speed; the bump 1 - (2s - 1)^4 alone (False) sets it down at
+    # 8 edge_lift / single-support time (0.24 m/s on the stairs reference), an impact
     shift_delay: float = 0.0  # share of a swing before its foothold shift starts (so a foot
     # lifts before it reaches for a far tread)
     flight_crouch: float = 0.0  # m, the trunk lowers this much over the cycle before the

@@ -218,7 +218,10 @@ class StairsPlan:
             after = self.foothold_height(last + self.gait.period)
             blend = smoothstep(np.clip((u - stance_time) / (self.config.rise_fraction * single),
                                        0.0, 1.0))
-            extra = self.config.edge_lift * (after > before) * (1.0 - (2.0 * s - 1.0) ** 4)
+            bump = 1.0 - (2.0 * s - 1.0) ** 4
+            if self.config.soft_landing:
+                bump = bump * bump
+            extra = self.config.edge_lift * (after > before) * bump
             heights.append(before + blend * (after - before) + extra)
         return heights[0], heights[1]
 

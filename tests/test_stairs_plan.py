@@ -98,3 +98,23 @@ def _robot():
     from drake_ferl.robot import load_robot
 
     return load_robot()
+
+
+@pytest.mark.parametrize("soft", [False, True])
+def test_a_rising_foot_lands_at_the_speed_of_its_edge_lift(soft):
+    """The edge lift's bump 1 - (2s - 1)^4 sets a rising foot down at 8 edge_lift / T_single
+    (by hand: its slope at s = 1 is -8); squared (``soft_landing``), at no speed."""
+    gait = GaitConfig()
+    lift = 0.01
+    plan = StairsPlan(gait, STAIRS, StairsPlanConfig(edge_lift=lift, soft_landing=soft))
+    single = gait.single_support_time
+    eps = 1e-7
+    speeds = []  # the left foot's (it touches down at whole periods), just before touchdown
+    for k in range(1, int(12.0 / gait.period)):
+        touchdown = k * gait.period
+        if plan.foothold_height(touchdown) > plan.foothold_height(touchdown - gait.period):
+            z = plan.foot_heights(np.array([touchdown - 2 * eps, touchdown - eps]))[0]
+            speeds.append((z[1] - z[0]) / eps)
+    assert speeds, "no rising swing in 12 s"
+    expected = 0.0 if soft else -8.0 * lift / single
+    np.testing.assert_allclose(speeds, expected, atol=0.02 * 8.0 * lift / single)
