@@ -138,6 +138,9 @@ class GaitConfig:
         return 0.5 * self.nominal_speed * self.stance_time
 
 
+STAIRS_DIRECTIONS = ("up", "down")  # StairsConfig.direction
+
+
 @dataclasses.dataclass(frozen=True)
 class StairsConfig:
     """A straight flight of stairs along +x, generated as SDF (see ``terrain.py``)."""
@@ -147,8 +150,13 @@ class StairsConfig:
     count: int = 5  # number of steps up; a landing follows the last one
     start_x: float = 0.25  # m, world x of the first riser
     width: float = 0.6  # m
+    # "up" (the task's): from the ground up to a landing. "down": the same flight mirrored in
+    # height, from a platform count * rise high down to the ground (the robot starts on it).
+    direction: str = "up"
 
     def __post_init__(self) -> None:
+        _require(self.direction in STAIRS_DIRECTIONS, f"unknown stairs.direction "
+                 f"{self.direction!r} (known: {', '.join(STAIRS_DIRECTIONS)})")
         _require(self.rise > 0, f"stairs.rise must be > 0 m, got {self.rise}")
         _require(self.run > 0, f"stairs.run must be > 0 m, got {self.run}")
         _require(self.count >= 1, f"stairs.count must be >= 1, got {self.count}")
@@ -156,7 +164,12 @@ class StairsConfig:
 
     @property
     def top_height(self) -> float:
+        """Height of the highest tread (the landing going up, the start platform going down)."""
         return self.rise * self.count
+
+    def height_of_tread(self, tread):
+        """Height of tread ``tread`` (0: before the first riser, ``count``: past the last)."""
+        return (tread if self.direction == "up" else self.count - tread) * self.rise
 
     @property
     def landing_x(self) -> float:

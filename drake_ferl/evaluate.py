@@ -35,7 +35,7 @@ from drake_ferl.config_io import ConfigError, atomic_write_text, from_dict, load
 from drake_ferl.diagram import build_closed_loop
 from drake_ferl.env import episode_pushes
 from drake_ferl.rollout import Rollout, episode_rules
-from drake_ferl.terrain import ground_height
+from drake_ferl.terrain import tread_of
 
 EPISODE_KEYS = ("survival_time", "fell", "distance_x", "lateral_drift", "mean_vx", "return")
 
@@ -73,9 +73,10 @@ def evaluate_episodes(scenario: Scenario, env: EnvConfig, *, policy=None,
             atomic_write_text(html, meshcat.StaticHtml())
         if env.task == "stairs":
             stairs = scenario.sim.stairs
-            climbed = float(ground_height(result.max_x, scenario.sim)) / stairs.rise
+            # the landing at the flight's end (the top, or the ground going down), and the
+            # risers passed
             extra = {"reached_top": bool(result.max_x >= stairs.success_x),
-                     "steps_climbed": int(round(climbed))}
+                     "steps_climbed": int(tread_of(result.max_x, stairs))}
         else:
             extra = {}
         records.append({
@@ -99,8 +100,9 @@ def evaluate_episodes(scenario: Scenario, env: EnvConfig, *, policy=None,
                          "perturbation": dataclasses.asdict(env.perturbation),
                          "weight": scenario.control.weight, "reference": scenario.control.reference,
                          "task": env.task, "reward": env.reward,
-                         **({"stairs_rise": scenario.sim.stairs.rise} if env.task == "stairs"
-                            else {}),
+                         **({"stairs_rise": scenario.sim.stairs.rise,
+                             "stairs_direction": scenario.sim.stairs.direction}
+                            if env.task == "stairs" else {}),
                          **({"stairs_plan": dataclasses.asdict(scenario.control.stairs_plan)}
                             if scenario.control.stairs_plan.enabled else {})}}
 
@@ -129,6 +131,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--rise", type=float, metavar="M",
                    help="on the stairs task: the steps' height [m] (default the task's, "
                         f"{StairsConfig().rise})")
+    p.add_argument("--descend", action="store_true",
+                   help="on the stairs task: the same flight going down (from a platform)")
     p.add_argument("--html", type=Path, help="Meshcat replay of the first episode")
     p.add_argument("--json", type=Path, help="write the per-episode records and their means")
     return p
@@ -152,8 +156,8 @@ def _evaluate(args: argparse.Namespace) -> int:
         scenario = reference_scenario(args.gait, args.capture_step, args.stairs_plan)
         env = with_overrides(EnvConfig(), task=args.task)
     elif args.checkpoints:
-        if args.rise is not None:
-            raise UsageError("--rise does not go with --checkpoints")
+        if args.rise is not None or args.descend:
+            raise UsageError("--rise and --descend do not go with --checkpoints")
         return _evaluate_checkpoints(args, settings)
     else:
         from drake_ferl.policy_io import load_policy
@@ -162,8 +166,8 @@ def _evaluate(args: argparse.Namespace) -> int:
         policy, include_phase, scenario = loaded.act, loaded.include_phase, loaded.scenario
         env = run_env_config(args.run_dir, perturb=False)
     scenario = scenario_for_task(scenario, env.task)
-    if args.rise is not None:
-        scenario = with_stairs_rise(scenario, env.task, args.rise)
+    if args.rise is not None or args.descend:
+        scenario = with_stairs(scenario, env.task, args.rise, "down" if args.descend else None)
     env = with_pushes(env, args.perturb, args.force_range)
     summary = evaluate_episodes(scenario, env, policy=policy, include_phase=include_phase,
                                 episodes=settings.episodes, seed=settings.seed, html=args.html)
@@ -310,14 +314,17 @@ def scenario_for_task(scenario: Scenario, task: str) -> Scenario:
     return dataclasses.replace(scenario, sim=with_overrides(scenario.sim, terrain="stairs"))
 
 
-def with_stairs_rise(scenario: Scenario, task: str, rise: float) -> Scenario:
-    """``scenario`` with stairs of step height ``rise`` [m] (``--rise``; the stairs task only)."""
+def with_stairs(scenario: Scenario, task: str, rise: float | None,
+                direction: str | None = None) -> Scenario:
+    """``scenario`` with stairs of step height ``rise`` [m] (``--rise``) and/or going
+    ``direction`` (``--descend``); None keeps the scenario's. The stairs task only."""
+    option = "--rise" if rise is not None else "--descend"
     if task != "stairs":
-        raise UsageError(f"--rise {rise} needs the stairs task (this evaluation is on {task})")
+        raise UsageError(f"{option} needs the stairs task (this evaluation is on {task})")
     try:
-        stairs = with_overrides(scenario.sim.stairs, rise=rise)
+        stairs = with_overrides(scenario.sim.stairs, rise=rise, direction=direction)
     except ConfigError as error:
-        raise UsageError(f"--rise: {error}") from None
+        raise UsageError(f"{option}: {error}") from None
     return dataclasses.replace(scenario, sim=dataclasses.replace(scenario.sim, stairs=stairs))
 
 

@@ -61,3 +61,21 @@ def test_the_reference_alone_can_follow_a_stairs_plan_file(tmp_path, capsys):
     assert "plan.yaml" in capsys.readouterr().err
     assert evaluate.main([str(tmp_path), "--stairs-plan", str(plan_file)]) == 2
     assert "--stairs-plan goes with --reference-only" in capsys.readouterr().err
+
+
+def test_the_flight_down_starts_the_robot_on_its_platform(tmp_path, capsys):
+    """``--descend``: the robot stands on the platform (count * rise high) for its first
+    second, instead of starting inside it, and the file says which way the flight went."""
+    import json
+
+    import drake_ferl.evaluate as evaluate
+
+    out = tmp_path / "down.json"
+    assert evaluate.main(["--reference-only", "--task", "stairs", "--descend", "--episodes", "1",
+                          "--json", str(out)]) == 0
+    summary = json.loads(out.read_text())
+    assert summary["settings"]["stairs_direction"] == "down"
+    episode = summary["episodes"][0]
+    assert episode["survival_time"] > 1.0 and episode["steps_climbed"] >= 0
+    assert evaluate.main(["--reference-only", "--descend", "--episodes", "1"]) == 2
+    assert "--descend needs the stairs task" in capsys.readouterr().err

@@ -23,12 +23,15 @@ FOOTHOLDS = StairsPlanConfig(enabled=True, speed_ratio=0.92, x_offset=-0.03, foo
                              edge_margin=0.02, rise_fraction=0.5, edge_lift=0.008)
 
 
-def test_riser_edges_and_treads_agree_with_the_generated_stairs_sdf():
+@pytest.mark.parametrize("direction", ["up", "down"])
+def test_riser_edges_and_treads_agree_with_the_generated_stairs_sdf(direction):
     """The flight's geometry against the boxes that the plant gets (stairs_sdf's poses and
     sizes): the height under x is the highest box top whose span holds x."""
     import re
 
-    s = STAIRS.stairs
+    sim = dataclasses.replace(STAIRS, stairs=dataclasses.replace(STAIRS.stairs,
+                                                                 direction=direction))
+    s = sim.stairs
     np.testing.assert_allclose(riser_edges(s), [0.25, 0.39, 0.53, 0.67, 0.81])
     boxes = re.findall(r'<collision name="step_\d+">\s*<pose>([\d.e-]+) 0 ([\d.e-]+) 0 0 0</pose>'
                        r'\s*<geometry><box><size>([\d.e-]+) [\d.e-]+ ([\d.e-]+)</size>',
@@ -39,8 +42,11 @@ def test_riser_edges_and_treads_agree_with_the_generated_stairs_sdf():
     x = np.linspace(-0.1, 1.3, 1401)
     x = x[np.min(np.abs(x[:, None] - riser_edges(s)[None, :]), axis=1) > 1e-6]  # not on an edge
     expected = [max([top for lo, hi, top in spans if lo <= xi <= hi], default=0.0) for xi in x]
-    np.testing.assert_allclose(ground_height(x, STAIRS), expected, atol=1e-9)
-    np.testing.assert_allclose(tread_of(x, s) * s.rise, expected, atol=1e-9)
+    np.testing.assert_allclose(ground_height(x, sim), expected, atol=1e-9)
+    treads = tread_of(x, s)
+    np.testing.assert_allclose((treads if direction == "up" else s.count - treads) * s.rise,
+                               expected, atol=1e-9)
+    assert expected[0] == pytest.approx(0.0 if direction == "up" else s.top_height)
 
 
 def test_foothold_classification_by_hand():
