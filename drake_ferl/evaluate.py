@@ -199,7 +199,7 @@ def evaluate_checkpoints(run_dir: Path, env: EnvConfig, *, episodes: int, seed: 
     table = []
     if verbose:
         print(f"{'env steps':>10} {'survived':>8} {'vx [m/s]':>8} {'drift [m]':>9} "
-              f"{'max drift':>9} {'return':>8}")
+              f"{'max drift':>9} {'return':>8}" + (f" {'top':>5}" if env.task == "stairs" else ""))
     for path in paths:
         loaded = load_policy(run_dir, path)
         summary = evaluate_episodes(scenario_for_task(loaded.scenario, env.task), env,
@@ -211,12 +211,16 @@ def evaluate_checkpoints(run_dir: Path, env: EnvConfig, *, episodes: int, seed: 
                "survived_fraction": m["survived_fraction"], "mean_vx": m["mean_vx"],
                "lateral_drift": m["lateral_drift"],
                "max_lateral_drift": max(e["lateral_drift"] for e in summary["episodes"]),
-               "survival_time": m["survival_time"], "return": m["return"]}
+               "survival_time": m["survival_time"], "return": m["return"],
+               **({"reached_top_fraction": m["reached_top_fraction"]}
+                  if "reached_top_fraction" in m else {})}
         table.append(row)
         if verbose:
             print(f"{row['env_steps']:>10,} {row['survived_fraction']:>8.0%} "
                   f"{row['mean_vx']:>8.3f} {row['lateral_drift']:>9.3f} "
-                  f"{row['max_lateral_drift']:>9.3f} {row['return']:>8.1f}", flush=True)
+                  f"{row['max_lateral_drift']:>9.3f} {row['return']:>8.1f}"
+                  + (f" {row['reached_top_fraction']:>5.0%}" if "reached_top_fraction" in row
+                     else ""), flush=True)
     return table
 
 

@@ -7,7 +7,9 @@ closed-loop diagram on validation seeds (2000 up by default, apart from ``evalua
 so the reported evaluation is not the one that chose the model), and the best one is copied
 out with its normalisation, the run's config, command, commit and learning curve.
 
-Best = the highest fraction of episodes survived whole, then the highest mean return.
+Best = on the stairs, the highest fraction of episodes that reached the top; then the highest
+fraction of episodes survived whole (on the stairs, standing 25 s at the foot of the flight
+survives too), then the highest mean return.
 """
 
 from __future__ import annotations
@@ -40,8 +42,10 @@ class PromoteConfig:
 
 
 def best_checkpoint(table: list[dict]) -> dict:
-    """The row that survives most often; ties go to the higher mean return."""
-    return max(table, key=lambda row: (row["survived_fraction"], row["return"]))
+    """The row that reaches the stairs' top most often (rows without it: walking), then the
+    one that survives most often; ties go to the higher mean return."""
+    return max(table, key=lambda row: (row.get("reached_top_fraction", 0.0),
+                                       row["survived_fraction"], row["return"]))
 
 
 def export_run(run_dir: Path, steps: int, out: Path, slim: bool = False) -> None:

@@ -400,6 +400,11 @@ def test_promote_best_checkpoint_rule():
     rows = [{"survived_fraction": 1.0, "return": 10.0}, {"survived_fraction": 0.8, "return": 99.0},
             {"survived_fraction": 1.0, "return": 12.0}]
     assert best_checkpoint(rows) is rows[2]
+    # on the stairs, reaching the top comes first: standing safely at the foot survives too
+    stairs = [{"reached_top_fraction": 0.0, "survived_fraction": 1.0, "return": -1300.0},
+              {"reached_top_fraction": 0.9, "survived_fraction": 0.9, "return": -500.0},
+              {"reached_top_fraction": 0.9, "survived_fraction": 0.9, "return": -400.0}]
+    assert best_checkpoint(stairs) is stairs[2]
 
 
 def test_push_curriculum_raises_the_ceiling_and_resumes(tmp_path):
