@@ -182,9 +182,10 @@ def _evaluate(args: argparse.Namespace) -> int:
 
 
 def evaluate_checkpoints(run_dir: Path, env: EnvConfig, *, episodes: int, seed: int,
-                      min_steps: int = 0, verbose: bool = True) -> list[dict]:
-    """Evaluate every numbered checkpoint of ``run_dir`` from ``min_steps`` env steps on: one
-    row each, oldest first."""
+                      min_steps: int = 0, max_steps: int | None = None,
+                      verbose: bool = True) -> list[dict]:
+    """Evaluate every numbered checkpoint of ``run_dir`` from ``min_steps`` env steps on (up
+    to ``max_steps``, None: all): one row each, oldest first."""
     from drake_ferl.policy_files import policy_paths
     from drake_ferl.policy_io import checkpoint_steps, load_policy
     from drake_ferl.runs import CHECKPOINT_DIR
@@ -192,10 +193,12 @@ def evaluate_checkpoints(run_dir: Path, env: EnvConfig, *, episodes: int, seed: 
     folder = Path(run_dir) / CHECKPOINT_DIR
     saved = {checkpoint_steps(p) for pattern in ("model_*.zip", "policy_*.pt")
              for p in folder.glob(pattern)} - {None}
-    paths = [policy_paths(folder, steps)[0] for steps in sorted(saved) if steps >= min_steps]
+    paths = [policy_paths(folder, steps)[0] for steps in sorted(saved)
+             if steps >= min_steps and (max_steps is None or steps <= max_steps)]
     if not paths:
         raise UsageError(f"run folder {run_dir} has no checkpoints"
-                         + (f" from {min_steps:,} env steps on" if min_steps else ""))
+                         + (f" from {min_steps:,} env steps on" if min_steps else "")
+                         + (f" up to {max_steps:,} env steps" if max_steps is not None else ""))
     table = []
     if verbose:
         print(f"{'env steps':>10} {'survived':>8} {'vx [m/s]':>8} {'drift [m]':>9} "

@@ -84,6 +84,9 @@ def _parser() -> argparse.ArgumentParser:
                    help=f"first validation seed (default {d.seed})")
     p.add_argument("--min-steps", type=int, default=0,
                    help="skip checkpoints before this many env steps (default: none skipped)")
+    p.add_argument("--max-steps", type=int,
+                   help="skip checkpoints after this many env steps, to choose within a "
+                        "budget such as the paper's 1 M paper steps = 245,760 (default: none)")
     p.add_argument("--perturb", action="store_true",
                    help="validate with the paper's pushes on (default: as the run trained)")
     p.add_argument("--force-range", type=float, nargs=2, metavar=("MIN", "MAX"),
@@ -96,6 +99,8 @@ def _parser() -> argparse.ArgumentParser:
 
 def _promote(args: argparse.Namespace) -> int:
     require_at_least(args.episodes, 1, "--episodes")
+    if args.max_steps is not None and args.max_steps < args.min_steps:
+        raise UsageError(f"--max-steps {args.max_steps} is below --min-steps {args.min_steps}")
     if not args.run_dir.is_dir():
         raise UsageError(f"run folder {args.run_dir} does not exist")
     if args.out.resolve() == args.run_dir.resolve():
@@ -105,7 +110,7 @@ def _promote(args: argparse.Namespace) -> int:
     env = run_env_config(args.run_dir, perturb=True if args.perturb else None,
                          force_range=args.force_range)
     table = evaluate_checkpoints(args.run_dir, env, episodes=args.episodes, seed=args.seed,
-                              min_steps=args.min_steps)
+                              min_steps=args.min_steps, max_steps=args.max_steps)
     best = best_checkpoint(table)
     if args.out.exists():
         shutil.rmtree(args.out)
@@ -113,7 +118,8 @@ def _promote(args: argparse.Namespace) -> int:
     write_json(args.out / SELECTION_FILE, {
         "run_dir": str(args.run_dir), "chosen": best, "rule": __doc__.strip().splitlines()[-1],
         "episodes": args.episodes, "seed": args.seed, "perturb": env.perturbation.enabled,
-        "min_steps": args.min_steps, "force_range": args.force_range,
+        "min_steps": args.min_steps, "max_steps": args.max_steps,
+        "force_range": args.force_range,
         "checkpoints": table})
     print(f"best: {best['checkpoint']} ({best['env_steps']:,} env steps, survived "
           f"{best['survived_fraction']:.0%}, return {best['return']:.1f}); wrote {args.out}")

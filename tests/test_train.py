@@ -392,6 +392,13 @@ def test_promote_exports_the_best_checkpoint(tmp_path, small_config):
     assert promote.main([str(run), "--out", str(slim), "--episodes", "1", "--slim"]) == 0
     assert not (slim / "model.zip").exists() and not (slim / "vecnormalize.pkl").exists()
     assert evaluate.main([str(slim), "--episodes", "1"]) == 0
+    within = tmp_path / "within"  # a budget: only the checkpoints up to --max-steps compete
+    assert promote.main([str(run), "--out", str(within), "--episodes", "1", "--slim",
+                         "--max-steps", "100"]) == 0
+    selection = json.loads((within / "selection.json").read_text())
+    assert [r["env_steps"] for r in selection["checkpoints"]] == [64]
+    assert selection["chosen"]["env_steps"] == 64 and selection["max_steps"] == 100
+    assert promote.main([str(run), "--out", str(tmp_path / "none"), "--max-steps", "10"]) == 2
 
 
 def test_promote_best_checkpoint_rule():
