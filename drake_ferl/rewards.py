@@ -64,6 +64,21 @@ def straight_walk(s: RewardState) -> dict[str, float]:
     return terms
 
 
+PROGRESS_GAIN = 3.0  # per m/s of the trunk's climb rate, forward plus up (stairs_progress)
+
+
+def stairs_progress(s: RewardState) -> dict[str, float]:
+    """Table III, task II, plus a progress term: PROGRESS_GAIN (v_x + v_z), the rate at which
+    the trunk gains forward position and height. Table III's p_x + p_y pay for where the trunk
+    is, every step, so a step climbed pays 15 mm per control step from then on; this term pays
+    for the climbing itself when it happens (at the stairs reference's 0.076 m/s, 0.23 per
+    step). Summed over an episode it is about PROGRESS_GAIN / control period times the
+    distance and height gained, whatever the path: a potential-like term."""
+    terms = paper_stairs(s)
+    terms["progress"] = PROGRESS_GAIN * float(s.velocity[0] + s.velocity[2])
+    return terms
+
+
 RewardFn = Callable[[RewardState], dict[str, float]]
 
 FALL_TERM = "fall"
@@ -84,6 +99,7 @@ def fall_charge(terms: dict[str, float], steps_left: int,
 REWARDS: dict[str, dict[str, RewardFn]] = {
     "paper": {"walk": paper_walk, "stairs": paper_stairs},
     "straight": {"walk": straight_walk},
+    "progress": {"stairs": stairs_progress},
 }
 
 

@@ -101,6 +101,19 @@ def test_stairs_reward_matches_table_three_by_hand(env):
                                    "forward": 0.8}, abs=1e-9)
 
 
+def test_stairs_progress_variant_adds_the_climb_rate_by_hand(env):
+    from drake_ferl.rewards import PROGRESS_GAIN, stairs_progress
+
+    env.reset(seed=0)
+    state = _pose_trunk(env, (0.0, 30.0, -2.0), (0.1, 0.0, 0.05), (0.8, 0.0, 0.26))
+    terms = stairs_progress(reward_state(state, target_speed=0.3))
+    # Table III's five terms unchanged, and 3 (0.1 + 0.05) m/s
+    assert PROGRESS_GAIN == 3.0
+    assert terms == pytest.approx({"alive": -2.0, "stability": -0.32,
+                                   "velocity": 0.8187307530779818, "height": 0.26,
+                                   "forward": 0.8, "progress": 0.45}, abs=1e-9)
+
+
 def test_step_reports_named_terms_that_sum_to_the_reward(env):
     env.reset(seed=1)
     _, reward, _, _, info = env.step(np.zeros(10))
