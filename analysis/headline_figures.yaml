@@ -278,3 +278,19 @@ figures:
     interval: [0.0, 0.278]
     format: ".2f"
     commit: "e182781"
+  - claim: III-D
+    what: "FERL w = 0.2 on the soft-landing stairs reference (ferl_stairs, 0.90 M paper steps, issue 19): share of 10 episodes reaching the top of the task's 15 mm flight"
+    command: evaluate analysis/policies/ferl_stairs --episodes 10
+    value: [mean, reached_top_fraction]
+    stated: 1.0
+    interval: [0.722, 1.0]
+    format: ".2f"
+    commit: "b8ba417"
+  - claim: III-D
+    what: "its reference alone (stairs_reference_gait.yaml + stairs_soft_plan.yaml), the same 15 mm flight"
+    command: evaluate --reference-only --gait drake_ferl/configs/stairs_reference_gait.yaml --stairs-plan drake_ferl/configs/stairs_soft_plan.yaml --task stairs --episodes 10
+    value: [mean, reached_top_fraction]
+    stated: 0.6
+    interval: [0.313, 0.832]
+    format: ".2f"
+    commit: "572a481"
