@@ -19,9 +19,13 @@ from __future__ import annotations
 
 import dataclasses
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from drake_ferl.config_io import ConfigError
 from drake_ferl.config_io import require as _require
+
+if TYPE_CHECKING:
+    import numpy as np
 
 PACKAGE_ROOT = Path(__file__).resolve().parent.parent
 
@@ -147,7 +151,7 @@ class StairsConfig:
 
     rise: float = 0.015  # m, height of each step
     run: float = 0.14  # m, depth of each step (longer than the 95 mm sole)
-    count: int = 5  # number of steps up; a landing follows the last one
+    count: int = 5  # number of steps (risers); a landing follows the last one
     start_x: float = 0.25  # m, world x of the first riser
     width: float = 0.6  # m
     # "up" (the task's): from the ground up to a landing. "down": the same flight mirrored in
@@ -167,7 +171,7 @@ class StairsConfig:
         """Height of the highest tread (the landing going up, the start platform going down)."""
         return self.rise * self.count
 
-    def height_of_tread(self, tread):
+    def height_of_tread(self, tread: int | np.ndarray) -> float | np.ndarray:
         """Height of tread ``tread`` (0: before the first riser, ``count``: past the last)."""
         return (tread if self.direction == "up" else self.count - tread) * self.rise
 

@@ -54,9 +54,22 @@ def read_point(path: Path) -> RisePoint:
     return RisePoint(round(1000.0 * float(rise), 3), reached, len(episodes), climbed)
 
 
+def _direction(path: Path) -> str:
+    """Which way the file's flight went ("up" for files from before the flight down)."""
+    try:
+        return json.loads(Path(path).read_text())["settings"].get("stairs_direction", "up")
+    except (OSError, ValueError, KeyError, TypeError, AttributeError) as error:
+        raise UsageError(f"{path} is not an evaluate --json file: {error}") from None
+
+
 def series_points(paths: list[Path]) -> list[RisePoint]:
     """The points of one series, sorted by rise, files at one rise pooled."""
     pooled: dict[float, list[RisePoint]] = {}
+    directions = {_direction(path): path for path in paths}
+    if len(directions) > 1:
+        raise UsageError("a series mixes flights up and down ("
+                         + ", ".join(f"{d}: {p}" for d, p in directions.items())
+                         + "); give each direction its own series")
     for path in paths:
         point = read_point(path)
         pooled.setdefault(point.rise_mm, []).append(point)

@@ -13,11 +13,13 @@ from drake_ferl import rise_plot
 SHIPPED = Path(__file__).resolve().parents[1] / "analysis" / "stairs_levers"
 
 
-def _evaluation(path: Path, rise: float, reached: list[bool], task: str = "stairs") -> Path:
+def _evaluation(path: Path, rise: float, reached: list[bool], task: str = "stairs",
+                direction: str | None = None) -> Path:
     episodes = [{"seed": 1000 + i, "reached_top": r, "steps_climbed": 5 if r else 1}
                 for i, r in enumerate(reached)]
-    path.write_text(json.dumps({"episodes": episodes, "mean": {},
-                                "settings": {"task": task, "stairs_rise": rise}}))
+    settings = {"task": task, "stairs_rise": rise,
+                **({"stairs_direction": direction} if direction else {})}
+    path.write_text(json.dumps({"episodes": episodes, "mean": {}, "settings": settings}))
     return path
 
 
@@ -38,6 +40,16 @@ def test_files_at_one_rise_are_pooled_and_points_sorted(tmp_path):
     points = rise_plot.series_points(files)
     assert [(p.rise_mm, p.reached, p.episodes) for p in points] == [(6.0, 3, 3), (15.0, 3, 5)]
     assert points[1].steps_climbed == pytest.approx((5 + 1 + 5 + 5 + 1) / 5)
+
+
+def test_a_series_does_not_pool_the_flight_down_with_the_flight_up(tmp_path, capsys):
+    up = _evaluation(tmp_path / "up.json", 0.015, [True], direction="up")
+    old = _evaluation(tmp_path / "old.json", 0.015, [True])  # before the flight down: up
+    down = _evaluation(tmp_path / "down.json", 0.015, [False], direction="down")
+    assert len(rise_plot.series_points([up, old])) == 1
+    assert rise_plot.main(["--series", "x", str(up), str(down), "--out",
+                           str(tmp_path / "p.png")]) == 2
+    assert "down.json" in capsys.readouterr().err
 
 
 def test_the_command_writes_the_plot_and_points(tmp_path, capsys):
