@@ -327,7 +327,8 @@ def with_stairs(scenario: Scenario, task: str, rise: float | None,
     ``direction`` (``--descend``); None keeps the scenario's. The stairs task only."""
     option = "--rise" if rise is not None else "--descend"
     if task != "stairs":
-        raise UsageError(f"{option} needs the stairs task (this evaluation is on {task})")
+        given = f"--rise {rise}" if rise is not None else option
+        raise UsageError(f"{given} needs the stairs task (this evaluation is on {task})")
     try:
         stairs = with_overrides(scenario.sim.stairs, rise=rise, direction=direction)
     except ConfigError as error:

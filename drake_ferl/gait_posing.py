@@ -15,14 +15,17 @@ The feasibility checks (``feasibility_checks``) judge what this module computes.
 from __future__ import annotations
 
 import dataclasses
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from drake_ferl.gait import FootPaths
 from drake_ferl.kinematics import leg_ik
 from drake_ferl.robot import SIDES, LegGeometry, RobotModel
 from drake_ferl.whole_body import WholeBodyModel, solve_contact_wrenches
 from drake_ferl.zmp import convex_hull
+
+if TYPE_CHECKING:  # annotations only: the gait's ZMP trunk plan poses the gait with this module
+    from drake_ferl.gait import FootPaths
 
 
 def reach_margin(p_T_ankle: np.ndarray, leg: LegGeometry) -> np.ndarray:
