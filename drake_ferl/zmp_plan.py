@@ -98,8 +98,6 @@ class ZmpTrunkPlan:
             mean_forward = float(offset[cycle][:-1, 0].mean())
             offset[:, 0] -= mean_forward
             com_T = _com_in_trunk(model, gait.joints_of(gait._paths(t, offset)))
-        self.desired_zmp = zmp  # (N, 2) at ``self.times``, for plots and tests
-        self.times = t
         self.com_height = height
         self.mean_forward_offset = mean_forward
         self.cycle_mismatch = float(np.abs(offset[cycle][-1] - offset[cycle][0]).max())
