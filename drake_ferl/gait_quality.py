@@ -23,6 +23,10 @@ foot's normal contact force. ``gait_metrics`` turns a recording into named numbe
   fundamental is 1.45 Hz (0.69 s cycle), so 5 Hz is above its third harmonic.
 - torques: the peak |tau| of any joint against the servo limit, the RMS, and the fraction of
   samples in which some joint is at >= 99 % of its limit.
+- joint speeds: the peak |qdot| of any joint against the servo's no-load speed (the SDF's
+  velocity limit), and ``joint_speed_over_limit_fraction``, the fraction of samples in which
+  some joint moves faster than its limit. The simulated servo is a PD with an effort limit
+  and does not cap speed, so a simulated gait can move joints faster than the real servo can.
 
 Metrics use the window from one gait cycle after the start-up ramp to the horizon (or the
 fall). A run that falls before two cycles of that window has ``valid`` false.
@@ -59,6 +63,7 @@ class GaitRecording:
 
     time: np.ndarray  # (N,)
     q: np.ndarray  # (N, 10) joint positions, SDF joint order
+    qdot: np.ndarray  # (N, 10) joint velocities (rad/s), from the plant's state
     q_cmd: np.ndarray  # (N, 10) commanded joint positions (the adder's output)
     q_ref: np.ndarray  # (N, 10) the reference gait at the sample times
     torque: np.ndarray  # (N, 10) net joint torques (the servos' PD, clamped)
@@ -72,6 +77,7 @@ class GaitRecording:
     control_period: float
     start_time: float  # start of the metrics window (one cycle after the ramp)
     effort_limit: np.ndarray  # (10,)
+    velocity_limit: np.ndarray  # (10,) rad/s
     joint_names: tuple[str, ...]
     simulator_error: str | None = None  # the recording ended at a step Drake could not simulate
 
@@ -136,10 +142,11 @@ def record_gait(ferl: FerlDiagram, seconds: float, rng: np.random.Generator,
     n = ferl.robot.num_joints
     joints = [plant.GetJointByName(name, ferl.model) for name in ferl.robot.joint_names]
     q_index = np.array([j.position_start() for j in joints])
+    v_index = np.array([j.velocity_start() for j in joints])
     h = sim.time_step
     steps = int(round(seconds / h))
-    rows: dict[str, list] = {k: [] for k in ("time", "q", "q_cmd", "torque", "position", "rpy",
-                                             "omega", "sole", "force", "positions")}
+    rows: dict[str, list] = {k: [] for k in ("time", "q", "qdot", "q_cmd", "torque", "position",
+                                             "rpy", "omega", "sole", "force", "positions")}
     if meshcat is not None:
         ferl.visualizer.StartRecording()
     fall_time = None
@@ -157,6 +164,7 @@ def record_gait(ferl: FerlDiagram, seconds: float, rng: np.random.Generator,
         lowest = probe.lowest_points(plant_context)
         rows["time"].append(rollout.context.get_time())
         rows["q"].append(positions[q_index])
+        rows["qdot"].append(plant.GetVelocities(plant_context)[v_index])
         rows["q_cmd"].append(ferl.adder.desired_state_port.Eval(adder_context)[:n])
         rows["torque"].append(plant.get_net_actuation_output_port().Eval(plant_context))
         rows["position"].append(state.position)
@@ -178,14 +186,15 @@ def record_gait(ferl: FerlDiagram, seconds: float, rng: np.random.Generator,
     time = np.array(rows["time"])
     gait = ferl.gait
     return GaitRecording(
-        time=time, q=np.array(rows["q"]), q_cmd=np.array(rows["q_cmd"]),
+        time=time, q=np.array(rows["q"]), qdot=np.array(rows["qdot"]), q_cmd=np.array(rows["q_cmd"]),
         q_ref=np.array(gait.joint_reference(time)), torque=np.array(rows["torque"]),
         trunk_position=np.array(rows["position"]), trunk_rpy=np.array(rows["rpy"]),
         trunk_angular_velocity=np.array(rows["omega"]), sole_clearance=np.array(rows["sole"]),
         foot_force=np.array(rows["force"]), plant_positions=np.array(rows["positions"]),
         fall_time=fall_time, control_period=sim.control_period,
         start_time=gait.periodic_from() + gait.config.period,
-        effort_limit=ferl.robot.effort_limit, joint_names=ferl.robot.joint_names,
+        effort_limit=ferl.robot.effort_limit, velocity_limit=ferl.robot.velocity_limit,
+        joint_names=ferl.robot.joint_names,
         simulator_error=simulator_error)
 
 
@@ -280,6 +289,13 @@ def gait_metrics(rec: GaitRecording, period: float) -> dict:
     out["torque_saturated_fraction"] = float(
         np.mean((torque >= SATURATED * rec.effort_limit).any(axis=1)))
 
+    speed = np.abs(rec.qdot[window])
+    out["joint_speed_peak"] = float(speed.max())
+    out["joint_speed_peak_joint"] = names[int(np.argmax(speed.max(axis=0)))]
+    out["joint_speed_limit"] = float(rec.velocity_limit.min())
+    out["joint_speed_over_limit_fraction"] = float(
+        np.mean((speed > rec.velocity_limit).any(axis=1)))
+
     position = rec.trunk_position[window]
     out["mean_vx"] = float((position[-1, 0] - position[0, 0]) / seconds)
     out["lateral_drift"] = float(abs(position[-1, 1] - position[0, 1]))
@@ -295,7 +311,7 @@ TABLE_COLUMNS = ("reference_correlation", "duty_factor_mean", "duty_factor_asymm
                  "trunk_height_std_mm", "trunk_angular_rate_rms", "foot_clearance_mm",
                  "swings_per_second", "command_step_mean", "command_high_frequency_fraction",
                  "torque_peak", "torque_peak_fraction", "torque_rms", "torque_saturated_fraction",
-                 "mean_vx", "lateral_drift")
+                 "joint_speed_peak", "joint_speed_over_limit_fraction", "mean_vx", "lateral_drift")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -403,7 +419,9 @@ def _line(label: str, m: dict) -> str:
             f"{f('duty_factor_mean', '.2f')} (asym {f('duty_factor_asymmetry', '.2f')}), clearance "
             f"{f('foot_clearance_mm', '.1f')} mm, |dq_cmd| {f('command_step_mean', '.4f')} rad, "
             f"HF {f('command_high_frequency_fraction', '.3f')}, peak torque "
-            f"{f('torque_peak', '.2f')} N m ({f('torque_peak_fraction', '.0%')})")
+            f"{f('torque_peak', '.2f')} N m ({f('torque_peak_fraction', '.0%')}), peak joint speed "
+            f"{f('joint_speed_peak', '.2f')} rad/s (over the servo's "
+            f"{f('joint_speed_limit', '.2f')}: {f('joint_speed_over_limit_fraction', '.1%')})")
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -44,12 +44,14 @@ def _synthetic(seconds: float = 4.0) -> GaitRecording:
     rpy = np.zeros((n, 3))
     rpy[:, 0] = np.radians(3.0) * np.sign(np.sin(2 * np.pi * t / PERIOD))  # +-3 deg: std 3
     position = np.column_stack([0.1 * t, 0.02 * t, np.full(n, 0.2)])
+    qdot = np.full((n, 10), -1.0)
+    qdot[:, 7] = np.where(phase < 0.25, -8.0, 1.0)  # right knee: 8 rad/s a quarter of the time
     return GaitRecording(
-        time=t, q=q, q_cmd=q_cmd, q_ref=q_ref, torque=torque, trunk_position=position,
+        time=t, q=q, qdot=qdot, q_cmd=q_cmd, q_ref=q_ref, torque=torque, trunk_position=position,
         trunk_rpy=rpy, trunk_angular_velocity=np.zeros((n, 3)), sole_clearance=clearance,
         foot_force=force, plant_positions=np.zeros((n, 17)), fall_time=None,
         control_period=0.02, start_time=1.0, effort_limit=robot.effort_limit,
-        joint_names=robot.joint_names)
+        velocity_limit=robot.velocity_limit, joint_names=robot.joint_names)
 
 
 def test_metrics_of_a_hand_made_recording():
@@ -74,6 +76,11 @@ def test_metrics_of_a_hand_made_recording():
     assert m["torque_peak_fraction"] == pytest.approx(1.0)
     assert m["torque_saturated_fraction"] == pytest.approx(1 / 601, rel=0.01)
     assert m["mean_vx"] == pytest.approx(0.1) and m["lateral_drift"] == pytest.approx(0.06)
+    # The SDF's servo speed is 7.48 rad/s: the knee's 8 rad/s quarter of each cycle is over it.
+    assert m["joint_speed_peak"] == pytest.approx(8.0)
+    assert m["joint_speed_peak_joint"] == "right_knee_pitch"
+    assert m["joint_speed_limit"] == pytest.approx(7.48)
+    assert m["joint_speed_over_limit_fraction"] == pytest.approx(0.25, abs=0.01)
 
 
 def test_command_step_is_the_mean_absolute_change_per_control_step():
@@ -108,6 +115,8 @@ def test_the_recorder_agrees_with_physics():
     loaded = rec.foot_force > 3.0
     assert np.abs(rec.sole_clearance[loaded]).max() < 0.002
     assert np.abs(rec.torque).max() <= load_robot().effort_limit.max() + 1e-9
+    # The joint speeds are the plant's: the positions' change per sample, to a discrete step.
+    assert np.allclose(rec.qdot[1:], np.diff(rec.q, axis=0) / H, atol=1e-6)
     # w = 0: the command is the reference held from the last control update. A sample at
     # t_k is read just before the update at t_k, so it holds q_ref(t_k - 20 ms).
     commands = rec.q_cmd[8::4]
