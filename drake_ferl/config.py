@@ -99,6 +99,13 @@ class GaitConfig:
     # follows the support sole (drake_ferl/zmp_plan.py); sway_amplitude and sway_phase are
     # then unused. Either way the reference stays a function of time.
     trunk_plan: str = "sinusoid"
+    # How the swing foot travels forward. None (the default): a cubic Hermite in the trunk
+    # frame, so the foot's world velocity is a smoothstep's, peaking at 1.5 times its mean. A
+    # fraction r in (0, 0.5] (a variant, beyond the paper, ``gait.cruise_progress``): the world
+    # velocity rises on a half-cosine over the first r of the swing, cruises, and falls over
+    # the last r, peaking at 1 / (1 - r) times its mean; the same step at lower peak joint
+    # rates, for larger accelerations near lift-off and touchdown.
+    swing_ramp: float | None = None
 
     def __post_init__(self) -> None:
         _require(self.period > 0, f"gait.period must be > 0 s, got {self.period}")
@@ -114,6 +121,8 @@ class GaitConfig:
         _require(self.ramp_time >= 0, f"gait.ramp_time must be >= 0 s, got {self.ramp_time}")
         _require(self.trunk_plan in TRUNK_PLANS, f"unknown gait.trunk_plan {self.trunk_plan!r} "
                  f"(known: {', '.join(TRUNK_PLANS)})")
+        _require(self.swing_ramp is None or 0 < self.swing_ramp <= 0.5,
+                 f"gait.swing_ramp must be null or in (0, 0.5], got {self.swing_ramp}")
 
     @property
     def nominal_speed(self) -> float:

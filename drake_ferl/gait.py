@@ -8,8 +8,9 @@ z up) as functions of time. One cycle of ``period`` seconds has four phases:
    moves backward under the trunk; the trunk sways back toward the middle;
 3. and 4.: the mirror image, with the right foot as the support.
 
-Fore-aft foot motion uses a half-cosine blend and the lift a full cosine bump, so the foot
-paths are continuous in position and velocity at every phase boundary. The lateral trunk
+The swing foot returns forward on a cubic Hermite curve (or, with ``gait.swing_ramp``, a
+variant, on a cruise profile: ``cruise_progress``) and lifts on a full cosine bump, so the
+foot paths are continuous in position and velocity at every phase boundary. The lateral trunk
 sway is a sinusoid of the cycle's frequency, which peaks at the end of each double support.
 At the start, step length and sway grow smoothly from zero over ``ramp_time`` so the robot
 can start from standing with its feet side by side.
@@ -41,6 +42,21 @@ def smoothstep(x: np.ndarray) -> np.ndarray:
     """C1 ramp from 0 (x <= 0) to 1 (x >= 1)."""
     x = np.clip(x, 0.0, 1.0)
     return x * x * (3.0 - 2.0 * x)
+
+
+def cruise_progress(s: np.ndarray, ramp: float) -> np.ndarray:
+    """Share of the swing's world-frame travel done at swing progress ``s`` in [0, 1]: the
+    integral of a velocity that rises from 0 on a half-cosine over the first ``ramp`` of the
+    swing, cruises at 1 / (1 - ramp), and falls back to 0 over the last ``ramp``. At ramp
+    0.5 it is the cycloid s - sin(2 pi s) / (2 pi)."""
+    s = np.clip(s, 0.0, 1.0)
+    peak = 1.0 / (1.0 - ramp)
+
+    def rising(x: np.ndarray) -> np.ndarray:  # travel over the first ramp, x <= ramp
+        return peak * (0.5 * x - ramp / (2.0 * np.pi) * np.sin(np.pi * x / ramp))
+
+    cruise = peak * (0.5 * ramp + (s - ramp))
+    return np.where(s < ramp, rising(s), np.where(s > 1.0 - ramp, 1.0 - rising(1.0 - s), cruise))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -137,7 +153,8 @@ class SinusoidalGait:
         On the ground the foot moves backward under the trunk at the nominal speed V, so the
         trunk advances steadily ("alternating linear movement", section II-C). In the air it
         returns forward along a cubic Hermite curve whose end slopes match -V, so position
-        and velocity stay continuous at lift-off and touchdown.
+        and velocity stay continuous at lift-off and touchdown; with ``gait.swing_ramp`` its
+        world-frame travel follows ``cruise_progress`` instead (the same ends and end slopes).
         """
         c = self.config
         speed = c.nominal_speed
@@ -146,10 +163,14 @@ class SinusoidalGait:
         u = np.mod(t - touchdown, c.period)  # time since this foot's last touchdown
         swing = u >= stance_time
         s = np.clip((u - stance_time) / single, 0.0, 1.0)
-        h00, h10 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s
-        h01, h11 = -2 * s**3 + 3 * s**2, s**3 - s**2
         slope = -speed * single  # dx/ds at both ends of the swing
-        swing_x = -reach * h00 + slope * h10 + reach * h01 + slope * h11
+        if c.swing_ramp is None:
+            h00, h10 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s
+            h01, h11 = -2 * s**3 + 3 * s**2, s**3 - s**2
+            swing_x = -reach * h00 + slope * h10 + reach * h01 + slope * h11
+        else:  # world travel 2 reach + V single, less the trunk's advance V single s
+            swing_x = (-reach + (2.0 * reach - slope) * cruise_progress(s, c.swing_ramp)
+                       + slope * s)
         stance_x = reach - speed * u
         x = np.where(swing, swing_x, stance_x)
         lift = np.where(swing, c.step_height * 0.5 * (1.0 - np.cos(2.0 * np.pi * s)), 0.0)

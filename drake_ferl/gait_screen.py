@@ -72,6 +72,7 @@ class ScreenSettings:
     verify_seconds: float = 25.0
     verify_seeds: int = 5
     trunk_plan: str = "sinusoid"  # GaitConfig.trunk_plan of every draw
+    swing_ramp: float | None = None  # GaitConfig.swing_ramp of every draw
 
     def __post_init__(self) -> None:
         if self.draws < 1 or self.walk_seeds < 1 or self.verify < 1 or self.verify_seeds < 1:
@@ -81,19 +82,23 @@ class ScreenSettings:
         if self.trunk_plan not in TRUNK_PLANS:
             raise ValueError(f"--trunk-plan must be one of {', '.join(TRUNK_PLANS)}, got "
                              f"{self.trunk_plan!r}")
+        if self.swing_ramp is not None and not 0 < self.swing_ramp <= 0.5:
+            raise ValueError(f"--swing-ramp must be in (0, 0.5], got {self.swing_ramp}")
         if self.walk_seconds <= 0 or self.verify_seconds <= 0:
             raise ValueError(f"--walk-seconds and --verify-seconds must be > 0, got "
                              f"{self.walk_seconds} and {self.verify_seconds}")
 
 
-def draw_gait(rng: np.random.Generator, box: ScreenBox, trunk_plan: str = "sinusoid"
-              ) -> GaitConfig:
-    """One gait uniform in the box, its ramp one cycle long. With ``trunk_plan`` "zmp" the
-    sway fields are still drawn (the draws stay those of the same seed) but unused."""
+def draw_gait(rng: np.random.Generator, box: ScreenBox, trunk_plan: str = "sinusoid",
+              swing_ramp: float | None = None) -> GaitConfig:
+    """One gait uniform in the box, its ramp one cycle long, with the given trunk plan and
+    swing profile. With ``trunk_plan`` "zmp" the sway fields are still drawn (the draws stay
+    those of the same seed) but unused."""
     values = {f.name: float(rng.uniform(*getattr(box, f.name))) for f in dataclasses.fields(box)}
     speed = values.pop("speed")
     values["step_length"] = speed * values["period"] / 2.0
-    return GaitConfig(**values, ramp_time=values["period"], trunk_plan=trunk_plan)
+    return GaitConfig(**values, ramp_time=values["period"], trunk_plan=trunk_plan,
+                      swing_ramp=swing_ramp)
 
 
 def rounded(config: GaitConfig) -> GaitConfig:
@@ -113,7 +118,7 @@ def screen(box: ScreenBox, settings: ScreenSettings, progress=print) -> dict:
     model = whole_body_model()
     rows = []
     for index in tqdm(range(settings.draws), desc="stage 1: nominal checks", unit="gait"):
-        config = draw_gait(rng, box, settings.trunk_plan)
+        config = draw_gait(rng, box, settings.trunk_plan, settings.swing_ramp)
         try:
             report = check_gait(config, model=model, samples=settings.samples)
         except ValueError as error:  # the edge of reach; counted as infeasible
@@ -172,7 +177,7 @@ def _main(args: argparse.Namespace) -> int:
             "walk_seconds": args.walk_seconds, "walk_seeds": args.walk_seeds,
             "verify": args.verify, "min_balance": args.min_balance,
             "verify_seconds": args.verify_seconds, "verify_seeds": args.verify_seeds,
-            "trunk_plan": args.trunk_plan}.items()
+            "trunk_plan": args.trunk_plan, "swing_ramp": args.swing_ramp}.items()
             if v is not None})
         box = dataclasses.replace(ScreenBox(), **{name: (float(lo), float(hi))
                                                   for name, lo, hi in args.box or ()})
@@ -222,6 +227,9 @@ def main(argv: list[str] | None = None) -> int:
                    help=f"stage 3 needs this balance margin, mm (default {s.min_balance:g})")
     p.add_argument("--trunk-plan", help=f"gait.trunk_plan of every draw: {', '.join(TRUNK_PLANS)} "
                    f"(default {s.trunk_plan})")
+    p.add_argument("--swing-ramp", type=float,
+                   help="gait.swing_ramp of every draw, in (0, 0.5] (default: none, the cubic "
+                        "swing)")
     p.add_argument("--box", nargs=3, action="append", metavar=("NAME", "LOW", "HIGH"),
                    help="replace one interval of the box (repeatable; defaults: ScreenBox)")
     return run_main(_main, p, argv)

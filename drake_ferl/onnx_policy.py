@@ -90,7 +90,13 @@ def policy_metadata(scenario: Scenario, *, span: np.ndarray, lower: np.ndarray,
                  "capture_step": "q_ref(t, trunk velocity) (the capture-step variant: "
                                  "scenario.control.capture_step)",
                  "zmp_trunk_plan": "q_ref(t) (the trunk moved by the ZMP plan of "
-                                   "drake_ferl.zmp_plan: gait.trunk_plan zmp)"}[variant]
+                                   "drake_ferl.zmp_plan: gait.trunk_plan zmp)",
+                 "cruise_swing": "q_ref(t) (the swing foot on the cruise profile of "
+                                 "gait.swing_ramp)",
+                 "zmp_trunk_plan+cruise_swing": "q_ref(t) (the trunk moved by the ZMP plan "
+                                                "of drake_ferl.zmp_plan: gait.trunk_plan zmp; "
+                                                "the swing foot on the cruise profile of "
+                                                "gait.swing_ramp)"}[variant]
     return {
         "command": (f"q_cmd = clip({reference} + weight * span * action, joint_lower, "
                     "joint_upper)" if control.reference else
@@ -114,15 +120,18 @@ def policy_metadata(scenario: Scenario, *, span: np.ndarray, lower: np.ndarray,
 
 def reference_variant(scenario: Scenario) -> str:
     """Which reference the policy corrects: "paper" (the paper's function of time), or one of
-    the variants beyond it, "stairs_plan", "zmp_trunk_plan" or "capture_step" (which also
-    reads the trunk's velocity), so that a deployment knows what it must rebuild beside the
-    network."""
+    the variants beyond it, "stairs_plan", "capture_step" (which also reads the trunk's
+    velocity), or the gait's own variants "zmp_trunk_plan", "cruise_swing" or both joined by
+    "+", so that a deployment knows what it must rebuild beside the network."""
     control = scenario.control
     if control.capture_step.enabled:
         return "capture_step"
     if control.stairs_plan.enabled:
         return "stairs_plan"
-    return "zmp_trunk_plan" if scenario.gait.trunk_plan == "zmp" else "paper"
+    gait = scenario.gait
+    variants = [name for name, used in (("zmp_trunk_plan", gait.trunk_plan == "zmp"),
+                                        ("cruise_swing", gait.swing_ramp is not None)) if used]
+    return "+".join(variants) or "paper"
 
 
 @dataclasses.dataclass

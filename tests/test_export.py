@@ -163,3 +163,8 @@ def test_the_metadata_names_a_reference_variant_that_a_deployment_must_rebuild()
     assert metadata(ControlConfig())["reference_variant"] == "paper"
     zmp = metadata(ControlConfig(), GaitConfig(trunk_plan="zmp"))
     assert zmp["reference_variant"] == "zmp_trunk_plan" and "ZMP plan" in zmp["command"]
+    cruise = metadata(ControlConfig(), GaitConfig(swing_ramp=0.2))
+    assert cruise["reference_variant"] == "cruise_swing" and "cruise" in cruise["command"]
+    both = metadata(ControlConfig(), GaitConfig(trunk_plan="zmp", swing_ramp=0.2))
+    assert both["reference_variant"] == "zmp_trunk_plan+cruise_swing"
+    assert "ZMP plan" in both["command"] and "cruise" in both["command"]

@@ -7,14 +7,15 @@ import pytest
 
 from drake_ferl.config import GaitConfig
 from drake_ferl.config_io import ConfigError
-from drake_ferl.gait import SinusoidalGait
+from drake_ferl.gait import SinusoidalGait, cruise_progress
 
 ROLL_JOINTS = [0, 4]  # hip roll and foot roll within one leg
 
 
-@pytest.fixture(scope="module")
-def gait(robot):
-    return SinusoidalGait(GaitConfig(), robot)
+@pytest.fixture(scope="module", params=[None, 0.15], ids=["cubic_swing", "cruise_swing"])
+def gait(robot, request):
+    """The default gait, with the paper's cubic swing and with the cruise-swing variant."""
+    return SinusoidalGait(GaitConfig(swing_ramp=request.param), robot)
 
 
 def _finite_velocity(paths, dt):
@@ -121,7 +122,46 @@ def test_start_is_standing_with_feet_side_by_side(gait):
     assert paths.sway[0] == 0.0
 
 
+@pytest.mark.parametrize("ramp", [0.1, 0.25, 0.5])
+def test_cruise_progress_rises_cruises_and_lands_at_rest(ramp):
+    s = np.linspace(0.0, 1.0, 20001)
+    x = cruise_progress(s, ramp)
+    v = np.gradient(x, s)
+    assert x[0] == 0.0 and x[-1] == pytest.approx(1.0, abs=1e-12)
+    assert v[0] == pytest.approx(0.0, abs=1e-3) and v[-1] == pytest.approx(0.0, abs=1e-3)
+    assert v.max() == pytest.approx(1.0 / (1.0 - ramp), rel=1e-4)  # cruise speed
+    assert np.abs(np.diff(v)).max() < 1e-3  # no velocity jump at the ramps' ends
+    if ramp == 0.5:  # two half-cosine ramps that meet: the cycloid
+        assert np.allclose(x, s - np.sin(2 * np.pi * s) / (2 * np.pi), atol=1e-12)
+
+
+@pytest.mark.parametrize("ramp", [0.1, 0.3])
+def test_the_cruise_swing_foot_lands_and_lifts_at_rest_and_cruises(robot, ramp):
+    """In the world, the swing foot (trunk-frame x plus the trunk's nominal advance) starts
+    and ends at rest where the cubic swing does, and peaks at 1 / (1 - ramp) times its mean
+    speed over the swing, against the cubic swing's 1.5."""
+    c = GaitConfig(swing_ramp=ramp, ramp_time=0.0)
+    cubic = SinusoidalGait(GaitConfig(ramp_time=0.0), robot).nominal_paths
+    cruise = SinusoidalGait(c, robot).nominal_paths
+    single, lift_off = c.single_support_time, c.stance_time  # left: touchdown at t = 0
+    dt = 1e-5
+    t = lift_off + np.arange(0.0, single + dt / 2, dt)
+    x, x_cubic = cruise(t).left[:, 0] + c.nominal_speed * t, cubic(t).left[:, 0] + c.nominal_speed * t
+    assert x[0] == pytest.approx(x_cubic[0], abs=1e-12)
+    assert x[-1] == pytest.approx(x_cubic[-1], abs=1e-12)
+    speed = np.gradient(x, dt)
+    stride = x[-1] - x[0]
+    assert stride == pytest.approx(c.nominal_speed * c.period, rel=1e-9)  # one cycle's travel
+    mean = stride / single
+    assert speed[0] == pytest.approx(0.0, abs=1e-3 * mean)
+    assert speed[-1] == pytest.approx(0.0, abs=1e-3 * mean)
+    assert speed.max() == pytest.approx(mean / (1.0 - ramp), rel=1e-3)
+    assert np.gradient(x_cubic, dt).max() == pytest.approx(1.5 * mean, rel=1e-3)
+
+
 @pytest.mark.parametrize(("change", "message"), [
+    ({"swing_ramp": 0.0}, "gait.swing_ramp must be null or in \\(0, 0.5\\], got 0.0"),
+    ({"swing_ramp": 0.6}, "got 0.6"),
     ({"step_length": 0.3}, "step_length=0.3"),
     ({"stance_height": 0.3}, "out of reach"),
     ({"period": 0.0}, "gait.period must be > 0"),

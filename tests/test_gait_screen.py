@@ -66,6 +66,8 @@ def test_a_small_screen_writes_its_records_and_a_verified_walker(tmp_path):
     (["--walk-seconds", "0"], "--walk-seconds and --verify-seconds must be > 0"),
     (["--box", "period", "0.9", "0.5"], "box period needs finite LOW < HIGH, got 0.9 0.5"),
     (["--box", "perod", "0.5", "0.9"], "perod"),
+    (["--trunk-plan", "spline"], "--trunk-plan must be one of sinusoid, zmp, got 'spline'"),
+    (["--swing-ramp", "0.7"], "--swing-ramp must be in (0, 0.5], got 0.7"),
 ])
 def test_bad_input_exits_2(tmp_path, argv, message, capsys):
     assert gait_screen.main(["--out", str(tmp_path / "x"), *argv]) == 2
