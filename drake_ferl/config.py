@@ -547,6 +547,9 @@ class TrainConfig:
     init_from: str | None = None  # warm start: a run folder (or model .zip) whose weights and
     # observation statistics start this run, e.g. a flat-ground walker fine-tuned with pushes;
     # from another weight w, the action head is rescaled to keep w * a (train.keep_commands)
+    init_reset_std: bool = False  # with init_from: the action std starts at exp(ppo.log_std_init)
+    # instead of the source's (a flat-ground walker's learned std, about 0.37, trips the robot
+    # under pushes more than the pushes do; the stairs walker learned at std 0.018)
 
     def __post_init__(self) -> None:
         _require(self.timesteps >= 1, f"timesteps must be >= 1, got {self.timesteps}")
@@ -561,6 +564,9 @@ class TrainConfig:
                  or self.env.perturbation.force_min <= self.push_curriculum.start_force_max,
                  f"push_curriculum.start_force_max ({self.push_curriculum.start_force_max} N) "
                  f"must be >= env.perturbation.force_min ({self.env.perturbation.force_min} N)")
+        _require(not self.init_reset_std or self.init_from is not None,
+                 "init_reset_std needs init_from (a run without a warm start starts at "
+                 "ppo.log_std_init anyway)")
         stairs = self.stairs_curriculum
         _require(not stairs.enabled or (self.env.task == "stairs" and self.env.end_at_top),
                  "stairs_curriculum.enabled needs env.task: stairs and env.end_at_top")

@@ -174,6 +174,11 @@ def warm_start(config: TrainConfig, run_dir: Path):
     source, target = _source_action_weight(config, model_path), config.scenario.control.action_weight
     if source > 0 and target > 0 and source != target:
         keep_commands(model.policy, source / target)
+    if config.init_reset_std:
+        import torch
+
+        with torch.no_grad():
+            model.policy.log_std.fill_(config.ppo.log_std_init)
     loaded.training = True
     loaded.norm_obs, loaded.norm_reward = (config.ppo.normalize_observations,
                                            config.ppo.normalize_rewards)

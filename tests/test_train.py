@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import signal
 import subprocess
@@ -274,6 +275,32 @@ def test_warm_start_into_another_weight_keeps_the_corrections(tmp_path, small_co
     assert torch.allclose(0.4 * new_std, 0.2 * old_std, atol=1e-6)
     hidden = "mlp_extractor.policy_net.0.weight"  # the rest of the network is copied as it is
     assert torch.equal(model.policy.state_dict()[hidden], old.state_dict()[hidden])
+
+
+def test_warm_start_can_reset_the_exploration_std(tmp_path, small_config, capsys):
+    """init_reset_std: the source's weights, but the action std of ppo.log_std_init."""
+    import torch
+    from stable_baselines3 import PPO
+
+    source = tmp_path / "source"
+    assert train.main(["--timesteps", "64", "--n-envs", "1", "--config", str(small_config),
+                       "--run-dir", str(source)]) == 0
+    config = train.resolve_config(train._parser().parse_args(
+        ["--config", str(small_config), "--n-envs", "1", "--init-from", str(source)]))
+    config = dataclasses.replace(config, init_reset_std=True,
+                                 ppo=dataclasses.replace(config.ppo, log_std_init=-4.0))
+    venv, model = train.warm_start(config, tmp_path / "target")
+    venv.close()
+    old = PPO.load(source / "model.zip", device="cpu").policy.state_dict()
+    new = model.policy.state_dict()
+    assert not torch.allclose(old["log_std"], new["log_std"])
+    assert torch.allclose(new["log_std"], torch.full_like(new["log_std"], -4.0))
+    for name in ("action_net.weight", "mlp_extractor.policy_net.0.weight"):
+        assert torch.equal(new[name], old[name]), name
+    bad = small_config.parent / "bad.yaml"
+    bad.write_text(small_config.read_text() + "init_reset_std: true\n")
+    assert train.main(["--config", str(bad), "--run-dir", str(tmp_path / "b")]) == 2
+    assert "init_reset_std needs init_from" in capsys.readouterr().err
 
 
 def test_warm_start_adding_the_phase_observation_keeps_actions_and_values(tmp_path, small_config):
