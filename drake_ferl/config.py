@@ -471,6 +471,12 @@ class PPOConfig:
     target_kl: float | None = None  # not in Table I: stop an update's epochs early when the
     # approximate KL to the old policy passes 1.5 * target_kl (SB3); None = never
     torch_threads: int = 2
+    # Exploration noise in time (not in Table I). 0: SB3's, white, drawn anew every control
+    # step. > 0 s: each env's noise is an Ornstein-Uhlenbeck process of unit variance with this
+    # correlation time, times the policy's std, so that a deviation persists over part of a
+    # step (white noise at 50 Hz is mostly filtered out by the servos); every action keeps the
+    # marginal N(mean, std^2) that PPO's ratios use (drake_ferl.rollout_workers).
+    noise_correlation_time: float = 0.0
 
     def __post_init__(self) -> None:
         for name in ("buffer_size", "batch_size", "n_epochs", "hidden_units", "hidden_layers",
@@ -480,6 +486,8 @@ class PPOConfig:
         _require(0 < self.gamma <= 1, f"ppo.gamma must be in (0, 1], got {self.gamma}")
         _require(self.target_kl is None or self.target_kl > 0,
                  f"ppo.target_kl must be > 0 or null, got {self.target_kl}")
+        _require(self.noise_correlation_time >= 0,
+                 f"ppo.noise_correlation_time must be >= 0 s, got {self.noise_correlation_time}")
 
 
 def _check_curriculum(section: str, start_name: str, start: float, step: float,

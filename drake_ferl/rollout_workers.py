@@ -13,7 +13,8 @@ observations during a rollout are the run's statistics at the start of the rollo
 env's own observations so far (SB3 adds every env's). After the rollout the run's statistics
 take in every observation, in env order, so they end where SB3's would. Each env keeps its own
 action-noise generator, seeded from the run's seed and the env's index, so a run is
-reproducible for a given seed, ``n_envs`` and worker count.
+reproducible for a given seed, ``n_envs`` and worker count. With
+``ppo.noise_correlation_time`` the noise is correlated in time (``next_noise``).
 
 ``WorkerVecEnv`` is the vector env the PPO model sees (reset, ``env_method``, ``get_attr``; its
 ``step`` is refused) and ``collect`` is what ``drake_ferl.ppo.RolloutPPO`` calls instead of
@@ -103,6 +104,23 @@ def _add_one(rms: RunningMeanStd, x: np.ndarray) -> None:
     rms.count = total
 
 
+def noise_keep(correlation_time: float, control_period: float) -> float:
+    """How much of its last value an Ornstein-Uhlenbeck noise keeps per control step:
+    exp(-control_period / correlation_time), 0 (white noise) for a correlation time of 0."""
+    return math.exp(-control_period / correlation_time) if correlation_time > 0 else 0.0
+
+
+def next_noise(rng: np.random.Generator, previous: np.ndarray | None, size: int,
+               keep: float) -> np.ndarray:
+    """The next unit-variance exploration noise of one env: white (``keep`` 0, or at an
+    episode's first step, ``previous`` None), else keep * previous + sqrt(1 - keep^2) * fresh,
+    an AR(1) process whose every value is still N(0, 1) and whose lag-k correlation is keep^k."""
+    fresh = rng.standard_normal(size, np.float32)
+    if keep == 0.0 or previous is None:
+        return fresh
+    return (keep * previous + math.sqrt(1.0 - keep * keep) * fresh).astype(np.float32)
+
+
 def make_env(config: TrainConfig):
     """One env of a training run (picklable as a factory: `functools.partial(make_env, c)`)."""
     from drake_ferl.env import KHR3HVEnv
@@ -117,12 +135,21 @@ class _EnvSlot:
         self.env = make_env(config)
         self.index = index
         self.noise = np.random.default_rng([config.seed, index, 7541])
+        self.noise_keep = noise_keep(config.ppo.noise_correlation_time,
+                                     config.scenario.sim.control_period)
+        self.last_noise: np.ndarray | None = None  # None: the episode's first step
         self.reset_seed: int | None = config.seed + index  # SB3 seeds env i with seed + i
         self.raw_obs: np.ndarray | None = None
         self.obs: np.ndarray | None = None  # normalised, the policy's next input
         self.episode_start = True
         self.episode_return = 0.0
         self.episode_length = 0
+
+    def draw_noise(self, size: int) -> np.ndarray:
+        """This step's unit-variance action noise (``next_noise``), fresh at an episode's start."""
+        previous = None if self.episode_start else self.last_noise
+        self.last_noise = next_noise(self.noise, previous, size, self.noise_keep)
+        return self.last_noise
 
     def reset(self) -> np.ndarray:
         obs, _ = self.env.reset(seed=self.reset_seed)
@@ -195,8 +222,7 @@ class RolloutWorker:
         for t in range(n_steps):
             obs = np.stack([slot.obs for slot in self.slots])
             mean = self._mean_action(obs)
-            noise = np.stack([slot.noise.standard_normal(mean.shape[1], np.float32)
-                              for slot in self.slots])
+            noise = np.stack([slot.draw_noise(mean.shape[1]) for slot in self.slots])
             action = mean + std * noise
             # Normal(mean, std).log_prob, summed over the joints, as SB3's DiagGaussian does
             log_prob = (-0.5 * np.square(noise)).sum(axis=1) - log_std_sum - LOG_SQRT_2PI * len(std)

@@ -13,7 +13,7 @@ from stable_baselines3.common.running_mean_std import RunningMeanStd
 from drake_ferl.config import TrainConfig
 from drake_ferl.config_io import from_dict
 from drake_ferl.env import KHR3HVEnv
-from drake_ferl.rollout_workers import WorkerError, _add_one
+from drake_ferl.rollout_workers import WorkerError, _add_one, next_noise, noise_keep
 from drake_ferl.train import build_model, build_vec_env
 
 # 0.3 s episodes (15 steps): a 40-step rollout ends, truncates and restarts episodes.
@@ -109,6 +109,52 @@ def test_buffer_holds_sb3s_log_probs_values_and_bootstraps(tmp_path):
             expected[t, k] += config.ppo.gamma * value
         np.testing.assert_allclose(buffer.rewards, expected, rtol=1e-6)
         assert model.num_timesteps == config.n_steps * config.n_envs
+    finally:
+        venv.close()
+
+
+def test_correlated_noise_is_unit_normal_with_the_asked_correlation():
+    assert noise_keep(0.0, 0.02) == 0.0
+    keep = noise_keep(0.1, 0.02)
+    assert keep == pytest.approx(np.exp(-0.2))
+    rng, again = np.random.default_rng(3), np.random.default_rng(3)
+    white = next_noise(rng, np.ones(4, np.float32), 4, 0.0)  # white: the fresh draw alone
+    np.testing.assert_array_equal(white, again.standard_normal(4, np.float32))
+    x, series = None, []
+    for _ in range(40000):
+        x = next_noise(rng, x, 2, keep)
+        series.append(x)
+    series = np.array(series)
+    assert series.mean() == pytest.approx(0.0, abs=0.05)
+    assert series.std() == pytest.approx(1.0, abs=0.03)
+    for lag in (1, 5):
+        corr = np.corrcoef(series[:-lag, 0], series[lag:, 0])[0, 1]
+        assert corr == pytest.approx(keep ** lag, abs=0.02)
+
+
+def test_a_rollout_with_correlated_noise_keeps_sb3s_log_probs(tmp_path):
+    """ppo.noise_correlation_time: the actions' deviations from the mean, over the std, follow
+    the AR(1) process within each episode (fresh at each episode's start), and the buffer's
+    log-probabilities are still the policy's own for the stored actions."""
+    config = small_config(ppo={**SMALL["ppo"], "noise_correlation_time": 0.2})
+    model, venv, rollout, _, _ = collect(config, tmp_path)
+    try:
+        buffer = model.rollout_buffer
+        obs = torch.as_tensor(buffer.observations.reshape(-1, buffer.observations.shape[-1]))
+        actions = torch.as_tensor(buffer.actions.reshape(-1, 10))
+        with torch.no_grad():
+            _, log_prob, _ = model.policy.evaluate_actions(obs, actions)
+            mean = model.policy.get_distribution(obs).distribution.mean.numpy()
+        np.testing.assert_allclose(buffer.log_probs.ravel(), log_prob.numpy(), atol=1e-4)
+        std = np.exp(model.policy.log_std.detach().numpy())
+        z = ((buffer.actions.reshape(-1, 10) - mean) / std).reshape(config.n_steps, 2, 10)
+        keep = noise_keep(0.2, config.scenario.sim.control_period)
+        starts = buffer.episode_starts.astype(bool)
+        pairs = [(z[t - 1, k], z[t, k]) for t in range(1, config.n_steps) for k in range(2)
+                 if not starts[t, k]]
+        previous, current = (np.concatenate(p) for p in zip(*pairs, strict=True))
+        corr = np.corrcoef(previous, current)[0, 1]
+        assert corr == pytest.approx(keep, abs=0.08)  # white noise would give about 0
     finally:
         venv.close()
 
