@@ -3,6 +3,7 @@ actions (zero mean), as PPO's initial policy does: a feasible gait with thin mar
 alone and still fall under the initial exploration, and then training starts from falls.
 
 Usage: python scripts/walk_under_noise.py GAIT.yaml STD [--episodes N] [--seed S]
+           [--correlation-time TAU]   (noise correlated in time, as ppo.noise_correlation_time)
        python scripts/walk_under_noise.py --screen DIR STD   (every walker of a gait_screen
        folder, fastest first, one JSON line each)
 """
@@ -21,19 +22,23 @@ import numpy as np
 from drake_ferl.config import GaitConfig, Scenario
 from drake_ferl.config_io import load_config
 from drake_ferl.env import KHR3HVEnv
+from drake_ferl.rollout_workers import next_noise, noise_keep
 
 
-def noisy_episodes(gait: GaitConfig, std: float, episodes: int, seed: int
-                   ) -> list[tuple[float, bool]]:
+def noisy_episodes(gait: GaitConfig, std: float, episodes: int, seed: int,
+                   correlation_time: float = 0.0) -> list[tuple[float, bool]]:
     """(seconds walked, fell) of each episode, the env reset from seeds 100, 101, ..."""
     env = KHR3HVEnv(scenario=Scenario(gait=gait))
     rng = np.random.default_rng(seed)
+    keep = noise_keep(correlation_time, env.control_period)
+    size = env.action_space.shape[0]
     results = []
     for episode in range(episodes):
         env.reset(seed=100 + episode)
-        steps, fell = 0, False
+        steps, fell, noise = 0, False, None
         while True:
-            action = np.clip(rng.normal(0.0, std, env.action_space.shape), -1, 1)
+            noise = next_noise(rng, noise, size, keep)
+            action = np.clip(std * noise, -1, 1)
             _, _, fell, truncated, _ = env.step(action.astype(np.float32))
             steps += 1
             if fell or truncated:
@@ -52,8 +57,17 @@ def screen_walkers(folder: Path) -> list[tuple[int, float, GaitConfig]]:
         rows = {int(r["index"]): r for r in csv.DictReader(stream)}
     names = [f.name for f in dataclasses.fields(GaitConfig)]
     walkers = json.loads((folder / "walkers.json").read_text())["walkers"]
+
+    def value(text: str) -> float | str | None:  # the CSV's numbers, names and empty cells
+        if text == "":
+            return None
+        try:
+            return float(text)
+        except ValueError:
+            return text
+
     return [(w["index"], w["nominal_speed"],
-             GaitConfig(**{k: float(rows[w["index"]][k]) for k in names}))
+             GaitConfig(**{k: value(rows[w["index"]][k]) for k in names if k in rows[w["index"]]}))
             for w in sorted(walkers, key=lambda w: -w["nominal_speed"])]
 
 
@@ -64,20 +78,26 @@ def main() -> None:
     parser.add_argument("--screen", action="store_true", help="GAIT is a gait_screen folder")
     parser.add_argument("--episodes", type=int, default=4)
     parser.add_argument("--seed", type=int, default=0, help="noise seed; episodes from 100 + i")
+    parser.add_argument("--correlation-time", type=float, default=0.0,
+                        help="s; 0 (default): white noise")
     args = parser.parse_args()
-    if args.std < 0 or args.episodes < 1:
-        parser.error(f"std must be >= 0 and episodes >= 1, got {args.std} and {args.episodes}")
+    if args.std < 0 or args.episodes < 1 or args.correlation_time < 0:
+        parser.error(f"std and --correlation-time must be >= 0 and episodes >= 1, got "
+                     f"{args.std}, {args.correlation_time} and {args.episodes}")
     if args.screen:
         for index, speed, gait in screen_walkers(Path(args.gait)):
-            results = noisy_episodes(gait, args.std, args.episodes, args.seed)
+            results = noisy_episodes(gait, args.std, args.episodes, args.seed,
+                                     args.correlation_time)
             print(json.dumps({"index": index, "nominal_speed": speed, "std": args.std,
+                              "correlation_time": args.correlation_time,
                               "seconds": [s for s, _ in results],
                               "fell": [f for _, f in results]}), flush=True)
         return
     gait = load_config(GaitConfig, args.gait)
-    for episode, (seconds, fell) in enumerate(noisy_episodes(gait, args.std, args.episodes,
-                                                              args.seed)):
-        print(f"std {args.std}: episode {episode} lasted {seconds:.1f} s, fell {fell}")
+    results = noisy_episodes(gait, args.std, args.episodes, args.seed, args.correlation_time)
+    for episode, (seconds, fell) in enumerate(results):
+        print(f"std {args.std}, correlation time {args.correlation_time:g} s: episode "
+              f"{episode} lasted {seconds:.1f} s, fell {fell}")
 
 
 if __name__ == "__main__":
