@@ -205,6 +205,11 @@ class SimConfig:
     terrain: str = "flat"  # flat or stairs
     stairs: StairsConfig = dataclasses.field(default_factory=StairsConfig)
     sdf: str = DEFAULT_SDF_NAME  # robot model: a file in the package's sdf/, or a path
+    # The servo model. False (the paper's, Unity's and the default): Drake's joint PD with an
+    # effort limit, which caps torque but not speed. True (a variant): the same PD held to a
+    # DC servo's torque-speed line, the driving torque falling to zero at effort / kd
+    # (7.63 rad/s; the servo's rated 7.48), systems/servo_limit.py.
+    servo_torque_speed: bool = False
 
     @property
     def sdf_path(self) -> Path:
@@ -581,6 +586,9 @@ class TrainConfig:
         _require(not stairs.enabled or stairs.start_rise <= self.scenario.sim.stairs.rise,
                  f"stairs_curriculum.start_rise ({stairs.start_rise} m) must be <= "
                  f"scenario.sim.stairs.rise ({self.scenario.sim.stairs.rise} m)")
+        _require(not (self.env.randomization.enabled and self.scenario.sim.servo_torque_speed),
+                 "env.randomization changes the servos' gains, which sim.servo_torque_speed "
+                 "reads once: use one or the other")
         _require(self.ppo.buffer_size % self.n_envs == 0,
                  f"ppo.buffer_size ({self.ppo.buffer_size}) must be a multiple of n_envs "
                  f"({self.n_envs})")

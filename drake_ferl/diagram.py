@@ -41,6 +41,7 @@ from drake_ferl.systems.observer import ObservationSystem
 from drake_ferl.systems.policy import PolicyFn, PolicySystem
 from drake_ferl.systems.pusher import Pusher
 from drake_ferl.systems.reference import ReferenceGaitSystem
+from drake_ferl.systems.servo_limit import TorqueSpeedServo
 from drake_ferl.terrain import add_terrain, ground_height
 
 ACTION_SOURCES = ("port", "policy", "zero")
@@ -127,7 +128,15 @@ def build_diagram(scenario: Scenario, *, action_source: str = "port",
     adder = builder.AddNamedSystem("weighted_adder", WeightedAdder(
         span=robot.span(control.span_fraction), lower=robot.lower, upper=robot.upper,
         weight=control.weight, reference=control.reference))
-    builder.Connect(adder.desired_state_port, plant.get_desired_state_input_port(model))
+    if sim.servo_torque_speed:
+        servo = builder.AddNamedSystem("torque_speed_servo",
+                                       TorqueSpeedServo(plant, model, robot.joint_names))
+        builder.Connect(adder.desired_state_port, servo.desired_state_port)
+        builder.Connect(plant.get_state_output_port(), servo.plant_state_port)
+        builder.Connect(servo.limited_desired_state_port,
+                        plant.get_desired_state_input_port(model))
+    else:
+        builder.Connect(adder.desired_state_port, plant.get_desired_state_input_port(model))
 
     reference = None
     if control.reference:

@@ -156,6 +156,11 @@ class MujocoEpisodes:
         names = list(self.ferl.robot.joint_names)
         self.actuator_joint = np.array([names.index(n) for n in order])  # our joint per actuator
         self.kd_over_kp = np.array([gains[n].kd / gains[n].kp for n in order])
+        # sim.servo_torque_speed: the control held within effort / kp of the joint's position,
+        # as systems/servo_limit.py holds Drake's (MuJoCo's actuator is the same PD)
+        self.error_limit = (np.array([gains[n].effort / gains[n].kp for n in order])
+                            if scenario.sim.servo_torque_speed else None)
+        self.actuator_qpos = self.model.jnt_qposadr[self.model.actuator_trnid[:, 0]]
         self.trunk = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, TRUNK_BODY)
         self.size = self.ferl.plant.num_positions() + self.ferl.plant.num_velocities()
 
@@ -170,6 +175,14 @@ class MujocoEpisodes:
         q_cmd = self.ferl.adder.command(q_ref, action)
         i = self.actuator_joint
         return q_cmd[i] + self.kd_over_kp * v_ref[i]
+
+    def _servo_control(self, ctrl: np.ndarray) -> np.ndarray:
+        """The control sent at this plant step: ``ctrl``, or with the torque-speed servo the
+        position plus the position error clipped to effort / kp."""
+        if self.error_limit is None:
+            return ctrl
+        q = self.data.qpos[self.actuator_qpos]
+        return q + np.clip(ctrl - q, -self.error_limit, self.error_limit)
 
     def _observe(self, t: float, plant_state: np.ndarray) -> np.ndarray:
         obs = self.ferl.observer.observe(plant_state)
@@ -205,7 +218,7 @@ class MujocoEpisodes:
             new_ctrl = self._command(t_k, action)
             for j in range(per_control):
                 t = t_k + j * h
-                self.data.ctrl[:] = ctrl
+                self.data.ctrl[:] = self._servo_control(ctrl)
                 self.data.xfrc_applied[self.trunk, :] = 0.0
                 for push in pushes:
                     if push.time <= t + 1e-12 < push.time + push.duration:
