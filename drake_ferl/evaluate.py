@@ -104,7 +104,9 @@ def evaluate_episodes(scenario: Scenario, env: EnvConfig, *, policy=None,
                              "stairs_direction": scenario.sim.stairs.direction}
                             if env.task == "stairs" else {}),
                          **({"stairs_plan": dataclasses.asdict(scenario.control.stairs_plan)}
-                            if scenario.control.stairs_plan.enabled else {})}}
+                            if scenario.control.stairs_plan.enabled else {}),
+                         **({"servo_torque_speed": True}
+                            if scenario.sim.servo_torque_speed else {})}}
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -133,6 +135,9 @@ def _parser() -> argparse.ArgumentParser:
                         f"{StairsConfig().rise})")
     p.add_argument("--descend", action="store_true",
                    help="on the stairs task: the same flight going down (from a platform)")
+    p.add_argument("--torque-speed-servo", action="store_true",
+                   help="the servos held to their torque-speed line (sim.servo_torque_speed, a "
+                        "variant), whatever the run trained on")
     p.add_argument("--html", type=Path, help="Meshcat replay of the first episode")
     p.add_argument("--json", type=Path, help="write the per-episode records and their means")
     return p
@@ -156,8 +161,9 @@ def _evaluate(args: argparse.Namespace) -> int:
         scenario = reference_scenario(args.gait, args.capture_step, args.stairs_plan)
         env = with_overrides(EnvConfig(), task=args.task)
     elif args.checkpoints:
-        if args.rise is not None or args.descend:
-            raise UsageError("--rise and --descend do not go with --checkpoints")
+        if args.rise is not None or args.descend or args.torque_speed_servo:
+            raise UsageError("--rise, --descend and --torque-speed-servo do not go with "
+                             "--checkpoints")
         return _evaluate_checkpoints(args, settings)
     else:
         from drake_ferl.policy_io import load_policy
@@ -169,6 +175,9 @@ def _evaluate(args: argparse.Namespace) -> int:
     if args.rise is not None or args.descend:
         scenario = with_stairs(scenario, env.task, args.rise, "down" if args.descend else None)
     env = with_pushes(env, args.perturb, args.force_range)
+    if args.torque_speed_servo:
+        scenario = dataclasses.replace(
+            scenario, sim=with_overrides(scenario.sim, servo_torque_speed=True))
     summary = evaluate_episodes(scenario, env, policy=policy, include_phase=include_phase,
                                 episodes=settings.episodes, seed=settings.seed, html=args.html)
     summary["settings"]["run_dir"] = str(args.run_dir) if args.run_dir else "reference-only"

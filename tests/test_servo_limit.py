@@ -4,6 +4,8 @@ walk against the servo's no-load speed, in Drake and in MuJoCo."""
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 
@@ -113,3 +115,18 @@ def test_mujoco_holds_its_servos_to_the_same_line(monkeypatch):
     result = runner.run(3.0, np.random.default_rng(0), [], UNSCORED)
     assert not result["fell"]
     assert max(speeds[20:]) < EFFORT / KD
+
+
+def test_evaluate_runs_a_policy_on_the_torque_speed_servo(tmp_path, capsys):
+    from drake_ferl import evaluate
+
+    out = tmp_path / "e.json"
+    assert evaluate.main(["--reference-only", "--episodes", "1", "--torque-speed-servo",
+                          "--json", str(out)]) == 0
+    data = json.loads(out.read_text())
+    assert data["settings"]["servo_torque_speed"] is True
+    assert not data["episodes"][0]["fell"]
+    assert evaluate.main(["--reference-only", "--episodes", "1", "--json", str(out)]) == 0
+    assert "servo_torque_speed" not in json.loads(out.read_text())["settings"]
+    assert evaluate.main([str(tmp_path), "--checkpoints", "--torque-speed-servo"]) == 2
+    assert "--torque-speed-servo do not go with --checkpoints" in capsys.readouterr().err
