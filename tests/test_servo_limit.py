@@ -130,3 +130,18 @@ def test_evaluate_runs_a_policy_on_the_torque_speed_servo(tmp_path, capsys):
     assert "servo_torque_speed" not in json.loads(out.read_text())["settings"]
     assert evaluate.main([str(tmp_path), "--checkpoints", "--torque-speed-servo"]) == 2
     assert "--torque-speed-servo do not go with --checkpoints" in capsys.readouterr().err
+
+
+def test_montecarlo_runs_every_policy_on_the_servo_and_resumes_so(tmp_path):
+    from drake_ferl.montecarlo.command import main
+    from drake_ferl.montecarlo.settings import PolicySpec
+    from drake_ferl.montecarlo.trials import policy_scenario
+
+    assert policy_scenario(PolicySpec("reference", torque_speed_servo=True)).sim.servo_torque_speed
+    assert not policy_scenario(PolicySpec("reference")).sim.servo_torque_speed
+    out = tmp_path / "mc"
+    args = ["--reference-only", "--trials", "2", "--horizon", "1.5", "--workers", "1"]
+    assert main([*args, "--torque-speed-servo", "--out", str(out)]) == 0
+    assert json.loads((out / "settings.json").read_text())["torque_speed_servo"] is True
+    assert main([*args, "--resume", "--out", str(out)]) == 0  # the stored setting holds
+    assert json.loads((out / "settings.json").read_text())["torque_speed_servo"] is True

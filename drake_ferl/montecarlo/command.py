@@ -5,7 +5,8 @@ Usage::
     python -m drake_ferl.montecarlo [RUN_DIR ...] [--reference-only] --out DIR
         [--trials N] [--seed S] [--force-range MIN MAX] [--duration MIN [MAX]]
         [--pushes-per-cycle MIN [MAX]] [--directions D [D ...]] [--horizon SECONDS]
-        [--recover-tilt DEG] [--workers N] [--backend {local,ray}] [--address ADDR]
+        [--recover-tilt DEG] [--torque-speed-servo] [--workers N] [--backend {local,ray}]
+        [--address ADDR]
         [--resume | --force] [--replay INDEX [--html FILE]]
 
 The trial design, the seeding and the output files are described in ``drake_ferl.montecarlo``.
@@ -91,6 +92,9 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--workers", type=int, help=f"worker processes (default {d.workers})")
     p.add_argument("--backend", choices=BACKENDS, help=f"default {d.backend}")
     p.add_argument("--address", help="with --backend ray: the cluster (default: start Ray locally)")
+    p.add_argument("--torque-speed-servo", action="store_true",
+                   help="every policy on the servos' torque-speed line (sim.servo_torque_speed, "
+                        "a variant), whatever it trained on")
     p.add_argument("--impulse-bins", type=int, help=f"default {d.impulse_bins}")
     p.add_argument("--phase-bins", type=int, help=f"default {d.phase_bins}")
     mode = p.add_mutually_exclusive_group()
@@ -122,7 +126,8 @@ def _settings(args: argparse.Namespace, base: MonteCarloConfig) -> MonteCarloCon
         pushes_min=pushes[0] if pushes else None, pushes_max=pushes[1] if pushes else None,
         directions=tuple(args.directions) if args.directions else None,
         horizon=args.horizon, recover_tilt=args.recover_tilt, workers=args.workers,
-        backend=args.backend, impulse_bins=args.impulse_bins, phase_bins=args.phase_bins)
+        backend=args.backend, impulse_bins=args.impulse_bins, phase_bins=args.phase_bins,
+        torque_speed_servo=True if args.torque_speed_servo else None)
 
 
 def _stored_settings(out: Path | None) -> MonteCarloConfig | None:
@@ -255,6 +260,8 @@ def _montecarlo(args: argparse.Namespace) -> int:
     policies = _policies(args)
     stored = _stored_settings(args.out) if (args.resume or args.replay is not None) else None
     settings = _settings(args, stored or MonteCarloConfig())
+    policies = [dataclasses.replace(p, torque_speed_servo=settings.torque_speed_servo)
+                for p in policies]
     for policy in policies:
         _validate_policy(policy, settings)
     if args.html is not None and args.replay is None:

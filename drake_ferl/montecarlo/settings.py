@@ -38,6 +38,7 @@ class MonteCarloConfig:
     backend: str = "local"  # local (process pool) or ray
     impulse_bins: int = 8  # summary bins over the impulse range
     phase_bins: int = 8  # summary bins over the gait phase [0, 1)
+    torque_speed_servo: bool = False  # every policy on the servo's torque-speed line (a variant)
 
     def __post_init__(self) -> None:
         def require(condition: bool, message: str) -> None:
@@ -83,7 +84,7 @@ class MonteCarloConfig:
 
 # Fields that define what trial i is: a resumed run must keep them.
 TRIAL_FIELDS = ("seed", "force_min", "force_max", "duration_min", "duration_max", "pushes_min",
-                "pushes_max", "directions", "horizon", "recover_tilt")
+                "pushes_max", "directions", "horizon", "recover_tilt", "torque_speed_servo")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -94,3 +95,4 @@ class PolicySpec:
     run_dir: str | None = None  # None: the reference gait alone (w = 0)
     gait: str | None = None  # the reference's gait YAML (None: the GaitConfig defaults)
     capture_step: bool = False  # the reference alone with capture-point footholds (a variant)
+    torque_speed_servo: bool = False  # sim.servo_torque_speed on, whatever the run trained on

@@ -58,14 +58,21 @@ def policy_scenario(policy: PolicySpec) -> Scenario:
     from drake_ferl.evaluate import reference_scenario, run_env_config, scenario_for_task
 
     if policy.run_dir is None:
-        return reference_scenario(policy.gait, policy.capture_step)
-    from drake_ferl.policy_io import CONFIG_FILE, read_run_config
+        scenario = reference_scenario(policy.gait, policy.capture_step)
+    else:
+        from drake_ferl.policy_io import CONFIG_FILE, read_run_config
 
-    try:
-        scenario = from_dict(Scenario, read_run_config(Path(policy.run_dir))["scenario"], "scenario")
-    except ConfigError as error:
-        raise UsageError(f"{Path(policy.run_dir) / CONFIG_FILE}: {error}") from None
-    return scenario_for_task(scenario, run_env_config(Path(policy.run_dir), perturb=None).task)
+        try:
+            scenario = from_dict(Scenario, read_run_config(Path(policy.run_dir))["scenario"],
+                                 "scenario")
+        except ConfigError as error:
+            raise UsageError(f"{Path(policy.run_dir) / CONFIG_FILE}: {error}") from None
+        scenario = scenario_for_task(scenario,
+                                     run_env_config(Path(policy.run_dir), perturb=None).task)
+    if policy.torque_speed_servo:
+        scenario = dataclasses.replace(
+            scenario, sim=dataclasses.replace(scenario.sim, servo_torque_speed=True))
+    return scenario
 
 
 def build_simulation(policy: PolicySpec, meshcat=None) -> TrialSimulation:
