@@ -204,8 +204,10 @@ def _main(args: argparse.Namespace) -> int:
         return 1
     best = result["best"]
     lines = [f"# {command}", f"# screen draw #{best['index']}: nominal {best['nominal_speed']:.4f} m/s"]
-    lines += [f"{k}: {v}" for k, v in best["gait"].items()]
-    atomic_write_bytes(out / "best.yaml", ("\n".join(lines) + "\n").encode())
+    import yaml
+
+    body = yaml.safe_dump(best["gait"], sort_keys=False)  # null, not Python's None
+    atomic_write_bytes(out / "best.yaml", ("\n".join(lines) + "\n" + body).encode())
     print(f"best: #{best['index']}, {best['nominal_speed']:.3f} m/s -> {out / 'best.yaml'}")
     return 0
 

@@ -354,7 +354,9 @@ def test_bad_arguments_raise(model):
 # --- the command line ------------------------------------------------------------------------
 
 def _write_gait(path, fields: dict) -> str:
-    path.write_text("".join(f"{k}: {v}\n" for k, v in fields.items()))
+    import yaml
+
+    path.write_text(yaml.safe_dump(fields))
     return str(path)
 
 
