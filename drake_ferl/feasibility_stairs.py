@@ -21,6 +21,9 @@ Checks (each a ``checks.Check``, in the report beside the cycle's six):
 - ``edge_clearance``: over every riser edge that a swinging sole crosses, its lowest point
   clears the edge's top by ``clearance`` (default 5 mm). Margin (mm): the lowest clearance
   less that.
+- ``stairs_joint_rates``: the joint references' rates over the whole flight (central
+  differences) under each joint's SDF velocity limit, the servo's speed, as the cycle's
+  ``joint_rates`` holds the flat cycle. Margin (rad/s).
 - ``stairs_effort``: Drake's whole-body inverse dynamics of the flight's motion (velocities
   and accelerations by central differences; the least-torque split of the ground wrenches in
   double support, as the cycle's ``effort``), joint torques under the SDF's effort limit
@@ -240,13 +243,49 @@ class StairsEffort(Check):
                 f"{x['limit']:.3f}) at {check.worst_time:.3f} s ({check.where})")
 
 
+class StairsJointRates(Check):
+    """|qdot_ref| over the whole flight stays under each joint's SDF velocity limit (the
+    servo's speed), as ``joint_rates`` holds the flat cycle to it. Margin in rad/s."""
+
+    name, unit = "stairs_joint_rates", "rad/s"
+
+    def run(self, motion: FlightMotion, robot: RobotModel) -> CheckResult:
+        rates = flight_joint_rates(motion)
+        window = motion.reachable.all(axis=1)
+        window[:2] = window[-2:] = False  # one-sided differences at the ends
+        limit = robot.velocity_limit
+        slack = limit - np.abs(rates[window])
+        i, j = np.unravel_index(int(np.argmin(slack)), slack.shape)
+        joint = robot.joint_names[j]
+        peak = np.abs(rates[window]).max(axis=0)
+        return self.result(slack[i, j] >= 0, float(slack[i, j]), float(motion.time[window][i]),
+                           None, joint, peak=float(abs(rates[window][i, j])),
+                           limit=float(limit[j]), worst_joint=joint,
+                           samples_over=int((np.abs(rates[window]) > limit).any(axis=1).sum()),
+                           peak_per_joint=dict(zip(robot.joint_names, peak.tolist(),
+                                                   strict=True)))
+
+    @staticmethod
+    def describe_result(check: CheckResult) -> str:
+        x = check.extra
+        return (f"margin {check.worst_margin:.2f} rad/s (|qdot| {x['peak']:.2f} of "
+                f"{x['limit']:.2f}) at {check.worst_time:.3f} s ({check.where}); "
+                f"{x['samples_over']} samples over")
+
+
+def flight_joint_rates(motion: FlightMotion) -> np.ndarray:
+    """Joint reference rates (N, 10) of the motion, by central differences (rad/s)."""
+    return np.gradient(motion.q, float(motion.time[1] - motion.time[0]), axis=0)
+
+
 def flight_torques(motion: FlightMotion, model: WholeBodyModel) -> tuple[np.ndarray, np.ndarray]:
     """Joint torques (N, 10) of the motion by Drake's inverse dynamics and the least-torque
     ground wrenches, and the samples (N,) where one standing foot is a riser higher than the
     other or the trunk's height changes."""
     dt = float(motion.time[1] - motion.time[0])
     q, p = motion.q, motion.p_WT
-    qdot, qddot = np.gradient(q, dt, axis=0), np.gradient(np.gradient(q, dt, axis=0), dt, axis=0)
+    qdot = flight_joint_rates(motion)
+    qddot = np.gradient(qdot, dt, axis=0)
     v = np.gradient(p, dt, axis=0)
     a = np.gradient(v, dt, axis=0)
     posed = evaluate_poses(model, p, v, a, q, qdot, qddot)
@@ -263,17 +302,18 @@ def flight_torques(motion: FlightMotion, model: WholeBodyModel) -> tuple[np.ndar
 def check_stairs(gait: GaitConfig, plan: StairsPlanConfig, sim: SimConfig,
                  model: WholeBodyModel, clearance: float = DEFAULT_CLEARANCE
                  ) -> dict[str, CheckResult]:
-    """The four stairs checks of ``gait`` (with ``plan``) on ``sim``'s flight."""
+    """The five stairs checks of ``gait`` (with ``plan``) on ``sim``'s flight."""
     robot = model.robot
     motion = flight_motion(gait, plan, sim, robot)
     checks = {StairsReach.name: StairsReach().run(motion)}
     if not checks[StairsReach.name].feasible:
         reason = "some ankle targets of the flight are out of reach (see stairs_reach)"
-        for cls in (Footholds, EdgeClearance, StairsEffort):
+        for cls in (Footholds, EdgeClearance, StairsJointRates, StairsEffort):
             checks[cls.name] = cls.not_evaluated(reason)
         return checks
     checks[Footholds.name] = Footholds().run(motion)
     checks[EdgeClearance.name] = EdgeClearance(clearance).run(motion)
+    checks[StairsJointRates.name] = StairsJointRates().run(motion, robot)
     if plan.enabled:
         effort_motion, note = motion, ""
     else:

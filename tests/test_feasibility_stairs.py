@@ -83,6 +83,36 @@ def test_the_foothold_plan_puts_every_sole_on_a_tread(model, motion):
     assert checks["stairs_effort"].evaluated
 
 
+def test_the_flights_joint_rates_are_the_flat_cycles_on_level_feet(model, robot):
+    """Without the stairs plan the feet never leave the flat gait's paths, so the flight's
+    peak rates after the start-up ramp are the flat cycle's (``joint_rates``), sampled apart."""
+    from drake_ferl.feasibility import check_gait
+    from drake_ferl.feasibility_stairs import StairsJointRates
+
+    gait = GaitConfig()
+    flat = check_gait(gait, robot, 400, model=model).checks["joint_rates"]
+    flight = StairsJointRates().run(flight_motion(gait, StairsPlanConfig(), STAIRS, robot), robot)
+    assert flight.extra["peak"] == pytest.approx(flat.extra["peak"], rel=0.01)
+    assert flight.feasible == flat.feasible
+
+
+def test_the_stairs_reference_climbs_faster_than_the_servo_can():
+    """The shipped stairs reference (the soft-landing plan) passes the flat cycle's rates but
+    commands the knees at twice the servo's 7.48 rad/s on the flight: it fails here."""
+    from drake_ferl.config_io import with_overrides
+    from drake_ferl.feasibility_stairs import StairsJointRates
+    from drake_ferl.robot import load_robot
+
+    robot = load_robot()
+    gait = load_config(GaitConfig, "drake_ferl/configs/stairs_reference_gait.yaml")
+    plan = with_overrides(load_config(StairsPlanConfig, "drake_ferl/configs/stairs_soft_plan.yaml"),
+                          enabled=True)
+    check = StairsJointRates().run(flight_motion(gait, plan, SimConfig(terrain="stairs"), robot),
+                                   robot)
+    assert not check.feasible and check.extra["peak"] > 2 * 7.48 * 0.95
+    assert "knee" in check.extra["worst_joint"]
+
+
 def test_command_line_refuses_stairs_options_without_the_stairs(capsys):
     assert feasibility.main(["--rise", "0.01", "--walk-seconds", "0"]) == 2
     assert "--task stairs" in capsys.readouterr().err

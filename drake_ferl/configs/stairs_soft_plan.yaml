@@ -7,6 +7,8 @@
 # --task stairs --stairs-plan drake_ferl/configs/stairs_soft_plan.yaml` passes (the ankle's
 # peak 1.365 N m). Alone it reaches the top of the 15 mm flight 20 of 25 times (seeds
 # 7000-7009, 7100-7109, 2000-2004), the 1.3 s feasible reference 4 of 15 (7000-7009, 2000-2004).
+# Since the pass checks the flight's joint rates (stairs_joint_rates, 2026-12-18) it fails
+# them: the knees at 14.7 rad/s, twice the servo's 7.48 (analysis/REPORT.md, III-D).
 enabled: true
 speed_ratio: 0.894
 x_offset: 0.0
