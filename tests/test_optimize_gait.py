@@ -316,3 +316,14 @@ def test_a_gait_at_the_edge_of_reach_does_not_crash_the_search(model):
         assert evaluation.margins["reach"] < 0 and evaluation.worst < -1.0
     else:
         assert report.checks["reach"].worst_margin >= 0
+
+
+def test_an_unreachable_gait_with_the_zmp_trunk_plan_counts_as_out_of_reach(model):
+    """The ZMP trunk plan poses the robot when it is planned, so an out-of-reach gait raises
+    there too; the search scores it by the reach margin of its feet without the plan's shift."""
+    gait = GaitConfig(trunk_plan="zmp", step_length=0.09, period=0.6, ramp_time=0.6)
+    with pytest.raises(ValueError, match="out of reach"):
+        check_gait(gait, model=model, samples=40)
+    problem = GaitProblem(0.3, GaitConfig(), SearchSettings(), model)
+    report, evaluation = problem.evaluate_config(gait, samples=40)
+    assert report is None and evaluation.margins["reach"] < 0 and evaluation.worst < -1.0

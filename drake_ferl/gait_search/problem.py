@@ -352,8 +352,9 @@ class GaitProblem:
 
         The report is None when ``check_gait`` raised: an ankle target that is just reachable
         at every sample can be out of reach at the rates' central-difference stencil (t +- 10
-        us), and the pass's rate evaluation then raises ValueError. Such a gait counts as
-        out of reach by a hair."""
+        us), and the pass's rate evaluation then raises ValueError; with the ZMP trunk plan,
+        planning itself raises when the legs cannot reach. Such a gait counts as out of reach
+        (by its reach margin without the trunk plan's shift, when the plan cannot be made)."""
         self.evaluations += 1
         samples = samples or self.settings.samples
         try:
@@ -365,7 +366,11 @@ class GaitProblem:
     def _at_reach_edge(self, config: GaitConfig, samples: int, slack: bool) -> Evaluation:
         gait = SinusoidalGait(config, self.model.robot, validate=False)
         t = gait.sample_cycle(samples)
-        paths = gait.foot_paths(np.concatenate([t - _STENCIL, t, t + _STENCIL]))
+        times = np.concatenate([t - _STENCIL, t, t + _STENCIL])
+        try:
+            paths = gait.foot_paths(times)
+        except ValueError:  # the ZMP trunk plan poses the robot, and cannot if it is out of reach
+            paths = gait.nominal_paths(times)
         legs = self.model.robot.legs
         reach = 1e3 * min(float(reach_margin(paths.left, legs["left"]).min()),
                           float(reach_margin(paths.right, legs["right"]).min()), 0.0) - 1e-3
