@@ -350,7 +350,9 @@ def _max_speed(args, base, settings, model, command) -> int:
     print(f"bisection for the fastest feasible speed in [{low:g}, {high:g}] m/s (tolerance {tol:g})")
     search: SpeedSearch = fastest_feasible(low, high, tol, base, settings, model=model,
                                            progress=_progress)
-    tried = [{"speed": v, "feasible": ok, "worst_normalized_margin": w} for v, ok, w in search.tried]
+    tried = [{"speed": v, "feasible": ok,  # None: every gait found there was out of reach
+              "worst_normalized_margin": w if math.isfinite(w) else None}
+             for v, ok, w in search.tried]
     extra = {"mode": "max_speed", "command": command, "speed_range": [low, high], "tolerance": tol,
              "first_infeasible": search.first_infeasible, "tried": tried}
     if search.fastest is None:

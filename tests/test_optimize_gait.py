@@ -327,3 +327,22 @@ def test_an_unreachable_gait_with_the_zmp_trunk_plan_counts_as_out_of_reach(mode
     problem = GaitProblem(0.3, GaitConfig(), SearchSettings(), model)
     report, evaluation = problem.evaluate_config(gait, samples=40)
     assert report is None and evaluation.margins["reach"] < 0 and evaluation.worst < -1.0
+
+
+def test_the_bisection_counts_a_speed_out_of_reach_as_infeasible(monkeypatch):
+    """A speed at which every gait found is out of reach (optimize_at_speed raises) is an
+    infeasible speed of the bisection, not the end of the search."""
+    from types import SimpleNamespace
+
+    from drake_ferl.gait_search import speeds
+
+    def fake(v, *args, **kwargs):
+        if v > 0.25:
+            raise RuntimeError(f"check_gait failed on every gait found at {v} m/s")
+        return SimpleNamespace(feasible=v <= 0.2, worst_margin=0.2 - v, config=GaitConfig(),
+                               speed=v)
+
+    monkeypatch.setattr(speeds, "optimize_at_speed", fake)
+    search = speeds.fastest_feasible(0.1, 0.4, 0.01)
+    assert (0.4, False, -math.inf) in search.tried
+    assert 0.19 <= search.fastest.speed <= 0.2 < search.first_infeasible <= 0.21

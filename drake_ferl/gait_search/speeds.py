@@ -53,27 +53,31 @@ def fastest_feasible(low: float, high: float, tol: float = 0.005, base: GaitConf
     tried: list[tuple[float, bool, float]] = []
     warm: list[GaitConfig] = []
 
-    def feasible_at(v: float) -> OptimizationResult:
-        r = optimize_at_speed(v, base, settings, model=model, warm_starts=warm[:2],
-                              maximise_margins=False)
+    def feasible_at(v: float) -> bool:
+        try:
+            r = optimize_at_speed(v, base, settings, model=model, warm_starts=warm[:2],
+                                  maximise_margins=False)
+        except RuntimeError:  # every gait found at v is out of reach: v is infeasible
+            tried.append((v, False, -math.inf))
+            return False
         tried.append((v, r.feasible, r.worst_margin))
         if r.feasible:
             warm.insert(0, r.config)
         if progress is not None:
             progress(r)
-        return r
+        return r.feasible
 
-    if not feasible_at(low).feasible:
+    if not feasible_at(low):
         return SpeedSearch(None, low, tuple(tried))
     lo, hi = low, high
     first_infeasible: float | None = None
-    if feasible_at(high).feasible:
+    if feasible_at(high):
         lo = high
     else:
         first_infeasible = high
         while hi - lo > tol:
             mid = 0.5 * (lo + hi)
-            if feasible_at(mid).feasible:
+            if feasible_at(mid):
                 lo = mid
             else:
                 hi = first_infeasible = mid
