@@ -207,8 +207,8 @@ class SimConfig:
     sdf: str = DEFAULT_SDF_NAME  # robot model: a file in the package's sdf/, or a path
     # The servo model. False (the paper's, Unity's and the default): Drake's joint PD with an
     # effort limit, which caps torque but not speed. True (a variant): the same PD held to a
-    # DC servo's torque-speed line, the driving torque falling to zero at effort / kd
-    # (7.63 rad/s; the servo's rated 7.48), systems/servo_limit.py.
+    # DC servo's torque-speed line, the driving torque falling to zero at the SDF's velocity
+    # limit (the servo's no-load 7.48 rad/s), systems/servo_limit.py.
     servo_torque_speed: bool = False
 
     @property

@@ -53,6 +53,7 @@ from drake_ferl.evaluate import (
 )
 from drake_ferl.robot import TRUNK_BODY
 from drake_ferl.rollout import EpisodeRules, EpisodeTally, episode_rules, judge_step, trunk_state
+from drake_ferl.systems.servo_limit import speed_slope
 
 ENGINES = ("mujoco",)
 
@@ -156,11 +157,18 @@ class MujocoEpisodes:
         names = list(self.ferl.robot.joint_names)
         self.actuator_joint = np.array([names.index(n) for n in order])  # our joint per actuator
         self.kd_over_kp = np.array([gains[n].kd / gains[n].kp for n in order])
-        # sim.servo_torque_speed: the control held within effort / kp of the joint's position,
-        # as systems/servo_limit.py holds Drake's (MuJoCo's actuator is the same PD)
-        self.error_limit = (np.array([gains[n].effort / gains[n].kp for n in order])
-                            if scenario.sim.servo_torque_speed else None)
-        self.actuator_qpos = self.model.jnt_qposadr[self.model.actuator_trnid[:, 0]]
+        # sim.servo_torque_speed: the servos held to their torque-speed line as
+        # systems/servo_limit.py holds Drake's, at every MuJoCo step (MuJoCo's actuator force
+        # is the PD at the step's own state: explicit, so no implicit damping in beta)
+        self.servo_line = None
+        if scenario.sim.servo_torque_speed:
+            kp, kd, effort = (np.array([getattr(gains[n], k) for n in order])
+                              for k in ("kp", "kd", "effort"))
+            w0 = self.ferl.robot.velocity_limit[self.actuator_joint]
+            self.servo_line = (kp, effort / kp, speed_slope(kp, kd, effort, w0, 0.0) / kp)
+        joints = self.model.actuator_trnid[:, 0]
+        self.actuator_qpos = self.model.jnt_qposadr[joints]
+        self.actuator_dof = self.model.jnt_dofadr[joints]
         self.trunk = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, TRUNK_BODY)
         self.size = self.ferl.plant.num_positions() + self.ferl.plant.num_velocities()
 
@@ -177,12 +185,27 @@ class MujocoEpisodes:
         return q_cmd[i] + self.kd_over_kp * v_ref[i]
 
     def _servo_control(self, ctrl: np.ndarray) -> np.ndarray:
-        """The control sent at this plant step: ``ctrl``, or with the torque-speed servo the
-        position plus the position error clipped to effort / kp."""
-        if self.error_limit is None:
+        """The control sent now: ``ctrl``, or with the torque-speed servo its drive ctrl - q
+        clipped as ``servo_limit.limited_command`` clips it, at the current q and v."""
+        if self.servo_line is None:
             return ctrl
-        q = self.data.qpos[self.actuator_qpos]
-        return q + np.clip(ctrl - q, -self.error_limit, self.error_limit)
+        _, limit, slope = self.servo_line
+        q, v = self.data.qpos[self.actuator_qpos], self.data.qvel[self.actuator_dof]
+        shift = slope * v
+        return q + shift + np.clip(ctrl - q - shift, -limit, limit)
+
+    def _step(self, ctrl: np.ndarray) -> None:
+        """One Drake plant step of MuJoCo steps with the servos' control ``ctrl`` held (with
+        the torque-speed servo, clipped again at each MuJoCo step)."""
+        import mujoco
+
+        if self.servo_line is None:
+            self.data.ctrl[:] = ctrl
+            mujoco.mj_step(self.model, self.data, nstep=self.substeps)
+            return
+        for _ in range(self.substeps):
+            self.data.ctrl[:] = self._servo_control(ctrl)
+            mujoco.mj_step(self.model, self.data)
 
     def _observe(self, t: float, plant_state: np.ndarray) -> np.ndarray:
         obs = self.ferl.observer.observe(plant_state)
@@ -218,12 +241,11 @@ class MujocoEpisodes:
             new_ctrl = self._command(t_k, action)
             for j in range(per_control):
                 t = t_k + j * h
-                self.data.ctrl[:] = self._servo_control(ctrl)
                 self.data.xfrc_applied[self.trunk, :] = 0.0
                 for push in pushes:
                     if push.time <= t + 1e-12 < push.time + push.duration:
                         self.data.xfrc_applied[self.trunk, :3] += push.force
-                mujoco.mj_step(self.model, self.data, nstep=self.substeps)
+                self._step(ctrl)
                 if j == 0:
                     ctrl = new_ctrl  # from the plant step after t_k on
             plant_state = self.map.to_drake(self.data, self.size)

@@ -15,12 +15,19 @@ from drake_ferl.diagram import build_diagram
 from drake_ferl.gait_quality import gait_metrics, record_gait
 from drake_ferl.systems.servo_limit import TorqueSpeedServo, limited_command
 
-KP, KD, EFFORT = 20.0, 0.18, 1.373  # the SDF's servo (sdf/khr3hv.sdf)
+KP, KD, EFFORT, W0 = 20.0, 0.18, 1.373, 7.48  # the SDF's servo (sdf/khr3hv.sdf)
+H = 0.005  # s, the plant step
+BETA = KD + KP * H - EFFORT / W0
 
 
-def _pd(q_d, v_d, q, v):
-    """Drake's joint PD, clamped to the effort limit."""
-    return np.clip(KP * (q_d - q) + KD * (v_d - v), -EFFORT, EFFORT)
+def _line(v):
+    """The servo's torque-speed line: the most driving torque at speed |v|."""
+    return EFFORT * (1.0 - np.abs(v) / W0)
+
+
+def _implicit_pd(q_d, v_d, q, v):
+    """Drake's discrete joint PD over one step at a steady speed v (q_next = q + h v)."""
+    return np.clip(KP * (q_d - q - H * v) + KD * (v_d - v), -EFFORT, EFFORT)
 
 
 def test_the_block_computes_its_formula_from_the_plant_state(robot):
@@ -31,57 +38,75 @@ def test_the_block_computes_its_formula_from_the_plant_state(robot):
     np.testing.assert_allclose(servo.kp, KP)
     np.testing.assert_allclose(servo.kd, KD)
     np.testing.assert_allclose(servo.effort, robot.effort_limit)
-    np.testing.assert_allclose(servo.no_load_speed, EFFORT / KD)
+    np.testing.assert_allclose(servo.no_load_speed, robot.velocity_limit)
+    np.testing.assert_allclose(servo.beta, BETA)
     rng = np.random.default_rng(0)
     context = servo.CreateDefaultContext()
     plant = ferl.plant
     state = rng.normal(size=plant.num_multibody_states())
     joints = [plant.GetJointByName(n, ferl.model) for n in robot.joint_names]
     q = state[[j.position_start() for j in joints]]
+    v = state[[plant.num_positions() + j.velocity_start() for j in joints]]
     n = robot.num_joints
     q_cmd, v_cmd = q + rng.normal(0, 0.1, n), rng.normal(0, 3.0, n)
     servo.plant_state_port.FixValue(context, state)
     servo.desired_state_port.FixValue(context, np.concatenate([q_cmd, v_cmd]))
     out = servo.limited_desired_state_port.Eval(context)
-    expected = limited_command(q_cmd, v_cmd, q, servo.kp, servo.kd, servo.effort)
+    expected = limited_command(q_cmd, v_cmd, q, v, servo.kp, servo.kd, servo.effort, servo.beta)
     np.testing.assert_allclose(out[:n], expected, atol=1e-12)
     np.testing.assert_allclose(out[n:], 0.0)
-    by_hand = q + np.clip(q_cmd - q + KD / KP * v_cmd, -EFFORT / KP, EFFORT / KP)
+    shift = BETA / KP * v
+    by_hand = q + shift + np.clip(q_cmd - q + KD / KP * v_cmd - shift, -EFFORT / KP, EFFORT / KP)
     np.testing.assert_allclose(expected, by_hand, atol=1e-12)
 
 
-def test_the_limited_pd_is_the_pd_inside_and_a_torque_speed_line_outside():
-    """Over a grid of errors, commanded and joint speeds: where the PD's command term
-    kp e + kd v_cmd stays within the effort limit, the torque is the plain PD's; the driving
-    torque never exceeds effort (1 - v / w0), w0 = effort / kd, and is zero at w0."""
+def test_the_limited_pd_is_the_pd_inside_and_the_torque_speed_line_outside():
+    """Over a grid of drives, commanded and joint speeds, Drake's implicit PD fed the block's
+    command: where the drive kp e + kd v_cmd is within the effort limit of the line's offset
+    beta v, the torque is the plain PD's; the driving torque never exceeds the servo's line
+    effort (1 - v / w0), which reaches zero at w0 = 7.48 rad/s; the plain PD passes it."""
     e, v_cmd, v = np.meshgrid(np.linspace(-0.3, 0.3, 31), np.linspace(-10, 10, 21),
                               np.linspace(-12, 12, 25), indexing="ij")
     q = np.zeros_like(e)
-    q_limited = limited_command(e, v_cmd, q, KP, KD, EFFORT)
-    tau = _pd(q_limited, 0.0, q, v)
-    plain = _pd(e, v_cmd, q, v)
-    inside = np.abs(KP * e + KD * v_cmd) <= EFFORT
+    q_d = limited_command(e, v_cmd, q, v, KP, KD, EFFORT, BETA)
+    tau = _implicit_pd(q_d, 0.0, q, v)
+    plain = _implicit_pd(e, v_cmd, q, v)
+    inside = np.abs(KP * e + KD * v_cmd - BETA * v) <= EFFORT
     np.testing.assert_allclose(tau[inside], plain[inside], atol=1e-12)
-    w0 = EFFORT / KD
-    assert np.all(tau * np.sign(v) <= EFFORT * (1 - np.abs(v) / w0) + 1e-12)  # driving side
+    assert np.all(tau * np.sign(v) <= _line(v) + 1e-12)  # driving side
     assert np.all(np.abs(tau) <= EFFORT + 1e-12)  # braking: the effort limit
-    assert np.any(plain * np.sign(v) > EFFORT * (1 - np.abs(v) / w0) + 0.1)  # the plain PD is not
+    assert np.any(plain * np.sign(v) > _line(v) + 0.1)  # the plain PD does not obey the line
 
 
-def test_walking_alone_the_joints_stay_under_the_no_load_speed():
-    """The default gait alone, 4 s: with the plain PD the joints pass the servo's 7.48 rad/s
-    (about a sixth of the samples); with the torque-speed servo none passes effort / kd, and
-    the robot still walks."""
-    peaks = {}
+def test_walking_the_servos_obey_their_line_in_drake():
+    """The main job's fast gait alone for 1.2 s (it falls soon on this servo), sampled every
+    plant step: each joint's torque, in the direction of its motion, stays under the line at
+    the step's new speed, but for beta times the speed's change over the step (the block
+    reads the old speed); with the plain PD it passes the line by the effort limit and more."""
+    from drake_ferl.config import GaitConfig
+    from drake_ferl.config_io import load_config
+
+    gait = load_config(GaitConfig, "drake_ferl/configs/gait_fast.yaml")
+    excess = {}
     for flag in (False, True):
-        ferl = build_diagram(Scenario(sim=SimConfig(servo_torque_speed=flag)),
+        ferl = build_diagram(Scenario(gait=gait, sim=SimConfig(servo_torque_speed=flag)),
                              action_source="zero", include_pusher=False)
-        rec = record_gait(ferl, 4.0, np.random.default_rng(1000))
-        metrics = gait_metrics(rec, ferl.scenario.gait.period)
-        assert metrics["survived"] and metrics["mean_vx"] > 0.05
-        peaks[flag] = metrics["joint_speed_peak"]
-    assert peaks[False] > 9.0
-    assert peaks[True] < EFFORT / KD
+        rec = record_gait(ferl, 1.2, np.random.default_rng(1))
+        v, tau = rec.qdot[1:], rec.torque[1:]
+        change = np.abs(np.diff(rec.qdot, axis=0))
+        excess[flag] = float((tau * np.sign(v) - _line(v) - BETA * change).max())
+        if flag:
+            assert np.abs(rec.qdot).max() < 2 * W0  # the plain PD: 45 rad/s
+    assert excess[True] <= 1e-9
+    assert excess[False] > 1.0
+
+
+def test_walking_alone_the_default_gait_still_walks():
+    ferl = build_diagram(Scenario(sim=SimConfig(servo_torque_speed=True)), action_source="zero",
+                         include_pusher=False)
+    rec = record_gait(ferl, 4.0, np.random.default_rng(1000))
+    metrics = gait_metrics(rec, ferl.scenario.gait.period)
+    assert metrics["survived"] and metrics["mean_vx"] > 0.05
 
 
 def test_the_variant_refuses_the_randomised_gains():
@@ -91,30 +116,30 @@ def test_the_variant_refuses_the_randomised_gains():
 
 
 def test_mujoco_holds_its_servos_to_the_same_line(monkeypatch):
-    """sim2sim: the control is the joint position plus the error clipped to effort / kp, and
-    walking alone in MuJoCo the joints stay under the no-load speed too."""
+    """sim2sim: the control is the joint position plus the clipped drive, at every MuJoCo
+    step, and walking alone in MuJoCo every actuator's force, in the direction of its joint's
+    motion, stays under the line at the step's speed (MuJoCo's force is explicit)."""
     import mujoco
 
     from drake_ferl import sim2sim
     from drake_ferl.rollout import UNSCORED
 
     runner = sim2sim.MujocoEpisodes(Scenario(sim=SimConfig(servo_torque_speed=True)))
-    np.testing.assert_allclose(runner.error_limit, EFFORT / KP)
-    ctrl = runner.data.qpos[runner.actuator_qpos] + np.linspace(-0.2, 0.2, runner.model.nu)
-    limited = runner._servo_control(ctrl)
-    q = runner.data.qpos[runner.actuator_qpos]
-    np.testing.assert_allclose(limited - q, np.clip(ctrl - q, -EFFORT / KP, EFFORT / KP))
-    speeds = []
+    kp, limit, slope = runner.servo_line
+    np.testing.assert_allclose(limit, EFFORT / KP)
+    np.testing.assert_allclose(slope, (KD - EFFORT / W0) / KP)
+    excess = []
     original = mujoco.mj_step
 
     def step_and_record(model, data, nstep=1):
+        v = data.qvel[runner.actuator_dof].copy()
         original(model, data, nstep=nstep)
-        speeds.append(np.abs(data.qvel[model.jnt_dofadr[model.actuator_trnid[:, 0]]]).max())
+        excess.append(float((data.actuator_force * np.sign(v) - _line(v)).max()))
 
     monkeypatch.setattr(mujoco, "mj_step", step_and_record)
     result = runner.run(3.0, np.random.default_rng(0), [], UNSCORED)
-    assert not result["fell"]
-    assert max(speeds[20:]) < EFFORT / KD
+    assert not result["fell"] and len(excess) == 3.0 / 0.001
+    assert max(excess) <= 1e-9
 
 
 def test_evaluate_runs_a_policy_on_the_torque_speed_servo(tmp_path, capsys):
