@@ -54,7 +54,7 @@ import numpy as np
 
 from drake_ferl.checks import CheckResult, describe
 from drake_ferl.cli import UsageError, check_output_dir, check_writable, run_main, write_json
-from drake_ferl.config import GaitConfig
+from drake_ferl.config import GaitConfig, Scenario, SimConfig
 from drake_ferl.config_io import load_config, to_dict
 from drake_ferl.feasibility_checks import (
     DYNAMIC_CHECKS,
@@ -172,11 +172,16 @@ class FeasibilityReport:
 
 
 def with_walk_check(report: FeasibilityReport, seconds: float = WALK_SECONDS,
-                    seeds: Sequence[int] = WALK_SEEDS) -> FeasibilityReport:
-    """The report plus the simulated ``walks_alone`` check (drake_ferl.walk_alone)."""
+                    seeds: Sequence[int] = WALK_SEEDS, torque_speed_servo: bool = False
+                    ) -> FeasibilityReport:
+    """The report plus the simulated ``walks_alone`` check (drake_ferl.walk_alone), on the
+    torque-speed servo (``sim.servo_torque_speed``) when asked."""
     from drake_ferl.walk_alone import WalksAlone
 
-    check = WalksAlone().run(report.config, seconds, tuple(seeds))
+    scenario = Scenario(sim=SimConfig(servo_torque_speed=torque_speed_servo))
+    check = WalksAlone().run(report.config, seconds, tuple(seeds), scenario)
+    check = dataclasses.replace(check, extra={**check.extra,
+                                              "torque_speed_servo": torque_speed_servo})
     return dataclasses.replace(report, checks={**report.checks, check.name: check})
 
 
@@ -308,8 +313,12 @@ def _main(args: argparse.Namespace) -> int:
               + (f"on ({to_dict(plan)})" if plan.enabled else "off (the paper's level feet)"))
         flight = check_stairs(config, plan, sim, model, args.clearance / 1e3)
         report = dataclasses.replace(report, checks={**report.checks, **flight})
+    if args.torque_speed_servo and args.walk_seconds == 0:
+        raise UsageError("--torque-speed-servo sets the servo of the walking check: it needs "
+                         "--walk-seconds > 0")
     if args.walk_seconds > 0:
-        report = with_walk_check(report, args.walk_seconds, range(args.walk_seeds))
+        report = with_walk_check(report, args.walk_seconds, range(args.walk_seeds),
+                                 args.torque_speed_servo)
     print(report.summary())
     if args.json:
         data = report.to_dict()
@@ -378,6 +387,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--stairs-plan", type=Path, metavar="FILE.yaml",
                         help="with --task stairs: the stairs plan (control.stairs_plan fields) "
                              "the reference follows (default: none, the paper's level feet)")
+    parser.add_argument("--torque-speed-servo", action="store_true",
+                        help="the walking check on the servo's torque-speed line "
+                             "(sim.servo_torque_speed, a variant)")
     parser.add_argument("--clearance", type=float, default=5.0, metavar="MM",
                         help="with --task stairs: the swing sole's least clearance over an edge "
                              "[mm] (default 5)")

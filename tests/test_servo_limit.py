@@ -170,3 +170,22 @@ def test_montecarlo_runs_every_policy_on_the_servo_and_resumes_so(tmp_path):
     assert json.loads((out / "settings.json").read_text())["torque_speed_servo"] is True
     assert main([*args, "--resume", "--out", str(out)]) == 0  # the stored setting holds
     assert json.loads((out / "settings.json").read_text())["torque_speed_servo"] is True
+
+
+def test_the_pass_can_walk_the_reference_on_the_servo(tmp_path, capsys):
+    """feasibility --torque-speed-servo: the walking check on the servo's line. The main job's
+    fast gait walks alone on the plain PD and falls on it; the flag needs the walking check."""
+    from drake_ferl import feasibility
+
+    gait = "drake_ferl/configs/gait_fast.yaml"
+    verdicts = {}
+    for flag in ([], ["--torque-speed-servo"]):
+        out = tmp_path / f"f{len(flag)}.json"
+        feasibility.main(["--gait", gait, "--walk-seconds", "2", "--walk-seeds", "1",
+                          "--json", str(out), *flag])
+        walk = json.loads(out.read_text())["walks_alone"]
+        verdicts[bool(flag)] = walk["feasible"]
+        assert walk["torque_speed_servo"] is bool(flag)
+    assert verdicts == {False: True, True: False}
+    assert feasibility.main(["--walk-seconds", "0", "--torque-speed-servo"]) == 2
+    assert "--torque-speed-servo" in capsys.readouterr().err
