@@ -294,3 +294,27 @@ figures:
     interval: [0.313, 0.832]
     format: ".2f"
     commit: "572a481"
+  - claim: servo
+    what: "on a servo held to its torque-speed line (sim.servo_torque_speed, a variant): the main job's walker, share of 10 episodes of 25 s it stays up"
+    command: evaluate analysis/policies/ferl_walk_w0.2 --episodes 10 --torque-speed-servo
+    value: [mean, survived_fraction]
+    stated: 0.0
+    interval: [0.0, 0.278]
+    format: ".2f"
+    commit: "f8fea5c"
+  - claim: servo
+    what: "the same servo: FERL w = 0.2 on the default gait (ferl_w0.2), share of 10 episodes of 25 s it stays up"
+    command: evaluate analysis/policies/ferl_w0.2 --episodes 10 --torque-speed-servo
+    value: [mean, survived_fraction]
+    stated: 1.0
+    interval: [0.722, 1.0]
+    format: ".2f"
+    commit: "f8fea5c"
+  - claim: servo
+    what: "the same servo: ferl_stairs, share of 10 episodes reaching the top of the 15 mm flight"
+    command: evaluate analysis/policies/ferl_stairs --episodes 10 --torque-speed-servo
+    value: [mean, reached_top_fraction]
+    stated: 0.0
+    interval: [0.0, 0.278]
+    format: ".2f"
+    commit: "f8fea5c"
