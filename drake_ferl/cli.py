@@ -22,6 +22,11 @@ class UsageError(ValueError):
     """A bad command-line argument or input file; reported with exit status 2."""
 
 
+
+# The --torque-speed-servo flag of every command that runs policies (sim.servo_torque_speed).
+TORQUE_SPEED_SERVO_HELP = ("the servos held to their torque-speed line (sim.servo_torque_speed, "
+                           "a variant), whatever the run trained on")
+
 def raise_keyboard_interrupt(signum, frame):
     """A signal handler that turns SIGTERM (or an inherited-ignored SIGINT) into Ctrl-C."""
     raise KeyboardInterrupt

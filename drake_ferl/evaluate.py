@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from drake_ferl.cli import (
+    TORQUE_SPEED_SERVO_HELP,
     UsageError,
     check_writable_outputs,
     describe,
@@ -135,9 +136,7 @@ def _parser() -> argparse.ArgumentParser:
                         f"{StairsConfig().rise})")
     p.add_argument("--descend", action="store_true",
                    help="on the stairs task: the same flight going down (from a platform)")
-    p.add_argument("--torque-speed-servo", action="store_true",
-                   help="the servos held to their torque-speed line (sim.servo_torque_speed, a "
-                        "variant), whatever the run trained on")
+    p.add_argument("--torque-speed-servo", action="store_true", help=TORQUE_SPEED_SERVO_HELP)
     p.add_argument("--html", type=Path, help="Meshcat replay of the first episode")
     p.add_argument("--json", type=Path, help="write the per-episode records and their means")
     return p
@@ -175,9 +174,7 @@ def _evaluate(args: argparse.Namespace) -> int:
     if args.rise is not None or args.descend:
         scenario = with_stairs(scenario, env.task, args.rise, "down" if args.descend else None)
     env = with_pushes(env, args.perturb, args.force_range)
-    if args.torque_speed_servo:
-        scenario = dataclasses.replace(
-            scenario, sim=with_overrides(scenario.sim, servo_torque_speed=True))
+    scenario = on_torque_speed_servo(scenario, args.torque_speed_servo)
     summary = evaluate_episodes(scenario, env, policy=policy, include_phase=include_phase,
                                 episodes=settings.episodes, seed=settings.seed, html=args.html)
     summary["settings"]["run_dir"] = str(args.run_dir) if args.run_dir else "reference-only"
@@ -257,10 +254,21 @@ class PolicyUnderTest:
         return False if self.loaded is None else self.loaded.include_phase
 
 
+def on_torque_speed_servo(scenario: Scenario, enabled: bool = True) -> Scenario:
+    """``scenario`` with its servos on their torque-speed line (``--torque-speed-servo``,
+    ``sim.servo_torque_speed``) when ``enabled``, else as it is."""
+    if not enabled:
+        return scenario
+    return dataclasses.replace(scenario,
+                               sim=with_overrides(scenario.sim, servo_torque_speed=True))
+
+
 def policies_under_test(run_dirs: list[Path], *, reference_only: bool,
-                        gait: Path | None = None, task: str = "walk") -> list[PolicyUnderTest]:
+                        gait: Path | None = None, task: str = "walk",
+                        torque_speed_servo: bool = False) -> list[PolicyUnderTest]:
     """The policies that ``RUN_DIR... [--reference-only [--gait G] [--task T]]`` name, each
-    folder read through the safe loader now, before any rollout; labels must be unique."""
+    folder read through the safe loader now, before any rollout; labels must be unique. With
+    ``torque_speed_servo`` every one runs on the torque-speed servo."""
     from drake_ferl.policy_io import load_policy
 
     if not run_dirs and not reference_only:
@@ -296,7 +304,8 @@ def policies_under_test(run_dirs: list[Path], *, reference_only: bool,
     repeated = sorted({n for n in labels if labels.count(n) > 1})
     if repeated:
         raise UsageError(f"two policies would both be labelled {repeated[0]!r}")
-    return policies
+    return [dataclasses.replace(p, scenario=on_torque_speed_servo(p.scenario, torque_speed_servo))
+            for p in policies]
 
 
 def reference_scenario(gait: str | Path | None = None, capture_step: bool = False,

@@ -42,7 +42,14 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_ferl.cli import UsageError, require_at_least, run_main, write_csv, write_json
+from drake_ferl.cli import (
+    TORQUE_SPEED_SERVO_HELP,
+    UsageError,
+    require_at_least,
+    run_main,
+    write_csv,
+    write_json,
+)
 from drake_ferl.config_io import atomic_write_text, with_overrides
 from drake_ferl.diagram import FerlDiagram, build_closed_loop
 from drake_ferl.evaluate import policies_under_test
@@ -338,6 +345,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("run_dirs", type=Path, nargs="*", metavar="RUN_DIR")
     p.add_argument("--reference-only", action="store_true", help="also the reference alone (w = 0)")
     p.add_argument("--gait", type=Path, metavar="FILE.yaml", help="with --reference-only: the gait")
+    p.add_argument("--torque-speed-servo", action="store_true", help=TORQUE_SPEED_SERVO_HELP)
     p.add_argument("--task", choices=("walk", "stairs"), default="walk",
                    help="with --reference-only: the terrain (default walk)")
     p.add_argument("--out", type=Path, required=True, help="one folder per policy, and the table")
@@ -360,7 +368,8 @@ def _gait_quality(args: argparse.Namespace) -> int:
     if not 0 <= settings.html_seconds <= settings.seconds:
         raise UsageError(f"--html-seconds must be in [0, --seconds], got {settings.html_seconds}")
     policies = policies_under_test(args.run_dirs, reference_only=args.reference_only,
-                                   gait=args.gait, task=args.task)
+                                   gait=args.gait, task=args.task,
+                                   torque_speed_servo=args.torque_speed_servo)
     summary = {"settings": dataclasses.asdict(settings), "policies": {}}
     for under_test in policies:
         label, scenario = under_test.label, under_test.scenario

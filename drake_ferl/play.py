@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from drake_ferl.cli import (
+    TORQUE_SPEED_SERVO_HELP,
     UsageError,
     check_writable_outputs,
     describe,
@@ -49,6 +50,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--seconds", type=float, help=f"simulated time (default {PlayConfig.seconds})")
     p.add_argument("--terrain", choices=("flat", "stairs"), help="default: flat, or the run's")
     p.add_argument("--seed", type=int, help=f"random seed (default {PlayConfig.seed})")
+    p.add_argument("--torque-speed-servo", action="store_true", help=TORQUE_SPEED_SERVO_HELP)
     p.add_argument("--gait", type=Path, metavar="FILE.yaml", help="reference gait parameters")
     p.add_argument("--sdf", type=Path, metavar="FILE.sdf", help="robot model (default: sdf/khr3hv.sdf)")
     p.add_argument("--stop-on-fall", action="store_true", default=None,
@@ -67,7 +69,8 @@ def _parser() -> argparse.ArgumentParser:
 def scenario_for(args: argparse.Namespace, base: Scenario) -> Scenario:
     """The scenario named by the command line, on top of ``base``."""
     gait = load_config(GaitConfig, args.gait) if args.gait else base.gait
-    sim = with_overrides(base.sim, terrain=args.terrain, sdf=str(args.sdf.resolve()) if args.sdf else None)
+    sim = with_overrides(base.sim, terrain=args.terrain, sdf=str(args.sdf.resolve()) if args.sdf else None,
+                         servo_torque_speed=True if args.torque_speed_servo else None)
     control = with_overrides(base.control, weight=args.weight)
     return dataclasses.replace(base, gait=gait, sim=sim, control=control)
 

@@ -28,7 +28,13 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_ferl.cli import UsageError, describe, run_main, write_json
+from drake_ferl.cli import (
+    TORQUE_SPEED_SERVO_HELP,
+    UsageError,
+    describe,
+    run_main,
+    write_json,
+)
 from drake_ferl.config import PerturbationConfig
 from drake_ferl.config_io import ConfigError, with_overrides
 from drake_ferl.evaluate import EvaluateConfig, evaluate_episodes, policies_under_test
@@ -104,7 +110,7 @@ def _run(args: argparse.Namespace) -> int:
         ("force_min", args.force_min), ("episodes", args.episodes), ("seed", args.seed))
         if v is not None})
     policies = policies_under_test(args.run_dirs, reference_only=args.reference_only,
-                                   gait=args.gait)
+                                   gait=args.gait, torque_speed_servo=args.torque_speed_servo)
     results: dict[str, dict[float, dict]] = {}
     for under_test in policies:
         label, scenario, base_env = under_test.label, under_test.scenario, under_test.env
@@ -147,6 +153,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("run_dirs", type=Path, nargs="*", metavar="RUN_DIR")
     p.add_argument("--reference-only", action="store_true", help="also the reference alone (w = 0)")
     p.add_argument("--gait", type=Path, metavar="FILE.yaml", help="with --reference-only: the gait")
+    p.add_argument("--torque-speed-servo", action="store_true", help=TORQUE_SPEED_SERVO_HELP)
     p.add_argument("--ceilings", type=float, nargs="+", metavar="N",
                    help=f"push force ceilings [N] (default {' '.join(f'{c:g}' for c in d.ceilings)})")
     p.add_argument("--force-min", type=float, help=f"default {d.force_min:g} N")

@@ -40,7 +40,15 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_ferl.cli import UsageError, check_writable, describe, require_at_least, run_main, write_json
+from drake_ferl.cli import (
+    TORQUE_SPEED_SERVO_HELP,
+    UsageError,
+    check_writable,
+    describe,
+    require_at_least,
+    run_main,
+    write_json,
+)
 from drake_ferl.config import EnvConfig, Scenario
 from drake_ferl.diagram import FerlDiagram, build_closed_loop, set_initial_state
 from drake_ferl.env import episode_pushes
@@ -290,6 +298,7 @@ def _parser() -> argparse.ArgumentParser:
                    help="run folders, or policies exported as FILE.onnx")
     p.add_argument("--reference-only", action="store_true", help="also the reference alone")
     p.add_argument("--gait", type=Path, metavar="FILE.yaml", help="with --reference-only: the gait")
+    p.add_argument("--torque-speed-servo", action="store_true", help=TORQUE_SPEED_SERVO_HELP)
     p.add_argument("--engine", default="mujoco", help=f"the second simulator ({', '.join(ENGINES)})")
     p.add_argument("--episodes", type=int, default=d.episodes, help=f"default {d.episodes}")
     p.add_argument("--seed", type=int, default=d.seed, help=f"first episode's seed (default {d.seed})")
@@ -310,7 +319,7 @@ def _sim2sim(args: argparse.Namespace) -> int:
     require_at_least(args.substeps, 1, "--substeps")
     check_writable(args.json)
     policies = policies_under_test(args.run_dirs, reference_only=args.reference_only,
-                                   gait=args.gait)
+                                   gait=args.gait, torque_speed_servo=args.torque_speed_servo)
     out = {"policies": {}}
     print(f"{'policy':<28} {'engine':<7} {'stay up':>7} {'vx [m/s]':>9} {'drift [m]':>9}")
     for under_test in policies:

@@ -189,3 +189,42 @@ def test_the_pass_can_walk_the_reference_on_the_servo(tmp_path, capsys):
     assert verdicts == {False: True, True: False}
     assert feasibility.main(["--walk-seconds", "0", "--torque-speed-servo"]) == 2
     assert "--torque-speed-servo" in capsys.readouterr().err
+
+
+FAST_GAIT = "drake_ferl/configs/gait_fast.yaml"  # walks on the plain PD, falls at 1.2-1.3 s here
+
+
+def _fell_early(command: str, tmp_path) -> bool:
+    """Run one command with --torque-speed-servo on the fast gait alone; did it fall by 2 s?"""
+    from drake_ferl import gait_quality, play, push_ceiling, sim2sim
+
+    if command == "play":
+        out = tmp_path / "p.json"
+        assert play.main(["--gait", FAST_GAIT, "--seconds", "3", "--json", str(out),
+                          "--torque-speed-servo"]) == 0
+        data = json.loads(out.read_text())
+        return data["fell"] and data["fall_time"] < 2.0
+    if command == "gait_quality":
+        assert gait_quality.main(["--reference-only", "--gait", FAST_GAIT, "--seconds", "3",
+                                  "--html-seconds", "0", "--frames", "1", "--out",
+                                  str(tmp_path / "g"), "--torque-speed-servo"]) == 0
+        ref = json.loads((tmp_path / "g" / "gait_quality.json").read_text())["policies"]["reference"]
+        return not ref["survived"] and ref["fall_time"] < 2.0
+    if command == "push_ceiling":
+        assert push_ceiling.main(["--reference-only", "--gait", FAST_GAIT, "--ceilings", "10",
+                                  "--episodes", "1", "--out", str(tmp_path / "c"),
+                                  "--torque-speed-servo"]) == 0
+        (episode,) = json.loads((tmp_path / "c" / "reference" / "ceiling_10.json").read_text()
+                                )["episodes"]
+        return episode["fell"] and episode["survival_time"] < 2.0
+    out = tmp_path / "s.json"
+    assert sim2sim.main(["--reference-only", "--gait", FAST_GAIT, "--episodes", "1", "--json",
+                         str(out), "--torque-speed-servo"]) == 0
+    engines = json.loads(out.read_text())["policies"]["reference"]
+    return all(engines[e]["episodes"][0]["fell"] and engines[e]["episodes"][0]["survival_time"]
+               < 2.0 for e in ("drake", "mujoco"))
+
+
+@pytest.mark.parametrize("command", ["play", "gait_quality", "push_ceiling", "sim2sim"])
+def test_every_command_that_runs_policies_takes_the_servo(command, tmp_path):
+    assert _fell_early(command, tmp_path)

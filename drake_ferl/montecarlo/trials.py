@@ -55,7 +55,12 @@ _SIMULATIONS: dict[PolicySpec, TrialSimulation] = {}  # per process: built once,
 
 def policy_scenario(policy: PolicySpec) -> Scenario:
     """The scenario a policy walks in (validates a run folder without loading its model)."""
-    from drake_ferl.evaluate import reference_scenario, run_env_config, scenario_for_task
+    from drake_ferl.evaluate import (
+        on_torque_speed_servo,
+        reference_scenario,
+        run_env_config,
+        scenario_for_task,
+    )
 
     if policy.run_dir is None:
         scenario = reference_scenario(policy.gait, policy.capture_step)
@@ -69,10 +74,7 @@ def policy_scenario(policy: PolicySpec) -> Scenario:
             raise UsageError(f"{Path(policy.run_dir) / CONFIG_FILE}: {error}") from None
         scenario = scenario_for_task(scenario,
                                      run_env_config(Path(policy.run_dir), perturb=None).task)
-    if policy.torque_speed_servo:
-        scenario = dataclasses.replace(
-            scenario, sim=dataclasses.replace(scenario.sim, servo_torque_speed=True))
-    return scenario
+    return on_torque_speed_servo(scenario, policy.torque_speed_servo)
 
 
 def build_simulation(policy: PolicySpec, meshcat=None) -> TrialSimulation:
