@@ -88,6 +88,13 @@ class CaptureStepper:
         self.omega = omega
         self.nominal_trunk_velocity = nominal
 
+    def clock_rate(self, error_xy: np.ndarray) -> float:
+        """How fast the gait's clock runs against real time for a trunk velocity error:
+        1 + min(timing_gain max(|e| - timing_deadband, 0), max_speedup) (1 without timing)."""
+        c = self.config
+        excess = max(float(np.linalg.norm(error_xy)) - c.timing_deadband, 0.0)
+        return 1.0 + min(c.timing_gain * excess, c.max_speedup)
+
     def targets(self, error_xy: np.ndarray) -> np.ndarray:
         """(2, 2): each foot's landing offset [dx, dy] for a trunk velocity error ``error_xy``."""
         c = self.config

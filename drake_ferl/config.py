@@ -246,9 +246,22 @@ class CaptureStepConfig:
     gain: float = 1.0  # fraction of the capture-point offset e / omega the foothold moves
     max_forward: float = 0.02  # m, bound on the fore-aft foothold shift (either way)
     max_sideways: float = 0.015  # m, bound on the outward sideways shift (never inward)
+    # Step timing: the gait's clock runs at 1 + min(timing_gain * max(|e| - timing_deadband,
+    # 0), max_speedup) times real time (|e| in m/s), so a pushed robot steps sooner as well as
+    # further. 0: the paper's timing (the clock is the simulation's). Undisturbed, |e| stays
+    # up to about 0.1 m/s (the fit of the gait's own velocity is not exact), hence the band.
+    timing_gain: float = 0.0  # per m/s
+    timing_deadband: float = 0.1  # m/s
+    max_speedup: float = 0.5
 
     def __post_init__(self) -> None:
         _require(self.gain >= 0, f"control.capture_step.gain must be >= 0, got {self.gain}")
+        _require(self.timing_gain >= 0,
+                 f"control.capture_step.timing_gain must be >= 0 per m/s, got {self.timing_gain}")
+        _require(self.timing_deadband >= 0, f"control.capture_step.timing_deadband must be "
+                 f">= 0 m/s, got {self.timing_deadband}")
+        _require(self.max_speedup >= 0,
+                 f"control.capture_step.max_speedup must be >= 0, got {self.max_speedup}")
         _require(self.max_forward >= 0,
                  f"control.capture_step.max_forward must be >= 0 m, got {self.max_forward}")
         _require(self.max_sideways >= 0,

@@ -179,3 +179,42 @@ def test_the_diagram_reads_the_trunk_velocity_from_the_plant():
     error = ferl.reference.velocity_error(0.0, state)
     nominal = ferl.reference.stepper.nominal_trunk_velocity(0.0)
     np.testing.assert_allclose(error, np.array([0.25, -0.1]) - nominal, atol=1e-12)
+
+
+def test_the_step_timing_clock_rate_by_hand(gait):
+    steady = PeriodicVelocity(gait.config.period, np.zeros((9, 2)), gait)
+    timed = CaptureStepper(gait, CaptureStepConfig(enabled=True, timing_gain=2.0,
+                                                   timing_deadband=0.1, max_speedup=0.5),
+                           OMEGA, steady)
+    assert timed.clock_rate(np.array([0.05, 0.0])) == 1.0  # inside the band
+    assert timed.clock_rate(np.array([0.3, 0.0])) == pytest.approx(1.0 + 2.0 * 0.2)
+    assert timed.clock_rate(np.array([0.3, 0.4])) == pytest.approx(1.5)  # |e| 0.5: capped
+    plain = CaptureStepper(gait, CaptureStepConfig(enabled=True), OMEGA, steady)
+    assert plain.clock_rate(np.array([1.0, 1.0])) == 1.0  # no timing: real time
+    with pytest.raises(ConfigError, match="timing_gain"):
+        CaptureStepConfig(timing_gain=-1.0)
+    with pytest.raises(ConfigError, match="timing_deadband"):
+        CaptureStepConfig(timing_deadband=-0.1)
+
+
+def test_a_push_runs_the_gaits_clock_ahead_of_time():
+    """With step timing, a 100 N push runs the reference's clock (its phase) ahead of the
+    simulation's time, by the speed-up the velocity error asks; undisturbed it keeps time."""
+    from drake_ferl.diagram import build_closed_loop
+    from drake_ferl.rollout import Rollout
+    from drake_ferl.systems.pusher import Push
+
+    scenario = Scenario()
+    capture = CaptureStepConfig(enabled=True, timing_gain=2.0, max_speedup=0.5)
+    control = dataclasses.replace(scenario.control, weight=0.0, capture_step=capture)
+    ferl = build_closed_loop(dataclasses.replace(scenario, control=control), None,
+                             include_pusher=True)
+    rollout = Rollout(ferl)
+    ahead = []
+    for pushes in ((), (Push(time=1.0, duration=0.005, force=(100.0, 0.0, 0.0)),)):
+        rollout.reset(np.random.default_rng(0), pushes)
+        rollout.simulator.AdvanceTo(1.5)
+        context = ferl.reference.GetMyContextFromRoot(rollout.context)
+        ahead.append(ferl.reference.gait_clock(context) - 1.5)
+    assert 0.0 <= ahead[0] < 0.03  # one control step ahead (the clock is the next step's)
+    assert 0.1 < ahead[1] <= 0.5 * 0.5 + 0.03  # at most max_speedup over the 0.5 s after it

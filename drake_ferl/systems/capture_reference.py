@@ -31,7 +31,10 @@ class CaptureStepReference(LeafSystem):
     - ``q_ref``, ``v_ref`` (10 each) and ``phase`` (2): as ``ReferenceGaitSystem``'s.
 
     The update at t_k reads the plant state of t_k and solves the leg IK (no table: the
-    footholds depend on the state). Discrete state holds the outputs and the feet's offsets.
+    footholds depend on the state). Discrete state holds the outputs, the feet's offsets and
+    the gait's clock: with step timing (``capture_step.timing_gain``) the gait is played at
+    its own clock, which runs ahead of the simulation's while the trunk is pushed; without
+    it the clock is the simulation's time.
     """
 
     def __init__(self, stepper: CaptureStepper, control_period: float, state_size: int,
@@ -47,11 +50,18 @@ class CaptureStepReference(LeafSystem):
         self._v_index = self.DeclareDiscreteState(BasicVector(v0))
         self._phase_index = self.DeclareDiscreteState(BasicVector(self._phase_of(gait, 0.0)))
         self._memory_index = self.DeclareDiscreteState(BasicVector(np.zeros(MEMORY_SIZE)))
+        self._clock_index = self.DeclareDiscreteState(BasicVector(np.zeros(1)))
+        self.timing = stepper.config.timing_gain > 0
         self.plant_state_port = self.DeclareVectorInputPort("plant_state", state_size)
         self.q_ref_port = self.DeclareStateOutputPort("q_ref", self._q_index)
         self.v_ref_port = self.DeclareStateOutputPort("v_ref", self._v_index)
         self.phase_port = self.DeclareStateOutputPort("phase", self._phase_index)
         self.DeclarePeriodicDiscreteUpdateEvent(control_period, 0.0, self._update)
+
+    def gait_clock(self, context) -> float:
+        """The gait time (s) at which the next control update samples the gait: with step
+        timing it runs ahead of the simulation's while the trunk is pushed."""
+        return float(context.get_discrete_state(self._clock_index).get_value()[0])
 
     def velocity_error(self, t: float, plant_state: np.ndarray) -> np.ndarray:
         """Measured minus planned horizontal trunk velocity, in the trunk's heading frame."""
@@ -61,13 +71,19 @@ class CaptureStepReference(LeafSystem):
         return measured - self.stepper.nominal_trunk_velocity(t)
 
     def _update(self, context, discrete_state) -> None:
-        t = context.get_time()
         state = self.plant_state_port.Eval(context)
         memory = context.get_discrete_state(self._memory_index).get_value()
-        old, targets, memory = self.stepper.update(t, self.velocity_error(t, state), memory)
+        t = context.get_time()
+        if self.timing:  # the gait's own clock, advanced at the last step's rate below
+            t = self.gait_clock(context)
+        error = self.velocity_error(t, state)
+        old, targets, memory = self.stepper.update(t, error, memory)
         q, v = self.stepper.reference_and_rates(t, old, targets)
+        rate = self.stepper.clock_rate(error) if self.timing else 1.0
+        discrete_state.get_mutable_vector(self._clock_index).SetFromVector(
+            [t + rate * self.control_period])
         discrete_state.get_mutable_vector(self._q_index).SetFromVector(q)
-        discrete_state.get_mutable_vector(self._v_index).SetFromVector(v)
+        discrete_state.get_mutable_vector(self._v_index).SetFromVector(rate * v)
         discrete_state.get_mutable_vector(self._phase_index).SetFromVector(
             self._phase_of(self.stepper.gait, t))
         discrete_state.get_mutable_vector(self._memory_index).SetFromVector(memory)
