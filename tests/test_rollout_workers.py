@@ -88,6 +88,18 @@ def test_rollout_is_the_env_replayed_with_its_actions(tmp_path):
         venv.close()
 
 
+def _policy_on_the_buffer(model):
+    """The buffer's observations and actions (flattened), and SB3's policy's values, log-probs
+    and mean actions for them."""
+    buffer = model.rollout_buffer
+    obs = torch.as_tensor(buffer.observations.reshape(-1, buffer.observations.shape[-1]))
+    actions = torch.as_tensor(buffer.actions.reshape(-1, buffer.actions.shape[-1]))
+    with torch.no_grad():
+        values, log_prob, _ = model.policy.evaluate_actions(obs, actions)
+        mean = model.policy.get_distribution(obs).distribution.mean
+    return actions.numpy(), values.numpy().ravel(), log_prob.numpy(), mean.numpy()
+
+
 def test_buffer_holds_sb3s_log_probs_values_and_bootstraps(tmp_path):
     """The buffer's log-probabilities and values are what SB3's policy gives for the stored
     observations and actions; a truncated episode's reward gets gamma * V(terminal obs)."""
@@ -95,12 +107,9 @@ def test_buffer_holds_sb3s_log_probs_values_and_bootstraps(tmp_path):
     model, venv, rollout, _, _ = collect(config, tmp_path)
     try:
         buffer = model.rollout_buffer
-        obs = torch.as_tensor(buffer.observations.reshape(-1, buffer.observations.shape[-1]))
-        actions = torch.as_tensor(buffer.actions.reshape(-1, 10))
-        with torch.no_grad():
-            values, log_prob, _ = model.policy.evaluate_actions(obs, actions)
-        np.testing.assert_allclose(buffer.log_probs.ravel(), log_prob.numpy(), atol=1e-4)
-        np.testing.assert_allclose(buffer.values.ravel(), values.numpy().ravel(), atol=1e-5)
+        _, values, log_prob, _ = _policy_on_the_buffer(model)
+        np.testing.assert_allclose(buffer.log_probs.ravel(), log_prob, atol=1e-4)
+        np.testing.assert_allclose(buffer.values.ravel(), values, atol=1e-5)
         expected = rollout.rewards.copy()
         with torch.no_grad():
             terminal = model.policy.predict_values(
@@ -140,14 +149,10 @@ def test_a_rollout_with_correlated_noise_keeps_sb3s_log_probs(tmp_path):
     model, venv, rollout, _, _ = collect(config, tmp_path)
     try:
         buffer = model.rollout_buffer
-        obs = torch.as_tensor(buffer.observations.reshape(-1, buffer.observations.shape[-1]))
-        actions = torch.as_tensor(buffer.actions.reshape(-1, 10))
-        with torch.no_grad():
-            _, log_prob, _ = model.policy.evaluate_actions(obs, actions)
-            mean = model.policy.get_distribution(obs).distribution.mean.numpy()
-        np.testing.assert_allclose(buffer.log_probs.ravel(), log_prob.numpy(), atol=1e-4)
+        actions, _, log_prob, mean = _policy_on_the_buffer(model)
+        np.testing.assert_allclose(buffer.log_probs.ravel(), log_prob, atol=1e-4)
         std = np.exp(model.policy.log_std.detach().numpy())
-        z = ((buffer.actions.reshape(-1, 10) - mean) / std).reshape(config.n_steps, 2, 10)
+        z = ((actions - mean) / std).reshape(config.n_steps, 2, -1)
         keep = noise_keep(0.2, config.scenario.sim.control_period)
         starts = buffer.episode_starts.astype(bool)
         pairs = [(z[t - 1, k], z[t, k]) for t in range(1, config.n_steps) for k in range(2)

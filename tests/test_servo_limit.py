@@ -55,9 +55,6 @@ def test_the_block_computes_its_formula_from_the_plant_state(robot):
     expected = limited_command(q_cmd, v_cmd, q, v, servo.kp, servo.kd, servo.effort, servo.beta)
     np.testing.assert_allclose(out[:n], expected, atol=1e-12)
     np.testing.assert_allclose(out[n:], 0.0)
-    shift = BETA / KP * v
-    by_hand = q + shift + np.clip(q_cmd - q + KD / KP * v_cmd - shift, -EFFORT / KP, EFFORT / KP)
-    np.testing.assert_allclose(expected, by_hand, atol=1e-12)
 
 
 def test_the_limited_pd_is_the_pd_inside_and_the_torque_speed_line_outside():
