@@ -16,4 +16,4 @@ env:
   perturbation: {enabled: true, force_min: 10.0, force_max: 200.0}
 ppo: {target_kl: 0.02}
 push_curriculum: {enabled: true, start_force_max: 100.0, step: 25.0, promote_at: 0.5}
-timesteps: 600000
+timesteps: 1200000
