@@ -8,7 +8,9 @@ foot's normal contact force. ``gait_metrics`` turns a recording into named numbe
 - ``reference_correlation``: Pearson correlation of each joint's trajectory with the reference
   gait's (the gait of the run's scenario, also for plain RL, which never sees it), and the mean
   over the 10 joints. 1 is the reference's shape; zero lag, so a gait with another rhythm
-  scores low.
+  scores low. A capture-step reference (``control.capture_step``) is feedback: it moves its
+  footholds and, with step timing, runs on its own clock, so there the reference is its own
+  ``q_ref`` output as the adder received it.
 - ``duty_factor``: fraction of time each foot bears more than ``CONTACT_FORCE`` newtons;
   ``duty_factor_asymmetry`` = |left - right|.
 - ``range_symmetry_index``: mean over the five joint pairs of |ROM_left - ROM_right| /
@@ -55,6 +57,7 @@ from drake_ferl.diagram import FerlDiagram, build_closed_loop
 from drake_ferl.evaluate import policies_under_test
 from drake_ferl.robot import LEG_JOINTS, SIDES, joint_name
 from drake_ferl.rollout import UNSCORED, Rollout, episode_step, trunk_state
+from drake_ferl.systems.capture_reference import CaptureStepReference
 from drake_ferl.systems.pusher import Push
 from drake_ferl.terrain import ground_height
 
@@ -72,7 +75,8 @@ class GaitRecording:
     q: np.ndarray  # (N, 10) joint positions, SDF joint order
     qdot: np.ndarray  # (N, 10) joint velocities (rad/s), from the plant's state
     q_cmd: np.ndarray  # (N, 10) commanded joint positions (the adder's output)
-    q_ref: np.ndarray  # (N, 10) the reference gait at the sample times
+    q_ref: np.ndarray  # (N, 10) the reference gait at the sample times (for a capture-step
+    # reference, which moves its footholds and may run on its own clock, its q_ref output)
     torque: np.ndarray  # (N, 10) net joint torques (the servos' PD, clamped)
     trunk_position: np.ndarray  # (N, 3)
     trunk_rpy: np.ndarray  # (N, 3) roll, pitch, yaw (rad)
@@ -152,8 +156,14 @@ def record_gait(ferl: FerlDiagram, seconds: float, rng: np.random.Generator,
     v_index = np.array([j.velocity_start() for j in joints])
     h = sim.time_step
     steps = int(round(seconds / h))
-    rows: dict[str, list] = {k: [] for k in ("time", "q", "qdot", "q_cmd", "torque", "position",
-                                             "rpy", "omega", "sole", "force", "positions")}
+    rows: dict[str, list] = {k: [] for k in ("time", "q", "qdot", "q_cmd", "q_ref", "torque",
+                                             "position", "rpy", "omega", "sole", "force",
+                                             "positions")}
+    # The capture-step reference is feedback (its footholds and clock follow the trunk), so the
+    # gait's function of time is not what the adder received: record its output instead.
+    feedback_reference = isinstance(ferl.reference, CaptureStepReference)
+    reference_context = (ferl.reference.GetMyContextFromRoot(rollout.context)
+                         if feedback_reference else None)
     if meshcat is not None:
         ferl.visualizer.StartRecording()
     fall_time = None
@@ -173,6 +183,8 @@ def record_gait(ferl: FerlDiagram, seconds: float, rng: np.random.Generator,
         rows["q"].append(positions[q_index])
         rows["qdot"].append(plant.GetVelocities(plant_context)[v_index])
         rows["q_cmd"].append(ferl.adder.desired_state_port.Eval(adder_context)[:n])
+        if feedback_reference:
+            rows["q_ref"].append(ferl.reference.q_ref_port.Eval(reference_context))
         rows["torque"].append(plant.get_net_actuation_output_port().Eval(plant_context))
         rows["position"].append(state.position)
         rows["rpy"].append(state.roll_pitch_yaw)
@@ -192,9 +204,10 @@ def record_gait(ferl: FerlDiagram, seconds: float, rng: np.random.Generator,
             atomic_write_text(html, meshcat.StaticHtml())
     time = np.array(rows["time"])
     gait = ferl.gait
+    q_ref = np.array(rows["q_ref"]) if feedback_reference else np.array(gait.joint_reference(time))
     return GaitRecording(
         time=time, q=np.array(rows["q"]), qdot=np.array(rows["qdot"]), q_cmd=np.array(rows["q_cmd"]),
-        q_ref=np.array(gait.joint_reference(time)), torque=np.array(rows["torque"]),
+        q_ref=q_ref, torque=np.array(rows["torque"]),
         trunk_position=np.array(rows["position"]), trunk_rpy=np.array(rows["rpy"]),
         trunk_angular_velocity=np.array(rows["omega"]), sole_clearance=np.array(rows["sole"]),
         foot_force=np.array(rows["force"]), plant_positions=np.array(rows["positions"]),

@@ -123,6 +123,31 @@ def test_the_recorder_agrees_with_physics():
     assert np.allclose(commands, rec.q_ref[4::4][:len(commands)], atol=1e-9)
 
 
+def test_a_capture_step_reference_is_recorded_as_the_adder_received_it():
+    """The capture-step reference with step timing runs on its own clock once pushed, so the
+    recording's q_ref is its output, not the gait at the simulation's time: with w = 0 the
+    command is that output at every sample (the adder holds the same state), while the gait
+    at the simulation's time drifts away from it after the push."""
+    import dataclasses
+
+    from drake_ferl.config import CaptureStepConfig
+    from drake_ferl.diagram import build_closed_loop
+    from drake_ferl.systems.pusher import Push
+
+    scenario = Scenario()
+    capture = CaptureStepConfig(enabled=True, timing_gain=2.0, max_speedup=0.5)
+    control = dataclasses.replace(scenario.control, weight=0.0, capture_step=capture)
+    ferl = build_closed_loop(dataclasses.replace(scenario, control=control), None,
+                             include_pusher=True)
+    push = Push(time=2.0, duration=0.005, force=(40.0, 0.0, 0.0))
+    rec = gait_quality.record_gait(ferl, 3.0, np.random.default_rng(0), pushes=(push,))
+    assert rec.fall_time is None
+    assert np.allclose(rec.q_cmd, rec.q_ref, atol=1e-9)
+    after = rec.time > 2.2
+    at_sim_time = np.array(ferl.gait.joint_reference(rec.time[after]))
+    assert np.abs(at_sim_time - rec.q_ref[after]).max() > 0.05
+
+
 @pytest.mark.parametrize(("args", "message"), [
     ([], "give RUN_DIR(s), --reference-only, or both"),
     (["--reference-only", "--frames", "0"], "--frames must be >= 1, got 0"),
