@@ -384,6 +384,11 @@ class PerturbationConfig:
     force_max: float = 300.0  # N
     duration: float = 0.005  # s: one 5 ms physics step, so 10-300 N is 0.05-1.5 N s
     pushes_per_cycle: int = 1
+    # Training variants of the schedule's shape (every evaluation plays the paper's:
+    # ``evaluate.run_env_config``): the world axes a push may act along, and pushes in one gait
+    # cycle of every ``every_cycles`` (the rest undisturbed).
+    axes: str = "xyz"
+    every_cycles: int = 1
 
     def __post_init__(self) -> None:
         _require(0 <= self.force_min <= self.force_max,
@@ -393,6 +398,11 @@ class PerturbationConfig:
         _require(self.duration > 0, f"perturbation.duration must be > 0 s, got {self.duration}")
         _require(self.pushes_per_cycle >= 1,
                  f"perturbation.pushes_per_cycle must be >= 1, got {self.pushes_per_cycle}")
+        _require(len(self.axes) > 0 and set(self.axes) <= set("xyz")
+                 and len(set(self.axes)) == len(self.axes),
+                 f"perturbation.axes must be distinct letters of xyz, got {self.axes!r}")
+        _require(self.every_cycles >= 1,
+                 f"perturbation.every_cycles must be >= 1, got {self.every_cycles}")
 
 
 TASKS = ("walk", "stairs")

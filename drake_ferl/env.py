@@ -51,15 +51,18 @@ def episode_pushes(rng: np.random.Generator, config: EnvConfig, period: float) -
 def sample_pushes(rng: np.random.Generator, perturbation: PerturbationConfig, period: float,
                   seconds: float) -> list[Push]:
     """The paper's push schedule: in each gait cycle, ``pushes_per_cycle`` pushes at uniform
-    random moments, each with a uniform random force along a random world axis and sign."""
+    random moments, each with a uniform random force along a random world axis and sign.
+    ``perturbation.axes`` and ``every_cycles`` narrow it (a training variant): only those
+    axes, and only every ``every_cycles``-th cycle (the first cycle included)."""
+    axes = ["xyz".index(axis) for axis in perturbation.axes]
     pushes = []
-    for cycle in range(int(np.ceil(seconds / period))):
+    for cycle in range(0, int(np.ceil(seconds / period)), perturbation.every_cycles):
         for _ in range(perturbation.pushes_per_cycle):
             t = (cycle + rng.uniform()) * period
             if t >= seconds:
                 continue
             force = np.zeros(3)
-            force[rng.integers(3)] = rng.choice([-1.0, 1.0]) * rng.uniform(
+            force[axes[rng.integers(len(axes))]] = rng.choice([-1.0, 1.0]) * rng.uniform(
                 perturbation.force_min, perturbation.force_max)
             pushes.append(Push(float(t), perturbation.duration, tuple(float(f) for f in force)))
     return sorted(pushes, key=lambda p: p.time)

@@ -27,6 +27,7 @@ from drake_ferl.cli import (
 from drake_ferl.config import (
     EnvConfig,
     GaitConfig,
+    PerturbationConfig,
     Scenario,
     StairsConfig,
     StairsPlanConfig,
@@ -357,12 +358,16 @@ def with_stairs(scenario: Scenario, task: str, rise: float | None,
 def run_env_config(run_dir: Path, perturb: bool | None,
                    force_range: tuple[float, float] | None = None) -> EnvConfig:
     """The env a run trained on, with the pushes switched as asked (None: as it trained),
-    over the task's own episode length (``EnvConfig``'s, the paper's 25 s) whatever length
-    the run trained with: every evaluation scores the same episodes."""
+    over the task's own episode length (``EnvConfig``'s, the paper's 25 s) and with the paper's
+    push schedule (every cycle, any axis), whatever the run trained with: every evaluation
+    scores the same episodes."""
     from drake_ferl.policy_io import read_run_config
 
     env = from_dict(TrainConfig, read_run_config(run_dir)).env
-    env = with_overrides(env, episode_seconds=EnvConfig.episode_seconds)
+    paper = PerturbationConfig()
+    env = with_overrides(env, episode_seconds=EnvConfig.episode_seconds,
+                         perturbation=with_overrides(env.perturbation, axes=paper.axes,
+                                                     every_cycles=paper.every_cycles))
     if perturb is None and force_range is None:
         return env
     return with_pushes(env, bool(perturb), force_range)

@@ -265,6 +265,56 @@ def test_pushes_once_per_cycle_within_the_papers_range():
         assert p.duration == 0.005 and p.impulse == pytest.approx(np.abs(force).max() * 0.005)
 
 
+def test_the_default_schedule_draws_as_the_papers_always_did():
+    """The schedule's variants leave the paper's draws alone: the same generator gives the
+    pushes of the original loop (per cycle: moment, sign, force, axis among x, y, z), so every
+    seeded evaluation scores the episodes it always did."""
+    from drake_ferl.env import sample_pushes
+
+    period, seconds = 0.69, 25.0
+    pushes = sample_pushes(np.random.default_rng(11), PerturbationConfig(enabled=True),
+                           period, seconds)
+    rng = np.random.default_rng(11)
+    expected = []
+    for cycle in range(int(np.ceil(seconds / period))):
+        t = (cycle + rng.uniform()) * period
+        if t >= seconds:
+            continue
+        # The loop's ``force[axis] = sign * magnitude`` evaluates its right side first.
+        sign, magnitude, axis = rng.choice([-1.0, 1.0]), rng.uniform(10, 300), rng.integers(3)
+        expected.append((t, axis, sign * magnitude))
+    assert len(pushes) == len(expected)
+    for push, (t, axis, force) in zip(pushes, expected, strict=True):
+        assert push.time == pytest.approx(t)
+        assert push.force[axis] == pytest.approx(force)
+
+
+def test_a_narrowed_schedule_pushes_only_along_its_axes_and_cycles():
+    from drake_ferl.env import sample_pushes
+
+    period = 0.69
+    config = PerturbationConfig(enabled=True, axes="xy", every_cycles=3)
+    pushes = sample_pushes(np.random.default_rng(3), config, period, 25.0)
+    cycles = [int(p.time // period) for p in pushes]
+    # Cycles 0, 3, ..., 33, and 36 if its moment falls before 25 s (it starts at 24.84 s).
+    assert cycles[:12] == list(range(0, 36, 3)) and cycles[12:] in ([], [36])
+    assert all(p.force[2] == 0.0 and np.count_nonzero(p.force) == 1 for p in pushes)
+    assert {int(np.flatnonzero(p.force)[0]) for p in pushes} == {0, 1}
+
+
+@pytest.mark.parametrize(("changes", "message"), [
+    ({"axes": ""}, "axes must be distinct letters of xyz, got ''"),
+    ({"axes": "xw"}, "axes must be distinct letters of xyz, got 'xw'"),
+    ({"axes": "xx"}, "axes must be distinct letters of xyz, got 'xx'"),
+    ({"every_cycles": 0}, "every_cycles must be >= 1, got 0"),
+])
+def test_bad_schedule_variants_are_named(changes, message):
+    from drake_ferl.config_io import ConfigError
+
+    with pytest.raises(ConfigError, match=message):
+        PerturbationConfig(**changes)
+
+
 def test_push_ceiling_changes_from_the_next_reset():
     from drake_ferl.config_io import ConfigError
 

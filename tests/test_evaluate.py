@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 
-from drake_ferl.config import EnvConfig, TrainConfig
+from drake_ferl.config import EnvConfig, PerturbationConfig, TrainConfig
 from drake_ferl.config_io import save_yaml
 from drake_ferl.evaluate import run_env_config
 from drake_ferl.policy_io import CONFIG_FILE
@@ -19,6 +19,18 @@ def test_a_run_trained_on_short_episodes_is_evaluated_over_25_s(tmp_path):
     assert env.episode_seconds == 25.0
     pushed = run_env_config(tmp_path, perturb=True, force_range=(10.0, 100.0))
     assert pushed.episode_seconds == 25.0 and pushed.perturbation.force_max == 100.0
+
+
+def test_a_run_trained_on_a_narrowed_schedule_is_evaluated_on_the_papers(tmp_path):
+    """A run may train with pushes along x and y only, every other cycle; every evaluation
+    still pushes as the paper does, every cycle along any axis."""
+    pushes = PerturbationConfig(enabled=True, force_max=175.0, axes="xy", every_cycles=2)
+    config = TrainConfig(env=dataclasses.replace(EnvConfig(), perturbation=pushes))
+    save_yaml(tmp_path / CONFIG_FILE, config)
+    for env in (run_env_config(tmp_path, perturb=None),
+                run_env_config(tmp_path, perturb=True, force_range=(10.0, 100.0))):
+        assert env.perturbation.axes == "xyz" and env.perturbation.every_cycles == 1
+        assert env.perturbation.enabled
 
 
 def test_checkpoints_of_a_stairs_run_are_evaluated_on_the_stairs(tmp_path, monkeypatch):
