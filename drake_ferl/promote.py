@@ -23,11 +23,12 @@ from pathlib import Path
 from drake_ferl.cli import UsageError, describe, require_at_least, run_main, write_json
 from drake_ferl.config_io import atomic_write_text
 from drake_ferl.evaluate import evaluate_checkpoints, run_env_config
-from drake_ferl.policy_files import policy_paths
+from drake_ferl.policy_files import RunFolderError, policy_paths
 from drake_ferl.policy_io import (
     CONFIG_FILE,
     MODEL_FILE,
     NORMALIZATION_FILE,
+    checkpoint_steps,
     normalization_path_for,
 )
 from drake_ferl.runs import CHECKPOINT_DIR, COMMAND_FILE, GIT_FILE, PROGRESS_FILE, STATE_FILE
@@ -52,9 +53,14 @@ def export_run(run_dir: Path, steps: int, out: Path, slim: bool = False) -> None
     """Copy the checkpoint of ``steps`` env steps as the folder's policy (its safe policy and
     statistics files, and unless ``slim`` SB3's model and VecNormalize pickles, which warm
     starts need) with the run's small files."""
-    out.mkdir(parents=True, exist_ok=True)
     checkpoints = run_dir / CHECKPOINT_DIR
-    pairs = list(zip(policy_paths(checkpoints, steps), policy_paths(out), strict=True))
+    sources = policy_paths(checkpoints, steps)
+    if not all(path.is_file() for path in sources):
+        saved = sorted(checkpoint_steps(path) for path in checkpoints.glob("policy_*.pt"))
+        raise RunFolderError(f"{run_dir} has no checkpoint of {steps} env steps (saved: "
+                             f"{', '.join(map(str, saved)) or 'none'})")
+    out.mkdir(parents=True, exist_ok=True)
+    pairs = list(zip(sources, policy_paths(out), strict=True))
     if not slim:
         model = checkpoints / f"model_{steps:09d}.zip"
         pairs += [(model, out / MODEL_FILE),

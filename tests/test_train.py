@@ -338,7 +338,7 @@ def test_warm_start_adding_the_phase_observation_keeps_actions_and_values(tmp_pa
 def test_warm_start_from_a_slim_folder_copies_the_same_weights_without_unpickling(
         tmp_path, small_config):
     from drake_ferl import promote
-    from drake_ferl.policy_files import Normalizer
+    from drake_ferl.policy_files import Normalizer, RunFolderError
 
     source = tmp_path / "source"
     assert train.main(["--timesteps", "64", "--n-envs", "1", "--config", str(small_config),
@@ -346,6 +346,9 @@ def test_warm_start_from_a_slim_folder_copies_the_same_weights_without_unpicklin
     slim = tmp_path / "slim"
     promote.export_run(source, 64, slim, slim=True)
     assert not (slim / "model.zip").exists() and not (slim / "vecnormalize.pkl").exists()
+    with pytest.raises(RunFolderError, match="has no checkpoint of 63 env steps \\(saved: 64\\)"):
+        promote.export_run(source, 63, tmp_path / "missing", slim=True)
+    assert not (tmp_path / "missing").exists()
 
     def started_from(folder):
         config = train.resolve_config(train._parser().parse_args(
