@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from drake_ferl.montecarlo.report import fractions_of_bound
+from drake_ferl.montecarlo.report import fractions_of_bound, ideal_survival
 from drake_ferl.statistics import logistic_survival_fit
 
 
@@ -39,3 +39,25 @@ def test_fractions_of_the_bound_by_hand():
                                       "x90_over_ankle": 0.6, "x90_over_one_step": 0.375})
     summary["settings"]["directions"] = ["x+", "y+"]  # mixed: no single bound applies
     assert fractions_of_bound(summary) == {}
+
+
+def test_an_ideal_controllers_survival_counts_each_trial_against_its_own_direction():
+    bounds = {"bounds": {name: {"impulse_Ns": {"0": a, "1": b, "2": c, "inf": d}}
+                         for name, (a, b, c, d) in {"forward": (0.5, 0.8, 0.9, 1.0),
+                                                    "backward": (0.5, 0.85, 0.95, 1.1),
+                                                    "sideways": (0.3, 1.0, 1.5, 2.0)}.items()}}
+
+    def trial(index, direction, impulse, policy="a"):
+        return {"index": index, "policy": policy, "direction": direction, "impulse": impulse,
+                "pushes": [{}]}
+
+    trials = [trial(0, "x+", 0.82), trial(1, "x-", 0.82), trial(2, "y+", 0.4),
+              trial(3, "x+", 0.95)]
+    records = trials + [dict(r, policy="b") for r in trials]  # two policies, the same trials
+    out = ideal_survival(records, bounds)
+    # ankle: none of them; one step: the backward 0.82 and the sideways 0.4; two steps: also
+    # the forward 0.82; any: also the forward 0.95.
+    assert out == pytest.approx({"trials": 4, "ankle": 0.0, "one_step": 0.5, "two_steps": 0.75,
+                                 "any_steps": 1.0})
+    assert ideal_survival(records + [trial(4, "z+", 0.1)], bounds) == {}  # no bound upward
+    assert ideal_survival(records, None) == {}

@@ -44,6 +44,7 @@ from drake_ferl.montecarlo.report import (
     IMPULSE_PLOT,
     PHASE_DIRECTION_PLOT,
     fractions_of_bound,
+    ideal_survival,
     summarize,
     write_plots,
 )
@@ -236,9 +237,11 @@ def _prepare_out(args: argparse.Namespace, settings: MonteCarloConfig,
 def _finish(out: Path, settings: MonteCarloConfig, gait: GaitConfig) -> None:
     from drake_ferl.push_bounds import push_bounds
 
-    summary = summarize(read_records(out / RECORDS_FILE), settings)
+    records = read_records(out / RECORDS_FILE)
+    summary = summarize(records, settings)
     summary["push_bounds"] = {"gait": dataclasses.asdict(gait), **push_bounds(gait)}
     summary["fraction_of_bound"] = fractions_of_bound(summary)
+    summary["ideal_survival"] = ideal_survival(records, summary["push_bounds"])
     write_json(out / SUMMARY_FILE, summary)
     write_plots(summary, out)
     print(f"{'policy':<24} {'trials':>6} {'survived':>8} {'95 % interval':>15} {'recover s':>9}")
@@ -253,6 +256,11 @@ def _finish(out: Path, settings: MonteCarloConfig, gait: GaitConfig) -> None:
         print(f"{label:<24} 50 % survival at {fit['x50']:.3f} N s = {f['x50_over_ankle']:.2f} of the "
               f"ankle bound, {f['x50_over_one_step']:.2f} of the one-step bound ({f['bound']}); "
               f"90 % at {fit['x90']:.3f} N s")
+    ideal = summary["ideal_survival"]
+    if ideal:
+        print(f"{'an ideal controller':<24} of the same {ideal['trials']} trials survives "
+              f"{ideal['ankle']:.0%} with the ankle alone, {ideal['one_step']:.0%} with one step, "
+              f"{ideal['two_steps']:.0%} with two, {ideal['any_steps']:.0%} with any number")
     print(f"wrote {out / SUMMARY_FILE}, {out / IMPULSE_PLOT}, {out / PHASE_DIRECTION_PLOT}")
 
 

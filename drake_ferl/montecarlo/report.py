@@ -84,6 +84,27 @@ def fractions_of_bound(summary: dict) -> dict:
     return out
 
 
+DIRECTION_BOUND = {"x+": "forward", "x-": "backward", "y+": "sideways", "y-": "sideways"}
+IDEAL_LEVELS = (("ankle", "0"), ("one_step", "1"), ("two_steps", "2"), ("any_steps", "inf"))
+
+
+def ideal_survival(records: list[dict], bounds: dict | None) -> dict:
+    """What an ideal controller of each kind (``push_bounds``: the ankle alone, one step, two,
+    any number) survives of these same trials: the fraction whose push is within the bound of
+    its own direction (forward, backward, sideways). Every policy runs the same trials, so
+    each trial counts once; {} unless every trial is one horizontal push."""
+    trials = list({r["index"]: r for r in records}.values())
+    if (not bounds or not trials
+            or any(r["direction"] not in DIRECTION_BOUND or len(r["pushes"]) != 1 for r in trials)):
+        return {}
+    out: dict = {"trials": len(trials)}
+    for name, key in IDEAL_LEVELS:
+        within = [r["impulse"] <= bounds["bounds"][DIRECTION_BOUND[r["direction"]]]["impulse_Ns"][key]
+                  for r in trials]
+        out[name] = float(np.mean(within))
+    return out
+
+
 def _errorbars(ax, x: np.ndarray, rows: list[dict], label: str, **style) -> None:
     keep = [k for k, r in enumerate(rows) if r["n"] > 0]
     if not keep:
