@@ -7,6 +7,11 @@ closed-loop diagram on validation seeds (2000 up by default, apart from ``evalua
 so the reported evaluation is not the one that chose the model), and the best one is copied
 out with its normalisation, the run's config, command, commit and learning curve.
 
+With ``--max-saturation F``, only checkpoints that stay a FERL gait compete: each one also
+walks ``gait_quality``'s 10 s alone on the first validation seed, and one whose servos sit at
+their effort limit in F of the samples or more (or that falls) is passed over; a push-recovery
+run can buy survival with saturated servos as it trains.
+
 Best = on the stairs, the highest fraction of episodes that reached the top; then the highest
 fraction of episodes survived whole (on the stairs, standing 25 s at the foot of the flight
 survives too), then the highest mean return.
@@ -47,6 +52,38 @@ def best_checkpoint(table: list[dict]) -> dict:
     one that survives most often; ties go to the higher mean return."""
     return max(table, key=lambda row: (row.get("reached_top_fraction", 0.0),
                                        row["survived_fraction"], row["return"]))
+
+
+def servo_saturation(run_dir: Path, checkpoint: str, seed: int) -> float | None:
+    """``gait_quality``'s ``torque_saturated_fraction`` of one checkpoint walking alone for
+    ``GaitQualityConfig.seconds`` (None: it fell too early to measure)."""
+    import numpy as np
+
+    from drake_ferl.diagram import build_closed_loop
+    from drake_ferl.evaluate import scenario_for_task
+    from drake_ferl.gait_quality import GaitQualityConfig, gait_metrics, record_gait
+    from drake_ferl.policy_io import load_policy
+
+    loaded = load_policy(run_dir, run_dir / CHECKPOINT_DIR / checkpoint)
+    scenario = scenario_for_task(loaded.scenario, run_env_config(run_dir, perturb=False).task)
+    ferl = build_closed_loop(scenario, loaded.act, include_phase=loaded.include_phase,
+                             include_pusher=False)
+    rec = record_gait(ferl, GaitQualityConfig.seconds, np.random.default_rng(seed))
+    return gait_metrics(rec, scenario.gait.period).get("torque_saturated_fraction")
+
+
+def within_saturation(table: list[dict], max_saturation: float) -> list[dict]:
+    """The rows whose measured ``servo_saturated_fraction`` is below ``max_saturation``."""
+    keep = [row for row in table if row.get("servo_saturated_fraction") is not None
+            and row["servo_saturated_fraction"] < max_saturation]
+    if not keep:
+        measured = [r for r in table if r.get("servo_saturated_fraction") is not None]
+        lowest = min(measured, key=lambda r: r["servo_saturated_fraction"], default=None)
+        raise UsageError(f"no checkpoint saturates its servos in under {max_saturation:g} of "
+                         "the samples" + (f" (lowest: {lowest['servo_saturated_fraction']:.3f} "
+                                          f"at {lowest['env_steps']:,} env steps)" if lowest
+                                          else " (every one fell)"))
+    return keep
 
 
 def export_run(run_dir: Path, steps: int, out: Path, slim: bool = False) -> None:
@@ -97,6 +134,9 @@ def _parser() -> argparse.ArgumentParser:
                    help="validate with the paper's pushes on (default: as the run trained)")
     p.add_argument("--force-range", type=float, nargs=2, metavar=("MIN", "MAX"),
                    help="validate with pushes of this range [N] (implies --perturb)")
+    p.add_argument("--max-saturation", type=float, metavar="F",
+                   help="choose only among checkpoints whose servos are saturated in under F "
+                        "(0-1) of gait_quality's samples, walking alone (default: any)")
     p.add_argument("--slim", action="store_true",
                    help="the safe policy files only, without SB3's pickles (no warm starts)")
     p.add_argument("--force", action="store_true", help="overwrite a non-empty --out")
@@ -113,11 +153,22 @@ def _promote(args: argparse.Namespace) -> int:
         raise UsageError("--out must be a different folder from RUN_DIR")
     if args.out.exists() and any(args.out.iterdir()) and not args.force:
         raise UsageError(f"{args.out} already exists; pass --force to overwrite it")
+    if args.max_saturation is not None and not 0 < args.max_saturation <= 1:
+        raise UsageError(f"--max-saturation must be in (0, 1], got {args.max_saturation}")
     env = run_env_config(args.run_dir, perturb=True if args.perturb else None,
                          force_range=args.force_range)
     table = evaluate_checkpoints(args.run_dir, env, episodes=args.episodes, seed=args.seed,
                               min_steps=args.min_steps, max_steps=args.max_steps)
-    best = best_checkpoint(table)
+    candidates = table
+    if args.max_saturation is not None:
+        for row in table:
+            row["servo_saturated_fraction"] = servo_saturation(args.run_dir, row["checkpoint"],
+                                                               args.seed)
+            saturated = row["servo_saturated_fraction"]
+            print(f"{row['env_steps']:>10,} servos saturated: "
+                  + ("fell" if saturated is None else f"{saturated:.1%}"))
+        candidates = within_saturation(table, args.max_saturation)
+    best = best_checkpoint(candidates)
     if args.out.exists():
         shutil.rmtree(args.out)
     export_run(args.run_dir, best["env_steps"], args.out, slim=args.slim)
@@ -125,7 +176,7 @@ def _promote(args: argparse.Namespace) -> int:
         "run_dir": str(args.run_dir), "chosen": best, "rule": __doc__.strip().splitlines()[-1],
         "episodes": args.episodes, "seed": args.seed, "perturb": env.perturbation.enabled,
         "min_steps": args.min_steps, "max_steps": args.max_steps,
-        "force_range": args.force_range,
+        "force_range": args.force_range, "max_saturation": args.max_saturation,
         "checkpoints": table})
     print(f"best: {best['checkpoint']} ({best['env_steps']:,} env steps, survived "
           f"{best['survived_fraction']:.0%}, return {best['return']:.1f}); wrote {args.out}")

@@ -393,7 +393,7 @@ def test_warm_start_bad_sources_exit_2(tmp_path, small_config, capsys):
 
 
 def test_promote_exports_the_best_checkpoint(tmp_path, small_config):
-    from drake_ferl import promote
+    from drake_ferl import gait_quality, promote
 
     run = tmp_path / "run"
     assert train.main(["--timesteps", "128", "--n-envs", "1", "--config", str(small_config),
@@ -429,6 +429,33 @@ def test_promote_exports_the_best_checkpoint(tmp_path, small_config):
     assert [r["env_steps"] for r in selection["checkpoints"]] == [64]
     assert selection["chosen"]["env_steps"] == 64 and selection["max_steps"] == 100
     assert promote.main([str(run), "--out", str(tmp_path / "none"), "--max-steps", "10"]) == 2
+    # Under a saturation bound every row carries gait_quality's number for that checkpoint,
+    # walking alone on the first validation seed.
+    bounded = tmp_path / "bounded"
+    assert promote.main([str(run), "--out", str(bounded), "--episodes", "1", "--slim",
+                         "--max-saturation", "1"]) == 0
+    selection = json.loads((bounded / "selection.json").read_text())
+    assert selection["max_saturation"] == 1.0
+    row = selection["checkpoints"][0]
+    assert gait_quality.main([str(within), "--out", str(tmp_path / "gq"), "--seed", "2000",
+                              "--html-seconds", "0", "--frames", "1"]) == 0
+    metrics = json.loads((tmp_path / "gq" / "gait_quality.json").read_text())["policies"]
+    assert row["servo_saturated_fraction"] == metrics["within"].get("torque_saturated_fraction")
+    assert promote.main([str(run), "--out", str(tmp_path / "x"), "--max-saturation", "0"]) == 2
+
+
+def test_a_saturation_bound_keeps_only_the_checkpoints_under_it():
+    from drake_ferl.cli import UsageError
+    from drake_ferl.promote import within_saturation
+
+    rows = [{"env_steps": 1, "servo_saturated_fraction": 0.2},
+            {"env_steps": 2, "servo_saturated_fraction": None},  # fell: not measured
+            {"env_steps": 3, "servo_saturated_fraction": 0.03}]
+    assert within_saturation(rows, 0.05) == [rows[2]]
+    with pytest.raises(UsageError, match=r"under 0.01 of the samples \(lowest: 0.030 at 3 env"):
+        within_saturation(rows, 0.01)
+    with pytest.raises(UsageError, match="every one fell"):
+        within_saturation(rows[1:2], 0.5)
 
 
 def test_promote_best_checkpoint_rule():
