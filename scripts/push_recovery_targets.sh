@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Issue 18's push-recovery targets for one policy folder, on seeds that no training or
-# selection uses (training: its own seed; promote's validation: 2000-2004):
+# selection uses (training: its own seed; promote's validation: 2000 up):
 #   single pushes forward/backward 10-175 N and sideways 10-100 N (100 trials each, seed 8000),
 #   the paper's schedule up to 100 N (20 x 25 s, seeds 1000-1019), flat ground (10 x 25 s,
 #   seeds 1000-1009) and gait_quality (10 s, seed 1000).
