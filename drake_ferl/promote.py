@@ -54,9 +54,9 @@ def best_checkpoint(table: list[dict]) -> dict:
                                        row["survived_fraction"], row["return"]))
 
 
-def servo_saturation(run_dir: Path, checkpoint: str, seed: int) -> float | None:
-    """``gait_quality``'s ``torque_saturated_fraction`` of one checkpoint walking alone for
-    ``GaitQualityConfig.seconds`` (None: it fell too early to measure)."""
+def servo_saturation(run_dir: Path, checkpoint: str, task: str, seed: int) -> float | None:
+    """``gait_quality``'s ``torque_saturated_fraction`` of one checkpoint walking alone on the
+    ``task``'s terrain for ``GaitQualityConfig.seconds`` (None: it fell too early to measure)."""
     import numpy as np
 
     from drake_ferl.diagram import build_closed_loop
@@ -65,7 +65,7 @@ def servo_saturation(run_dir: Path, checkpoint: str, seed: int) -> float | None:
     from drake_ferl.policy_io import load_policy
 
     loaded = load_policy(run_dir, run_dir / CHECKPOINT_DIR / checkpoint)
-    scenario = scenario_for_task(loaded.scenario, run_env_config(run_dir, perturb=False).task)
+    scenario = scenario_for_task(loaded.scenario, task)
     ferl = build_closed_loop(scenario, loaded.act, include_phase=loaded.include_phase,
                              include_pusher=False)
     rec = record_gait(ferl, GaitQualityConfig.seconds, np.random.default_rng(seed))
@@ -163,7 +163,7 @@ def _promote(args: argparse.Namespace) -> int:
     if args.max_saturation is not None:
         for row in table:
             row["servo_saturated_fraction"] = servo_saturation(args.run_dir, row["checkpoint"],
-                                                               args.seed)
+                                                               env.task, args.seed)
             saturated = row["servo_saturated_fraction"]
             print(f"{row['env_steps']:>10,} servos saturated: "
                   + ("fell" if saturated is None else f"{saturated:.1%}"))

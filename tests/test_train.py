@@ -437,6 +437,7 @@ def test_promote_exports_the_best_checkpoint(tmp_path, small_config):
     selection = json.loads((bounded / "selection.json").read_text())
     assert selection["max_saturation"] == 1.0
     row = selection["checkpoints"][0]
+    assert 0.0 <= row["servo_saturated_fraction"] <= 1.0  # measured (None: the walk fell)
     assert gait_quality.main([str(within), "--out", str(tmp_path / "gq"), "--seed", "2000",
                               "--html-seconds", "0", "--frames", "1"]) == 0
     metrics = json.loads((tmp_path / "gq" / "gait_quality.json").read_text())["policies"]
