@@ -55,6 +55,7 @@ from drake_ferl.cli import (
 from drake_ferl.config_io import atomic_write_text, with_overrides
 from drake_ferl.diagram import FerlDiagram, build_closed_loop
 from drake_ferl.evaluate import policies_under_test
+from drake_ferl.rewards import SATURATED
 from drake_ferl.robot import LEG_JOINTS, SIDES, joint_name
 from drake_ferl.rollout import UNSCORED, Rollout, episode_step, trunk_state
 from drake_ferl.systems.capture_reference import CaptureStepReference
@@ -64,7 +65,6 @@ from drake_ferl.terrain import ground_height
 CONTACT_FORCE = 0.5  # N: a foot bears weight above this (the robot weighs 14.3 N)
 MIN_SWING = 0.05  # s: shorter contact gaps are chatter, not swings
 HIGH_FREQUENCY = 5.0  # Hz
-SATURATED = 0.99  # of the effort limit
 
 
 @dataclasses.dataclass

@@ -12,7 +12,9 @@ Reading of Table III (Unity is y-up, Drake z-up):
   z of the trunk origin) and p_x the forward position (our world x; the robot starts at 0).
 - r_l: +1 per step (walking) and -2 per step (stairs).
 
-Beside Table III, ``fall_charge`` gives the ``fall`` term of the episode rule
+Beside Table III, the ``servo_effort`` variant charges the steps that end with a servo at its
+torque limit (it needs ``RewardState.effort_fraction``; ``reads_effort`` says which rewards
+do), and ``fall_charge`` gives the ``fall`` term of the episode rule
 ``EnvConfig.charge_falls``: a fall pays the negative living reward of the steps it cuts off.
 """
 
@@ -34,6 +36,9 @@ class RewardState:
     velocity: np.ndarray  # (3,) m/s, trunk origin, world frame
     position: np.ndarray  # (3,) m, trunk origin, world frame
     target_speed: float  # m/s
+    # (10,) |joint torque| / effort limit at the step's end, joint order; None where the
+    # engine gives no torque (it is read only for the rewards that ``reads_effort``)
+    effort_fraction: np.ndarray | None = None
 
 
 def _stability(s: RewardState) -> float:
@@ -79,7 +84,33 @@ def stairs_progress(s: RewardState) -> dict[str, float]:
     return terms
 
 
+SATURATED = 0.99  # of the effort limit: a servo at its torque limit (gait_quality's test too)
+SATURATION_COST = 1.0  # per control step that ends with any servo saturated (servo_effort)
+
+
+def servo_effort_walk(s: RewardState) -> dict[str, float]:
+    """Table III, task I, plus a ``saturation`` term: -SATURATION_COST for a step that ends
+    with any servo at SATURATED of its torque limit. Issue 18's push walkers bought their
+    survival with saturated servos as they trained (10 % of the time at the 491 k checkpoint,
+    over 28 % later, analysis/pushes/recovery_timing/); a FERL gait must stay under 5 %
+    (gait_quality's ``torque_saturated_fraction``, the same test on every plant step). The
+    cost equals the living reward: a saturated step earns nothing for being alive."""
+    if s.effort_fraction is None:
+        raise ValueError("the servo_effort reward needs the joint torques "
+                         "(RewardState.effort_fraction), and this engine gave none")
+    terms = paper_walk(s)
+    terms["saturation"] = -SATURATION_COST * float(np.any(s.effort_fraction >= SATURATED))
+    return terms
+
+
 RewardFn = Callable[[RewardState], dict[str, float]]
+
+_READS_EFFORT: frozenset[RewardFn] = frozenset({servo_effort_walk})
+
+
+def reads_effort(reward: RewardFn | None) -> bool:
+    """Whether ``reward`` looks at the joint torques (so a rollout must read them)."""
+    return reward in _READS_EFFORT
 
 FALL_TERM = "fall"
 
@@ -100,6 +131,7 @@ REWARDS: dict[str, dict[str, RewardFn]] = {
     "paper": {"walk": paper_walk, "stairs": paper_stairs},
     "straight": {"walk": straight_walk},
     "progress": {"stairs": stairs_progress},
+    "servo_effort": {"walk": servo_effort_walk},
 }
 
 

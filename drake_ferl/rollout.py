@@ -18,7 +18,7 @@ from pydrake.systems.analysis import Simulator
 from drake_ferl.config import EnvConfig, SimConfig
 from drake_ferl.diagram import FerlDiagram, set_initial_state
 from drake_ferl.orientation import roll_pitch_yaw
-from drake_ferl.rewards import RewardFn, RewardState, fall_charge
+from drake_ferl.rewards import RewardFn, RewardState, fall_charge, reads_effort
 from drake_ferl.systems.pusher import Push
 from drake_ferl.terrain import ground_height
 
@@ -82,11 +82,22 @@ def trace_tilt(trace: dict[str, np.ndarray]) -> np.ndarray:
     return np.arccos(np.clip(1.0 - 2.0 * (qx * qx + qy * qy), -1.0, 1.0))
 
 
-def reward_state(state: TrunkState, target_speed: float) -> RewardState:
-    """What the rewards of Table III look at, from the trunk's state."""
+def reward_state(state: TrunkState, target_speed: float,
+                 effort_fraction: np.ndarray | None = None) -> RewardState:
+    """What the rewards look at, from the trunk's state (and the servos' effort, for the
+    rewards that read it)."""
     roll, pitch, yaw = state.roll_pitch_yaw
     return RewardState(roll=roll, pitch=pitch, yaw=yaw, velocity=state.velocity,
-                       position=state.position, target_speed=target_speed)
+                       position=state.position, target_speed=target_speed,
+                       effort_fraction=effort_fraction)
+
+
+def effort_fraction(ferl: FerlDiagram, root_context) -> np.ndarray:
+    """|joint torque| / effort limit of each servo (joint order), as the plant applies it
+    now: its net actuation, the PD servos' clamped output (or the torque-speed servo's)."""
+    plant_context = ferl.plant.GetMyContextFromRoot(root_context)
+    torque = ferl.plant.get_net_actuation_output_port().Eval(plant_context)
+    return np.abs(torque) / ferl.robot.effort_limit
 
 
 def is_fallen(ferl: FerlDiagram, state: TrunkState) -> bool:
@@ -153,15 +164,18 @@ def episode_step(ferl: FerlDiagram, simulator: Simulator, t_next: float, rules: 
         return StepOutcome(trunk_state(ferl, context), None, {}, False, False,
                            simulator_error_text(error))
     plant_state = ferl.plant.GetPositionsAndVelocities(ferl.plant.GetMyContextFromRoot(context))
-    return judge_step(ferl, plant_state, rules, steps_left)
+    effort = effort_fraction(ferl, context) if reads_effort(rules.reward) else None
+    return judge_step(ferl, plant_state, rules, steps_left, effort)
 
 
 def judge_step(ferl: FerlDiagram, plant_state: np.ndarray, rules: EpisodeRules,
-               steps_left: int) -> StepOutcome:
+               steps_left: int, effort: np.ndarray | None = None) -> StepOutcome:
     """The reward terms, fall (with its charge) and goal of a step that ended in
-    ``plant_state`` ([q; v] in the plant's order), whichever engine simulated it."""
+    ``plant_state`` ([q; v] in the plant's order), whichever engine simulated it.
+    ``effort``: ``effort_fraction`` at the step's end, for the rewards that read it."""
     state = trunk_state(ferl, None, plant_state)
-    terms = {} if rules.reward is None else rules.reward(reward_state(state, rules.target_speed))
+    terms = ({} if rules.reward is None
+             else rules.reward(reward_state(state, rules.target_speed, effort)))
     fell = is_fallen(ferl, state)
     if fell and rules.reward is not None and rules.charge_falls:
         terms.update(fall_charge(terms, steps_left, rules.fall_charge_cap))

@@ -59,6 +59,7 @@ from drake_ferl.evaluate import (
     policies_under_test,
     with_pushes,
 )
+from drake_ferl.rewards import reads_effort
 from drake_ferl.robot import TRUNK_BODY
 from drake_ferl.rollout import EpisodeRules, EpisodeTally, episode_rules, judge_step, trunk_state
 from drake_ferl.systems.servo_limit import speed_slope
@@ -215,6 +216,13 @@ class MujocoEpisodes:
             self.data.ctrl[:] = self._servo_control(ctrl)
             mujoco.mj_step(self.model, self.data)
 
+    def _effort_fraction(self) -> np.ndarray:
+        """``rollout.effort_fraction`` in MuJoCo: |actuator force| / effort limit, joint order."""
+        fraction = np.empty(self.ferl.robot.num_joints)
+        i = self.actuator_joint
+        fraction[i] = np.abs(self.data.actuator_force) / self.ferl.robot.effort_limit[i]
+        return fraction
+
     def _observe(self, t: float, plant_state: np.ndarray) -> np.ndarray:
         obs = self.ferl.observer.observe(plant_state)
         if self.include_phase:
@@ -257,7 +265,9 @@ class MujocoEpisodes:
                 if j == 0:
                     ctrl = new_ctrl  # from the plant step after t_k on
             plant_state = self.map.to_drake(self.data, self.size)
-            outcome = judge_step(self.ferl, plant_state, tally.step_rules, steps - k - 1)
+            effort = (self._effort_fraction() if reads_effort(tally.step_rules.reward)
+                      else None)
+            outcome = judge_step(self.ferl, plant_state, tally.step_rules, steps - k - 1, effort)
             if tally.add(outcome, (k + 1) * period):
                 break
         t_end = tally.survival_time((k + 1) * period)

@@ -417,3 +417,58 @@ def test_a_simulator_failure_ends_a_rollout_the_same_way():
     result = rollout.run(1.0, stop_on_fall=True)
     assert result.simulator_error == "SAP did not converge" and not result.fell
     assert result.summary()["simulator_error"] == "SAP did not converge"
+
+
+def test_servo_effort_variant_charges_a_saturated_step_by_hand(env):
+    from drake_ferl.rewards import SATURATED, SATURATION_COST, servo_effort_walk
+
+    env.reset(seed=0)
+    state = _pose_trunk(env, (10.0, -5.0, 20.0), (0.5, 0.1, 0.0), (1.0, 0.2, 0.21))
+    below = np.full(10, 0.98)
+    at_limit = below.copy()
+    at_limit[7] = 1.0
+    assert (SATURATED, SATURATION_COST) == (0.99, 1.0)
+    free = servo_effort_walk(reward_state(state, 0.3, below))
+    charged = servo_effort_walk(reward_state(state, 0.3, at_limit))
+    assert free["saturation"] == 0.0 and charged["saturation"] == -1.0
+    # Table III's terms unchanged (test_walking_reward_matches_table_three_by_hand's numbers)
+    assert charged["stability"] == pytest.approx(-0.35, abs=1e-9)
+    assert charged["velocity"] == pytest.approx(2.4561922592339458, abs=1e-9)
+    with pytest.raises(ValueError, match="needs the joint torques"):
+        servo_effort_walk(reward_state(state, 0.3))
+
+
+def test_effort_fraction_is_the_clamped_pd_torque_by_hand():
+    """Drake's joint PD, u = clamp(kp (q_d - q) + kd (v_d - v), +-effort), computed here from
+    the actuators' gains and the adder's desired state, joint by joint, after a control step.
+    The discrete plant's PD is implicit: the torque of its last step is the PD at the state
+    that step ended in (which is why the port reads zero before any step)."""
+    from drake_ferl.rewards import SATURATED, reads_effort, servo_effort_walk
+    from drake_ferl.rollout import effort_fraction
+
+    env = KHR3HVEnv(weight=0.2, reward="servo_effort")
+    assert reads_effort(env._rules.reward) and not reads_effort(paper_walk)
+    env.reset(seed=2)
+    ferl, root = env.ferl, env._context
+    plant = ferl.plant
+    actuators = {plant.get_joint_actuator(i).joint().name(): plant.get_joint_actuator(i)
+                 for i in plant.GetJointActuatorIndices()}
+    # zero action, then the full action span (which saturates some servos)
+    for action, saturated in ((np.zeros(10), False), (np.ones(10), True)):
+        _, _, _, _, info = env.step(action)
+        context = plant.GetMyContextFromRoot(root)
+        q, v = plant.GetPositions(context), plant.GetVelocities(context)
+        desired = ferl.adder.desired_state_port.Eval(ferl.adder.GetMyContextFromRoot(root))
+        expected = []
+        for k, name in enumerate(ferl.robot.joint_names):
+            joint, actuator = plant.GetJointByName(name, ferl.model), actuators[name]
+            gains, limit = actuator.get_controller_gains(), actuator.effort_limit()
+            u = (gains.p * (desired[k] - q[joint.position_start()])
+                 + gains.d * (desired[10 + k] - v[joint.velocity_start()]))
+            expected.append(abs(float(np.clip(u, -limit, limit))) / limit)
+        fraction = effort_fraction(ferl, root)
+        np.testing.assert_allclose(fraction, expected, rtol=1e-9, atol=1e-12)
+        assert bool(np.any(fraction >= SATURATED)) is saturated
+        assert info["reward_terms"]["saturation"] == (-1.0 if saturated else 0.0)
+        assert set(info["reward_terms"]) == set(servo_effort_walk(
+            reward_state(trunk_state(ferl, root), 0.3, fraction)))

@@ -1,0 +1,22 @@
+# Issue 18's push-recovery walker, trained on with a cost on saturated servos: the step-timing
+# walker's 491,520 checkpoint (analysis/pushes/recovery_timing/run_1.2M/policy_491k, trained
+# by push_recovery_timing.yaml), whose forward/backward survival (81 %) came with its servos
+# saturated 10 % of the time, and whose later checkpoints bought more with 28-43 %
+# (analysis/pushes/recovery_timing/run_1.2M/saturation_by_checkpoint.png). The reward is
+# Table III's walking reward plus the servo_effort variant's `saturation` term (-1 for a
+# control step that ends with any servo at 99 % of its torque limit), so that the walker
+# keeps learning to recover while staying a FERL gait (< 5 % saturated, gait_quality).
+# The rest as push_recovery_timing.yaml, the curriculum from the 100 N it had reached.
+init_from: analysis/pushes/recovery_timing/run_1.2M/policy_491k
+scenario:
+  control:
+    weight: 0.2
+    capture_step: {enabled: true, timing_gain: 2.0, max_speedup: 0.5}
+env:
+  task: walk
+  reward: servo_effort
+  episode_seconds: 5.0
+  perturbation: {enabled: true, force_min: 10.0, force_max: 200.0}
+ppo: {target_kl: 0.02}
+push_curriculum: {enabled: true, start_force_max: 100.0, step: 25.0, promote_at: 0.5}
+timesteps: 1000000
