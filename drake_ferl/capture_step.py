@@ -13,6 +13,7 @@ capture-point (Raibert-style) foothold rule. Here
   to +-0.19 m/s, which made every step a "recovery" step and the gait fall;
 - each foot's landing offset is ``gain * e / omega``, fore-aft within +-``max_forward`` and
   sideways outward only, within ``max_sideways`` (a foot never steps across the other);
+  backward within ``max_backward`` when it is set;
 - over a swing, the foot's offset blends (smoothstep of the swing's progress) from the offset
   it stood on to the latest target, so the reference stays continuous at lift-off; at
   touchdown the target of the last swing sample is kept for the whole stance.
@@ -99,7 +100,7 @@ class CaptureStepper:
         """(2, 2): each foot's landing offset [dx, dy] for a trunk velocity error ``error_xy``."""
         c = self.config
         raw = c.gain * np.asarray(error_xy, dtype=float) / self.omega
-        dx = np.clip(raw[0], -c.max_forward, c.max_forward)
+        dx = np.clip(raw[0], -c.backward_bound, c.max_forward)
         return np.array([[dx, np.clip(raw[1], 0.0, c.max_sideways)],     # left: outward is +y
                          [dx, np.clip(raw[1], -c.max_sideways, 0.0)]])   # right: outward is -y
 

@@ -245,6 +245,9 @@ class CaptureStepConfig:
     enabled: bool = False
     gain: float = 1.0  # fraction of the capture-point offset e / omega the foothold moves
     max_forward: float = 0.02  # m, bound on the fore-aft foothold shift (either way)
+    # m, bound on the backward shift instead, when set: a walker pushed backward must step
+    # back against its own stride, the forward one only lengthen it
+    max_backward: float | None = None
     max_sideways: float = 0.015  # m, bound on the outward sideways shift (never inward)
     # Step timing: the gait's clock runs at 1 + min(timing_gain * max(|e| - timing_deadband,
     # 0), max_speedup) times real time (|e| in m/s), so a pushed robot steps sooner as well as
@@ -264,8 +267,15 @@ class CaptureStepConfig:
                  f"control.capture_step.max_speedup must be >= 0, got {self.max_speedup}")
         _require(self.max_forward >= 0,
                  f"control.capture_step.max_forward must be >= 0 m, got {self.max_forward}")
+        _require(self.max_backward is None or self.max_backward >= 0,
+                 f"control.capture_step.max_backward must be >= 0 m, got {self.max_backward}")
         _require(self.max_sideways >= 0,
                  f"control.capture_step.max_sideways must be >= 0 m, got {self.max_sideways}")
+
+    @property
+    def backward_bound(self) -> float:
+        """The bound on the backward foothold shift (m): ``max_backward``, else ``max_forward``."""
+        return self.max_forward if self.max_backward is None else self.max_backward
 
 
 @dataclasses.dataclass(frozen=True)

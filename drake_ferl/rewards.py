@@ -36,8 +36,8 @@ class RewardState:
     velocity: np.ndarray  # (3,) m/s, trunk origin, world frame
     position: np.ndarray  # (3,) m, trunk origin, world frame
     target_speed: float  # m/s
-    # (10,) |joint torque| / effort limit at the step's end, joint order; None where the
-    # engine gives no torque (it is read only for the rewards that ``reads_effort``)
+    # (10,) each servo's largest |joint torque| / effort limit over the step's plant steps,
+    # joint order; None where not read (only the rewards that ``reads_effort`` read it)
     effort_fraction: np.ndarray | None = None
 
 
@@ -89,8 +89,8 @@ SATURATION_COST = 1.0  # per control step that ends with any servo saturated (se
 
 
 def servo_effort_walk(s: RewardState) -> dict[str, float]:
-    """Table III, task I, plus a ``saturation`` term: -SATURATION_COST for a step that ends
-    with any servo at SATURATED of its torque limit. Issue 18's push walkers bought their
+    """Table III, task I, plus a ``saturation`` term: -SATURATION_COST for a step in which
+    any servo reached SATURATED of its torque limit (in any of its plant steps). Issue 18's push walkers bought their
     survival with saturated servos as they trained (10 % of the time at the 491 k checkpoint,
     over 28 % later, analysis/pushes/recovery_timing/); a FERL gait must stay under 5 %
     (gait_quality's ``torque_saturated_fraction``, the same test on every plant step). The

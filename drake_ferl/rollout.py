@@ -158,14 +158,33 @@ def episode_step(ferl: FerlDiagram, simulator: Simulator, t_next: float, rules: 
     is returned, not raised; every caller ends its episode there.
     """
     context = simulator.get_mutable_context()
+    effort = None
     try:
-        simulator.AdvanceTo(t_next)
+        if reads_effort(rules.reward):
+            effort = advance_reading_effort(ferl, simulator, t_next)
+        else:
+            simulator.AdvanceTo(t_next)
     except RuntimeError as error:
         return StepOutcome(trunk_state(ferl, context), None, {}, False, False,
                            simulator_error_text(error))
     plant_state = ferl.plant.GetPositionsAndVelocities(ferl.plant.GetMyContextFromRoot(context))
-    effort = effort_fraction(ferl, context) if reads_effort(rules.reward) else None
     return judge_step(ferl, plant_state, rules, steps_left, effort)
+
+
+def advance_reading_effort(ferl: FerlDiagram, simulator: Simulator, t_next: float) -> np.ndarray:
+    """Advance to ``t_next`` one plant step at a time (the same discrete updates as one
+    AdvanceTo) and return each servo's largest ``effort_fraction`` over those steps. The
+    servos saturate mostly in the plant step after a new command (the command steps at the
+    control rate), so the control step's last plant step alone misses most of it."""
+    context = simulator.get_context()
+    h = ferl.scenario.sim.time_step
+    t_start = context.get_time()
+    steps = max(1, int(round((t_next - t_start) / h)))
+    largest = np.zeros(ferl.robot.num_joints)
+    for k in range(1, steps + 1):
+        simulator.AdvanceTo(t_next if k == steps else t_start + k * h)
+        largest = np.maximum(largest, effort_fraction(ferl, context))
+    return largest
 
 
 def judge_step(ferl: FerlDiagram, plant_state: np.ndarray, rules: EpisodeRules,

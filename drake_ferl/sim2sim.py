@@ -255,6 +255,8 @@ class MujocoEpisodes:
             if self.policy is not None:
                 action = np.clip(self.policy(self._observe(t_k, plant_state)), -1.0, 1.0)
             new_ctrl = self._command(t_k, action)
+            reading_effort = reads_effort(tally.step_rules.reward)
+            effort = np.zeros(n) if reading_effort else None
             for j in range(per_control):
                 t = t_k + j * h
                 self.data.xfrc_applied[self.trunk, :] = 0.0
@@ -262,11 +264,11 @@ class MujocoEpisodes:
                     if push.time <= t + 1e-12 < push.time + push.duration:
                         self.data.xfrc_applied[self.trunk, :3] += push.force
                 self._step(ctrl)
+                if reading_effort:  # the largest over the plant steps, as rollout's
+                    effort = np.maximum(effort, self._effort_fraction())
                 if j == 0:
                     ctrl = new_ctrl  # from the plant step after t_k on
             plant_state = self.map.to_drake(self.data, self.size)
-            effort = (self._effort_fraction() if reads_effort(tally.step_rules.reward)
-                      else None)
             outcome = judge_step(self.ferl, plant_state, tally.step_rules, steps - k - 1, effort)
             if tally.add(outcome, (k + 1) * period):
                 break

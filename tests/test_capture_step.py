@@ -58,6 +58,18 @@ def test_targets_are_the_capture_offset_by_hand(stepper):
                                [[-0.02, 0.0], [-0.02, -0.015]])
 
 
+def test_max_backward_bounds_only_the_backward_shift(stepper):
+    config = dataclasses.replace(stepper.config, max_backward=0.05)
+    asymmetric = CaptureStepper(stepper.gait, config, OMEGA, stepper.nominal_trunk_velocity)
+    # backward 1 m/s: -1 / 7.2 = -139 mm, held at -50 mm; forward still at +20 mm
+    np.testing.assert_allclose(asymmetric.targets(np.array([-1.0, 0.0]))[:, 0], [-0.05, -0.05])
+    np.testing.assert_allclose(asymmetric.targets(np.array([-0.3, 0.0]))[:, 0], -0.3 / 7.2)
+    np.testing.assert_allclose(asymmetric.targets(np.array([1.0, 0.0]))[:, 0], [0.02, 0.02])
+    assert stepper.config.backward_bound == stepper.config.max_forward  # unset: symmetric
+    with pytest.raises(ConfigError, match="max_backward must be >= 0 m, got -0.01"):
+        CaptureStepConfig(max_backward=-0.01)
+
+
 def test_no_velocity_error_is_the_papers_reference(stepper):
     gait = stepper.gait
     for t, q, v, _, _ in run_steps(stepper, np.zeros(2), 120):

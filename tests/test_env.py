@@ -438,37 +438,76 @@ def test_servo_effort_variant_charges_a_saturated_step_by_hand(env):
         servo_effort_walk(reward_state(state, 0.3))
 
 
-def test_effort_fraction_is_the_clamped_pd_torque_by_hand():
-    """Drake's joint PD, u = clamp(kp (q_d - q) + kd (v_d - v), +-effort), computed here from
-    the actuators' gains and the adder's desired state, joint by joint, after a control step.
-    The discrete plant's PD is implicit: the torque of its last step is the PD at the state
-    that step ended in (which is why the port reads zero before any step)."""
-    from drake_ferl.rewards import SATURATED, reads_effort, servo_effort_walk
-    from drake_ferl.rollout import effort_fraction
-
-    env = KHR3HVEnv(weight=0.2, reward="servo_effort")
-    assert reads_effort(env._rules.reward) and not reads_effort(paper_walk)
-    env.reset(seed=2)
-    ferl, root = env.ferl, env._context
+def _servo_pd_by_hand(ferl, root) -> np.ndarray:
+    """Drake's joint PD, |clamp(kp (q_d - q) + kd (v_d - v), +-effort)| / effort, joint by
+    joint, from the actuators' gains and the adder's desired state. The discrete plant's PD
+    is implicit: the torque of its last step is the PD at the state that step ended in."""
     plant = ferl.plant
+    context = plant.GetMyContextFromRoot(root)
     actuators = {plant.get_joint_actuator(i).joint().name(): plant.get_joint_actuator(i)
                  for i in plant.GetJointActuatorIndices()}
-    # zero action, then the full action span (which saturates some servos)
-    for action, saturated in ((np.zeros(10), False), (np.ones(10), True)):
-        _, _, _, _, info = env.step(action)
-        context = plant.GetMyContextFromRoot(root)
-        q, v = plant.GetPositions(context), plant.GetVelocities(context)
-        desired = ferl.adder.desired_state_port.Eval(ferl.adder.GetMyContextFromRoot(root))
-        expected = []
-        for k, name in enumerate(ferl.robot.joint_names):
-            joint, actuator = plant.GetJointByName(name, ferl.model), actuators[name]
-            gains, limit = actuator.get_controller_gains(), actuator.effort_limit()
-            u = (gains.p * (desired[k] - q[joint.position_start()])
-                 + gains.d * (desired[10 + k] - v[joint.velocity_start()]))
-            expected.append(abs(float(np.clip(u, -limit, limit))) / limit)
-        fraction = effort_fraction(ferl, root)
-        np.testing.assert_allclose(fraction, expected, rtol=1e-9, atol=1e-12)
-        assert bool(np.any(fraction >= SATURATED)) is saturated
-        assert info["reward_terms"]["saturation"] == (-1.0 if saturated else 0.0)
-        assert set(info["reward_terms"]) == set(servo_effort_walk(
-            reward_state(trunk_state(ferl, root), 0.3, fraction)))
+    q, v = plant.GetPositions(context), plant.GetVelocities(context)
+    desired = ferl.adder.desired_state_port.Eval(ferl.adder.GetMyContextFromRoot(root))
+    out = []
+    for k, name in enumerate(ferl.robot.joint_names):
+        joint, actuator = plant.GetJointByName(name, ferl.model), actuators[name]
+        gains, limit = actuator.get_controller_gains(), actuator.effort_limit()
+        u = (gains.p * (desired[k] - q[joint.position_start()])
+             + gains.d * (desired[10 + k] - v[joint.velocity_start()]))
+        out.append(abs(float(np.clip(u, -limit, limit))) / limit)
+    return np.array(out)
+
+
+def test_effort_fraction_is_the_clamped_pd_torque_by_hand():
+    from drake_ferl.rewards import SATURATED, reads_effort
+    from drake_ferl.rollout import effort_fraction
+
+    by_hand = KHR3HVEnv(weight=0.2, reward="servo_effort")
+    assert reads_effort(by_hand._rules.reward) and not reads_effort(paper_walk)
+    rewarded = KHR3HVEnv(weight=0.2, reward="servo_effort")
+    plain = KHR3HVEnv(weight=0.2)  # one AdvanceTo per control step
+    for env in (by_hand, rewarded, plain):
+        env.reset(seed=2)
+        env.step(np.zeros(10))
+    # the full action span (which saturates some servos), plant step by plant step by hand
+    by_hand._action_value.GetMutableData().get_mutable_value().SetFromVector(np.ones(10))
+    t0, h = by_hand._context.get_time(), by_hand.scenario.sim.time_step
+    largest = np.zeros(10)
+    for k in range(1, 5):
+        by_hand._simulator.AdvanceTo(t0 + k * h)
+        fraction = effort_fraction(by_hand.ferl, by_hand._context)
+        if k == 1:  # the plant step at t0 still acts on the zero action's command
+            assert fraction.max() < 0.1
+        else:
+            np.testing.assert_allclose(
+                fraction, _servo_pd_by_hand(by_hand.ferl, by_hand._context),
+                rtol=1e-9, atol=1e-12)
+        largest = np.maximum(largest, fraction)
+    _, _, _, _, info = rewarded.step(np.ones(10))
+    plain.step(np.ones(10))
+    assert by_hand._context.get_time() == pytest.approx(rewarded._context.get_time())
+    states = [env.ferl.plant.GetPositionsAndVelocities(
+        env.ferl.plant.GetMyContextFromRoot(env._context)) for env in (by_hand, rewarded, plain)]
+    np.testing.assert_array_equal(states[0], states[1])  # the same plant steps ...
+    np.testing.assert_array_equal(states[1], states[2])  # ... as one AdvanceTo takes
+    assert bool(np.any(largest >= SATURATED))
+    assert info["reward_terms"]["saturation"] == -1.0
+    assert set(info["reward_terms"]) == {"alive", "stability", "velocity", "saturation"}
+
+
+def test_the_saturation_term_reads_every_plant_step():
+    """The zero action after the full span the other way: the servos saturate in the plant
+    steps after the command changes, and not at the control step's end."""
+    from drake_ferl.rewards import SATURATED
+    from drake_ferl.rollout import advance_reading_effort, effort_fraction
+
+    env = KHR3HVEnv(weight=0.2, reward="servo_effort")
+    env.reset(seed=2)
+    env.step(-np.ones(10))
+    env._action_value.GetMutableData().get_mutable_value().SetFromVector(np.zeros(10))
+    t_next = env._context.get_time() + env.control_period
+    largest = advance_reading_effort(env.ferl, env._simulator, t_next)
+    last = effort_fraction(env.ferl, env._context)
+    assert env._context.get_time() == pytest.approx(t_next)
+    assert np.all(largest >= last) and np.sum(largest >= SATURATED) >= 3
+    assert last.max() < 0.5
