@@ -90,9 +90,10 @@ SATURATION_COST = 1.0  # per control step that ends with any servo saturated (se
 
 def servo_effort_walk(s: RewardState) -> dict[str, float]:
     """Table III, task I, plus a ``saturation`` term: -SATURATION_COST for a step in which
-    any servo reached SATURATED of its torque limit (in any of its plant steps). Issue 18's push walkers bought their
-    survival with saturated servos as they trained (10 % of the time at the 491 k checkpoint,
-    over 28 % later, analysis/pushes/recovery_timing/); a FERL gait must stay under 5 %
+    any servo reached SATURATED of its torque limit (in any of its plant steps). Issue 18's
+    push walkers bought their survival with saturated servos as they trained (10 % of the
+    time at the 491 k checkpoint, over 28 % later, analysis/pushes/recovery_timing/); a FERL
+    gait must stay under 5 %
     (gait_quality's ``torque_saturated_fraction``, the same test on every plant step). The
     cost equals the living reward: a saturated step earns nothing for being alive."""
     if s.effort_fraction is None:
