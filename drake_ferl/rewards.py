@@ -85,7 +85,7 @@ def stairs_progress(s: RewardState) -> dict[str, float]:
 
 
 SATURATED = 0.99  # of the effort limit: a servo at its torque limit (gait_quality's test too)
-SATURATION_COST = 1.0  # per control step that ends with any servo saturated (servo_effort)
+SATURATION_COST = 1.0  # per control step with any servo saturated (servo_effort)
 
 
 def servo_effort_walk(s: RewardState) -> dict[str, float]:
@@ -93,9 +93,8 @@ def servo_effort_walk(s: RewardState) -> dict[str, float]:
     any servo reached SATURATED of its torque limit (in any of its plant steps). Issue 18's
     push walkers bought their survival with saturated servos as they trained (10 % of the
     time at the 491 k checkpoint, over 28 % later, analysis/pushes/recovery_timing/); a FERL
-    gait must stay under 5 %
-    (gait_quality's ``torque_saturated_fraction``, the same test on every plant step). The
-    cost equals the living reward: a saturated step earns nothing for being alive."""
+    gait must stay under 5 % (gait_quality's ``torque_saturated_fraction``, the same test on
+    every plant step). The cost equals the living reward: a saturated step earns nothing for being alive."""
     if s.effort_fraction is None:
         raise ValueError("the servo_effort reward needs the joint torques "
                          "(RewardState.effort_fraction), and this engine gave none")
