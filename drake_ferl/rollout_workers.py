@@ -90,7 +90,9 @@ class Rollout:
     truncated_at: np.ndarray  # [m, 2]: (step, env) of each truncated episode's end
     terminal_observations: np.ndarray  # [m, obs], normalised
     new_observations: np.ndarray  # raw, for the run's statistics: [n_steps, n_envs, obs]
-    episodes: list[dict]  # per finished episode: r, l (as Monitor), x, reached_goal, env
+    # per finished episode: r, l (as Monitor), x, reached_goal, env, and terms (each named
+    # reward term summed over the episode)
+    episodes: list[dict]
     wall_seconds: float
 
 
@@ -144,6 +146,7 @@ class _EnvSlot:
         self.episode_start = True
         self.episode_return = 0.0
         self.episode_length = 0
+        self.episode_terms: dict[str, float] = {}  # each named reward term, summed
 
     def draw_noise(self, size: int) -> np.ndarray:
         """This step's unit-variance action noise (``next_noise``), fresh at an episode's start."""
@@ -156,7 +159,12 @@ class _EnvSlot:
         self.reset_seed = None
         self.raw_obs, self.obs = obs, None
         self.episode_start, self.episode_return, self.episode_length = True, 0.0, 0
+        self.episode_terms = {}
         return obs
+
+    def add_terms(self, terms: dict[str, float]) -> None:
+        for name, value in terms.items():
+            self.episode_terms[name] = self.episode_terms.get(name, 0.0) + float(value)
 
 
 class RolloutWorker:
@@ -233,15 +241,17 @@ class RolloutWorker:
                 raw, reward, terminated, truncated, info = slot.env.step(clipped[k])
                 slot.episode_return += float(reward)
                 slot.episode_length += 1
+                slot.add_terms(info["reward_terms"])
                 out["rewards"][t, k] = reward
                 done = terminated or truncated
                 terminal_raw = raw
                 if done:
                     episodes.append({"r": round(slot.episode_return, 6), "l": slot.episode_length,
                                      "x": info["x"], "reached_goal": info["reached_goal"],
-                                     "env": slot.index})
+                                     "env": slot.index, "terms": slot.episode_terms})
                     raw, _ = slot.env.reset()
                     slot.episode_return, slot.episode_length = 0.0, 0
+                    slot.episode_terms = {}
                 if normalization.update:
                     _add_one(rms, raw)
                 new_obs[t, k] = raw

@@ -109,8 +109,18 @@ PROGRESS_COLUMNS = ("env_steps", "simulated_seconds", "paper_steps", "wall_secon
                     "stairs_rise")
 
 
+TERM_COLUMN_PREFIX = "term_"  # + a reward term's name: its mean per env step in the update
+
+
+def progress_columns(rows: list[dict]) -> list[str]:
+    """PROGRESS_COLUMNS, then every reward-term column any row has (sorted)."""
+    terms = sorted({c for r in rows for c in r if c.startswith(TERM_COLUMN_PREFIX)})
+    return [*PROGRESS_COLUMNS, *terms]
+
+
 def write_progress(run_dir: Path, rows: list[dict]) -> None:
-    write_csv(run_dir / PROGRESS_FILE, {c: [r[c] for r in rows] for c in PROGRESS_COLUMNS})
+    write_csv(run_dir / PROGRESS_FILE,
+              {c: [r.get(c, math.nan) for r in rows] for c in progress_columns(rows)})
 
 
 def read_progress(run_dir: Path) -> list[dict]:
@@ -119,5 +129,6 @@ def read_progress(run_dir: Path) -> list[dict]:
         return []
     table = np.atleast_1d(np.genfromtxt(path, delimiter=",", names=True))
     names = table.dtype.names  # a run from before a column existed gets nan in it
-    return [{c: float(row[c]) if c in names else math.nan for c in PROGRESS_COLUMNS}
+    terms = [c for c in names if c.startswith(TERM_COLUMN_PREFIX)]
+    return [{c: float(row[c]) if c in names else math.nan for c in (*PROGRESS_COLUMNS, *terms)}
             for row in table]

@@ -29,6 +29,7 @@ from drake_ferl.config import TrainConfig
 from drake_ferl.runs import (
     PAPER_TIME_STEP,
     PROGRESS_COLUMNS,
+    TERM_COLUMN_PREFIX,
     save_model_and_statistics,
     write_progress,
     write_state,
@@ -193,6 +194,7 @@ class LearningCurve(UpdateCallback):
         self.period = config.scenario.sim.control_period
         self.has_goal = config.env.goal_x(config.scenario.sim) is not None
         self.episodes: list[tuple[float, float, float, bool]] = []
+        self.term_sums: dict[str, float] = {}  # each reward term over the update's episodes
         self.recent: list[float] = []
         self.bar = None
         self.start_steps = 0
@@ -216,6 +218,8 @@ class LearningCurve(UpdateCallback):
             seconds = episode["l"] * self.period
             self.episodes.append((episode["r"], seconds, episode["x"] / seconds,
                                   episode["reached_goal"]))
+            for name, value in episode.get("terms", {}).items():
+                self.term_sums[name] = self.term_sums.get(name, 0.0) + value
             self.recent = (self.recent + [episode["r"]])[-20:]
         steps = self.model.num_timesteps
         self.bar.update(steps - self.bar.n)
@@ -242,11 +246,21 @@ class LearningCurve(UpdateCallback):
         else:
             row_stats = (0, math.nan, math.nan, math.nan, math.nan)
         columns = self.columns()
-        self.rows.append(dict(zip(PROGRESS_COLUMNS, (
+        row = dict(zip(PROGRESS_COLUMNS, (
             steps, sim_s, sim_s / PAPER_TIME_STEP, self.clock.seconds(), *row_stats,
-            columns[PushCurriculum.column], goal, columns[StairsCurriculum.column]), strict=True)))
-        self.episodes = []
+            columns[PushCurriculum.column], goal, columns[StairsCurriculum.column]), strict=True))
+        self.rows.append(row | self.term_means())
+        self.episodes, self.term_sums = [], {}
         write_progress(self.run_dir, self.rows)
+
+    def term_means(self) -> dict[str, float]:
+        """Each named reward term's mean per env step over the update's finished episodes
+        (``term_<name>`` columns): what the return is made of, say how often the
+        ``servo_effort`` reward charged a saturated servo."""
+        steps = sum(seconds for _, seconds, _, _ in self.episodes) / self.period
+        if not steps:
+            return {}
+        return {TERM_COLUMN_PREFIX + name: total / steps for name, total in self.term_sums.items()}
 
     def _on_training_end(self) -> None:
         self.close()

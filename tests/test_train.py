@@ -67,6 +67,13 @@ def test_progress_counts_the_training_episodes_that_reach_the_top(tmp_path):
     row = read_progress(run)[-1]
     assert row["episodes"] == 64 and row["reached_goal_fraction"] == 1.0
     assert row["mean_episode_seconds"] == pytest.approx(0.02)
+    # Each named reward term's mean per env step: Table III's stairs terms, r_l = -2 per
+    # step, and together the return per step (one-step episodes: the mean return)
+    terms = {c: v for c, v in row.items() if c.startswith("term_")}
+    assert set(terms) == {"term_alive", "term_stability", "term_velocity", "term_height",
+                          "term_forward"}
+    assert terms["term_alive"] == -2.0
+    assert sum(terms.values()) == pytest.approx(row["mean_episode_reward"], abs=1e-5)
 
 
 def test_table_one_defaults():
