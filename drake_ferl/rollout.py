@@ -93,8 +93,9 @@ def reward_state(state: TrunkState, target_speed: float,
 
 
 def effort_fraction(ferl: FerlDiagram, root_context) -> np.ndarray:
-    """|joint torque| / effort limit of each servo (joint order), as the plant applies it
-    now: its net actuation, the PD servos' clamped output (or the torque-speed servo's)."""
+    """|joint torque| / effort limit of each servo (joint order) in the plant's last step:
+    its net actuation, the PD servos' clamped output (or the torque-speed servo's). The
+    discrete plant reports the actuation of its last update (zeros before the first)."""
     plant_context = ferl.plant.GetMyContextFromRoot(root_context)
     torque = ferl.plant.get_net_actuation_output_port().Eval(plant_context)
     return np.abs(torque) / ferl.robot.effort_limit
@@ -191,7 +192,8 @@ def judge_step(ferl: FerlDiagram, plant_state: np.ndarray, rules: EpisodeRules,
                steps_left: int, effort: np.ndarray | None = None) -> StepOutcome:
     """The reward terms, fall (with its charge) and goal of a step that ended in
     ``plant_state`` ([q; v] in the plant's order), whichever engine simulated it.
-    ``effort``: ``effort_fraction`` at the step's end, for the rewards that read it."""
+    ``effort``: each servo's largest ``effort_fraction`` over the step's plant steps, for
+    the rewards that read it."""
     state = trunk_state(ferl, None, plant_state)
     terms = ({} if rules.reward is None
              else rules.reward(reward_state(state, rules.target_speed, effort)))

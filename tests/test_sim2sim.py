@@ -98,3 +98,28 @@ def test_the_reference_alone_walks_in_mujoco_at_its_default_step():
     result = runner.run(6.0, np.random.default_rng(0), [], UNSCORED)
     assert not result["fell"] and result["survival_time"] == pytest.approx(6.0)
     assert result["distance_x"] > 0.3  # it walks forward, not in place
+
+
+def test_mujoco_reads_the_servo_effort_in_joint_order(runner):
+    """``_effort_fraction``: MuJoCo's actuator force, |clamp(kp (ctrl - q) - kd v)| / effort
+    by hand from Drake's gains, put in our joint order; and a servo_effort episode charges
+    its saturated steps."""
+    from drake_ferl.config import EnvConfig
+    from drake_ferl.mujoco_model import servo_gains
+    from drake_ferl.rollout import episode_rules
+
+    rules = episode_rules(EnvConfig(reward="servo_effort"), runner.scenario.sim)
+    result = runner.run(0.4, np.random.default_rng(0), [], rules)
+    assert "saturation" in result["reward_terms"] and result["reward_terms"]["saturation"] <= 0
+    gains = servo_gains(runner.ferl.plant, runner.ferl.model)
+    # from none to 0.3 rad off: the larger offsets saturate
+    runner.data.ctrl[:] = runner.data.qpos[runner.actuator_qpos] + np.linspace(0.0, 0.3, 10)
+    mujoco.mj_forward(runner.model, runner.data)
+    q, v = runner.data.qpos[runner.actuator_qpos], runner.data.qvel[runner.actuator_dof]
+    fraction = runner._effort_fraction()
+    names = runner.ferl.robot.joint_names
+    for k, joint in enumerate(runner.actuator_joint):
+        g = gains[names[joint]]
+        u = np.clip(g.kp * (runner.data.ctrl[k] - q[k]) - g.kd * v[k], -g.effort, g.effort)
+        assert fraction[joint] == pytest.approx(abs(u) / g.effort, abs=1e-9)
+    assert np.any(fraction >= 0.99) and np.any(fraction < 0.99)
