@@ -475,8 +475,13 @@ class EnvConfig:
     # 1 / (1 - gamma) steps make a fall cost more than standing still for PPO's discounted
     # return, without the fall dominating the return as a whole episode's charge does.
     fall_charge_cap: int | None = None
+    # The servo_effort reward's cost of a control step in which a servo saturated (1: the
+    # step earns nothing for being alive). Read by no other reward.
+    saturation_cost: float = 1.0
 
     def __post_init__(self) -> None:
+        _require(self.saturation_cost >= 0,
+                 f"env.saturation_cost must be >= 0, got {self.saturation_cost}")
         _require(self.task in TASKS, f"unknown task {self.task!r} (known: {', '.join(TASKS)})")
         _require(self.episode_seconds > 0,
                  f"env.episode_seconds must be > 0 s, got {self.episode_seconds}")

@@ -12,7 +12,7 @@ Reading of Table III (Unity is y-up, Drake z-up):
   z of the trunk origin) and p_x the forward position (our world x; the robot starts at 0).
 - r_l: +1 per step (walking) and -2 per step (stairs).
 
-Beside Table III, the ``servo_effort`` variant charges the steps that end with a servo at its
+Beside Table III, the ``servo_effort`` variant charges the steps in which a servo reached its
 torque limit (it needs ``RewardState.effort_fraction``; ``reads_effort`` says which rewards
 do), and ``fall_charge`` gives the ``fall`` term of the episode rule
 ``EnvConfig.charge_falls``: a fall pays the negative living reward of the steps it cuts off.
@@ -21,6 +21,7 @@ do), and ``fall_charge`` gives the ``fall`` term of the episode rule
 from __future__ import annotations
 
 import dataclasses
+import functools
 from collections.abc import Callable
 
 import numpy as np
@@ -85,21 +86,18 @@ def stairs_progress(s: RewardState) -> dict[str, float]:
 
 
 SATURATED = 0.99  # of the effort limit: a servo at its torque limit (gait_quality's test too)
-SATURATION_COST = 1.0  # per control step with any servo saturated (servo_effort)
-
-
-def servo_effort_walk(s: RewardState) -> dict[str, float]:
-    """Table III, task I, plus a ``saturation`` term: -SATURATION_COST for a step in which
+def servo_effort_walk(s: RewardState, cost: float) -> dict[str, float]:
+    """Table III, task I, plus a ``saturation`` term: -``cost`` for a step in which
     any servo reached SATURATED of its torque limit (in any of its plant steps). Issue 18's
     push walkers bought their survival with saturated servos as they trained (10 % of the
     time at the 491 k checkpoint, over 28 % later, analysis/pushes/recovery_timing/); a FERL
     gait must stay under 5 % (gait_quality's ``torque_saturated_fraction``, the same test on
-    every plant step). The cost equals the living reward: a saturated step earns nothing for being alive."""
+    every plant step). ``cost`` is ``EnvConfig.saturation_cost``."""
     if s.effort_fraction is None:
         raise ValueError("the servo_effort reward needs the joint torques "
                          "(RewardState.effort_fraction), and this engine gave none")
     terms = paper_walk(s)
-    terms["saturation"] = -SATURATION_COST * float(np.any(s.effort_fraction >= SATURATED))
+    terms["saturation"] = -cost * float(np.any(s.effort_fraction >= SATURATED))
     return terms
 
 
@@ -110,7 +108,7 @@ _READS_EFFORT: frozenset[RewardFn] = frozenset({servo_effort_walk})
 
 def reads_effort(reward: RewardFn | None) -> bool:
     """Whether ``reward`` looks at the joint torques (so a rollout must read them)."""
-    return reward in _READS_EFFORT
+    return getattr(reward, "func", reward) in _READS_EFFORT
 
 FALL_TERM = "fall"
 
@@ -135,11 +133,18 @@ REWARDS: dict[str, dict[str, RewardFn]] = {
 }
 
 
-def reward_function(variant: str, task: str) -> RewardFn:
+def reward_function(variant: str, task: str, saturation_cost: float | None = None) -> RewardFn:
+    """The reward of ``variant`` for ``task``; ``saturation_cost`` (``EnvConfig``'s) is
+    needed by the rewards that read the servos' effort."""
     from drake_ferl.config_io import ConfigError
 
     if variant not in REWARDS:
         raise ConfigError(f"unknown reward variant {variant!r} (known: {', '.join(REWARDS)})")
     if task not in REWARDS[variant]:
         raise ConfigError(f"reward variant {variant!r} has no {task!r} task")
-    return REWARDS[variant][task]
+    reward = REWARDS[variant][task]
+    if reads_effort(reward):
+        if saturation_cost is None:
+            raise ConfigError(f"reward variant {variant!r} needs env.saturation_cost")
+        return functools.partial(reward, cost=saturation_cost)
+    return reward

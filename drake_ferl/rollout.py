@@ -128,7 +128,8 @@ def episode_rules(env: EnvConfig, sim: SimConfig) -> EpisodeRules:
     """The rules of ``env``'s episodes on ``sim``'s terrain, as the Gymnasium env plays them."""
     from drake_ferl.rewards import reward_function
 
-    return EpisodeRules(reward_function(env.reward, env.task), env.target_speed, env.goal_x(sim),
+    return EpisodeRules(reward_function(env.reward, env.task, env.saturation_cost),
+                        env.target_speed, env.goal_x(sim),
                         env.charge_falls, env.fall_charge_cap)
 
 

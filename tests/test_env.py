@@ -420,22 +420,31 @@ def test_a_simulator_failure_ends_a_rollout_the_same_way():
 
 
 def test_servo_effort_variant_charges_a_saturated_step_by_hand(env):
-    from drake_ferl.rewards import SATURATED, SATURATION_COST, servo_effort_walk
+    from drake_ferl.config import EnvConfig
+    from drake_ferl.config_io import ConfigError
+    from drake_ferl.rewards import SATURATED, reward_function, servo_effort_walk
 
     env.reset(seed=0)
     state = _pose_trunk(env, (10.0, -5.0, 20.0), (0.5, 0.1, 0.0), (1.0, 0.2, 0.21))
     below = np.full(10, 0.98)
     at_limit = below.copy()
     at_limit[7] = 1.0
-    assert (SATURATED, SATURATION_COST) == (0.99, 1.0)
-    free = servo_effort_walk(reward_state(state, 0.3, below))
-    charged = servo_effort_walk(reward_state(state, 0.3, at_limit))
+    assert SATURATED == 0.99 and EnvConfig().saturation_cost == 1.0
+    free = servo_effort_walk(reward_state(state, 0.3, below), cost=1.0)
+    charged = servo_effort_walk(reward_state(state, 0.3, at_limit), cost=1.0)
     assert free["saturation"] == 0.0 and charged["saturation"] == -1.0
     # Table III's terms unchanged (test_walking_reward_matches_table_three_by_hand's numbers)
     assert charged["stability"] == pytest.approx(-0.35, abs=1e-9)
     assert charged["velocity"] == pytest.approx(2.4561922592339458, abs=1e-9)
     with pytest.raises(ValueError, match="needs the joint torques"):
-        servo_effort_walk(reward_state(state, 0.3))
+        servo_effort_walk(reward_state(state, 0.3), cost=1.0)
+    # env.saturation_cost sets the cost
+    reward = reward_function("servo_effort", "walk", 4.0)
+    assert reward(reward_state(state, 0.3, at_limit))["saturation"] == -4.0
+    with pytest.raises(ConfigError, match="needs env.saturation_cost"):
+        reward_function("servo_effort", "walk")
+    with pytest.raises(ConfigError, match="env.saturation_cost must be >= 0, got -1"):
+        EnvConfig(saturation_cost=-1.0)
 
 
 def _servo_pd_by_hand(ferl, root) -> np.ndarray:

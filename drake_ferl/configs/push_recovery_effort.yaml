@@ -3,11 +3,11 @@
 # by push_recovery_timing.yaml), whose forward/backward survival (81 %) came with its servos
 # saturated 10 % of the time, and whose later checkpoints bought more with 28-43 %
 # (analysis/pushes/recovery_timing/run_1.2M/saturation_by_checkpoint.png). The reward is
-# Table III's walking reward plus the servo_effort variant's `saturation` term (-1 for a
-# control step that ends with any servo at 99 % of its torque limit), so that the walker
+# Table III's walking reward plus the servo_effort variant's `saturation` term (a cost for a
+# control step in which any servo reached 99 % of its torque limit), so that the walker
 # keeps learning to recover while staying a FERL gait (< 5 % saturated, gait_quality).
 # Exploration as push_recovery_lownoise.yaml (std reset to 0.03, correlated over 0.05 s,
-# learning rate 3e-5, target_kl 0.05): at the source's std of 0.35 the noise alone saturates
+# target_kl 0.05; learning rate 1e-4): at the source's std of 0.35 the noise alone saturates
 # a servo in 89 % of the control steps (11 % without noise, 16 % at std 0.03; the 491 k
 # walker, 4 episodes of 5 s), so the cost would charge the noise and not the policy.
 # The rest as push_recovery_timing.yaml, the curriculum from the 100 N it had reached.
@@ -20,8 +20,11 @@ scenario:
 env:
   task: walk
   reward: servo_effort
+  # 4 per saturated step: at 1 (the default) the saturation of the deterministic walker rose
+  # from 9 to 14 % in its first 120 k steps as the push ceiling rose to 150 N
+  saturation_cost: 4.0
   episode_seconds: 5.0
   perturbation: {enabled: true, force_min: 10.0, force_max: 200.0}
-ppo: {log_std_init: -3.5, noise_correlation_time: 0.05, learning_rate: 3.0e-5, target_kl: 0.05}
+ppo: {log_std_init: -3.5, noise_correlation_time: 0.05, learning_rate: 1.0e-4, target_kl: 0.05}
 push_curriculum: {enabled: true, start_force_max: 100.0, step: 25.0, promote_at: 0.5}
 timesteps: 800000

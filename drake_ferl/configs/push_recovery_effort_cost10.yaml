@@ -1,6 +1,4 @@
-# push_recovery_effort.yaml at a learning rate of 1e-4 instead of 3e-5, asking whether the
-# saturation cost moves the policy further within the same steps (target_kl 0.05 still bounds
-# each update). Everything else as there.
+# push_recovery_effort.yaml with a saturation cost of 10 instead of 4 per saturated step.
 init_from: analysis/pushes/recovery_timing/run_1.2M/policy_491k
 init_reset_std: true
 scenario:
@@ -10,6 +8,9 @@ scenario:
 env:
   task: walk
   reward: servo_effort
+  # 4 per saturated step: at 1 (the default) the saturation of the deterministic walker rose
+  # from 9 to 14 % in its first 120 k steps as the push ceiling rose to 150 N
+  saturation_cost: 10.0
   episode_seconds: 5.0
   perturbation: {enabled: true, force_min: 10.0, force_max: 200.0}
 ppo: {log_std_init: -3.5, noise_correlation_time: 0.05, learning_rate: 1.0e-4, target_kl: 0.05}
