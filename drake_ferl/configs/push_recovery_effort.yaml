@@ -20,8 +20,8 @@ scenario:
 env:
   task: walk
   reward: servo_effort
-  # 4 per saturated step: at 1 (the default) the saturation of the deterministic walker rose
-  # from 9 to 14 % in its first 120 k steps as the push ceiling rose to 150 N
+  # 4 per saturated step: at 1 (the default) the deterministic walker's saturation rose from
+  # 4.6-6.4 % to 9-14 % (gait_quality, seeds 2000, 2001) within 120 k steps, the ceiling at 150 N
   saturation_cost: 4.0
   episode_seconds: 5.0
   perturbation: {enabled: true, force_min: 10.0, force_max: 200.0}
