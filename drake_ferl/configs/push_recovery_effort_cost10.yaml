@@ -8,8 +8,6 @@ scenario:
 env:
   task: walk
   reward: servo_effort
-  # 4 per saturated step: at 1 (the default) the saturation of the deterministic walker rose
-  # from 9 to 14 % in its first 120 k steps as the push ceiling rose to 150 N
   saturation_cost: 10.0
   episode_seconds: 5.0
   perturbation: {enabled: true, force_min: 10.0, force_max: 200.0}
