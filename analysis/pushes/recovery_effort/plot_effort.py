@@ -1,14 +1,15 @@
 """Servo saturation of the servo-effort push-recovery runs, by update and by checkpoint
 (issue 18).
 
-For each run folder here (``RUN/progress.csv``, the training's own, and ``RUN/best/``, what
-``promote --max-saturation`` wrote: its selection.json and config.yaml), draws
+For each run folder here (``RUN/progress.csv`` and ``RUN/config.yaml``, the training's own;
+``RUN/best/selection.json``, what ``promote --max-saturation`` wrote, or else
+``RUN/checkpoint_saturation.json``, from checkpoint_saturation.py), draws
 - the training's saturated share of control steps: ``-term_saturation / saturation_cost``
   (exploration noise on, pushes of the run's schedule);
 - each checkpoint's saturation walking alone 10 s (``gait_quality``, validation seed 2000,
   noise off), the FERL criterion's measure;
-- each checkpoint's validation survival (25 s under the paper's schedule to 100 N, seeds
-  2000-2009).
+- with promote's table, each checkpoint's validation survival (25 s under the paper's
+  schedule to 100 N, seeds 2000-2009).
 Writes saturation_by_checkpoint.png. Usage: python analysis/pushes/recovery_effort/plot_effort.py
 """
 import csv
@@ -25,23 +26,31 @@ here = Path(__file__).resolve().parent
 runs = sorted(p.parent for p in here.glob("*/progress.csv"))
 fig, axes = plt.subplots(1, len(runs), figsize=(6.5 * len(runs), 4.6), squeeze=False)
 for ax, run in zip(axes[0], runs, strict=True):
-    config = yaml.safe_load((run / "best" / "config.yaml").read_text())
+    config = yaml.safe_load((run / "config.yaml").read_text())
     cost = config["env"]["saturation_cost"]
     rows = list(csv.DictReader((run / "progress.csv").open()))
     ax.plot([int(r["env_steps"]) for r in rows],
             [-100 * float(r["term_saturation"]) / cost for r in rows], "-",
             label="training: control steps with a servo saturated, % (noise on)")
-    table = json.loads((run / "best" / "selection.json").read_text())["checkpoints"]
-    measured = [r for r in table if r.get("servo_saturated_fraction") is not None]
-    ax.plot([r["env_steps"] for r in measured],
-            [100 * r["servo_saturated_fraction"] for r in measured], "o-",
+    selection = run / "best" / "selection.json"
+    if selection.exists():
+        table = json.loads(selection.read_text())["checkpoints"]
+        measured = [(r["env_steps"], r.get("servo_saturated_fraction")) for r in table]
+        ax.plot([r["env_steps"] for r in table], [100 * r["survived_fraction"] for r in table],
+                "s--", label="25 s under the schedule to 100 N, % of 10 (seeds 2000-2009)")
+    else:
+        table = json.loads((run / "checkpoint_saturation.json").read_text())["checkpoints"]
+        measured = [(r["env_steps"], r["seed2000"]) for r in table]
+    measured = [(steps, value) for steps, value in measured if value is not None]
+    ax.plot([steps for steps, _ in measured], [100 * value for _, value in measured], "o-",
             label="checkpoint alone 10 s: samples saturated, % (gait_quality, seed 2000)")
-    ax.plot([r["env_steps"] for r in table], [100 * r["survived_fraction"] for r in table],
-            "s--", label="25 s under the schedule to 100 N, % of 10 (seeds 2000-2009)")
     ax.axhline(5, color="k", lw=0.8, ls=":", label="FERL gait: saturated < 5 %")
     ax.set_xlabel("env steps (after the warm start from the 491 k walker)")
     ax.set_ylabel("%")
-    ax.set_title(f"{run.name}: saturation cost {cost:g} per step")
+    ceiling = ("pushes to 100 N" if not config.get("push_curriculum", {}).get("enabled")
+               else "push curriculum from 100 N")
+    ax.set_title(f"{run.name}\nsaturation cost {cost:g} per step, {ceiling}", fontsize=10)
+    ax.set_ylim(bottom=0)
     ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=1)
 fig.savefig(here / "saturation_by_checkpoint.png", dpi=120, bbox_inches="tight")
 print(f"wrote {here / 'saturation_by_checkpoint.png'}")
