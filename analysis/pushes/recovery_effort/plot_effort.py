@@ -45,7 +45,8 @@ for ax, run in zip(axes[0], runs, strict=True):
     ax.plot([steps for steps, _ in measured], [100 * value for _, value in measured], "o-",
             label="checkpoint alone 10 s: samples saturated, % (gait_quality, seed 2000)")
     ax.axhline(5, color="k", lw=0.8, ls=":", label="FERL gait: saturated < 5 %")
-    ax.set_xlabel("env steps (after the warm start from the 491 k walker)")
+    source = "/".join(config["init_from"].split("/")[-2:])
+    ax.set_xlabel(f"env steps (after the warm start from {source})")
     ax.set_ylabel("%")
     ceiling = ("pushes to 100 N" if not config.get("push_curriculum", {}).get("enabled")
                else "push curriculum from 100 N")
