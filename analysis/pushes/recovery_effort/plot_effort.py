@@ -2,8 +2,8 @@
 (issue 18).
 
 For each run folder here (``RUN/progress.csv`` and ``RUN/config.yaml``, the training's own;
-``RUN/best/selection.json``, what ``promote --max-saturation`` wrote, or else
-``RUN/checkpoint_saturation.json``, from checkpoint_saturation.py), draws
+``RUN/best/selection.json``, what ``promote --max-saturation`` wrote, and
+``RUN/checkpoint_saturation.json``, from checkpoint_saturation.py, where they exist), draws
 - the training's saturated share of control steps: ``-term_saturation / saturation_cost``
   (exploration noise on, pushes of the run's schedule);
 - each checkpoint's saturation walking alone 10 s (``gait_quality``, validation seed 2000,
@@ -32,16 +32,17 @@ for ax, run in zip(axes[0], runs, strict=True):
     ax.plot([int(r["env_steps"]) for r in rows],
             [-100 * float(r["term_saturation"]) / cost for r in rows], "-",
             label="training: control steps with a servo saturated, % (noise on)")
+    measured = {}  # env steps -> saturation walking alone, seed 2000 (both files measure it)
     selection = run / "best" / "selection.json"
     if selection.exists():
         table = json.loads(selection.read_text())["checkpoints"]
-        measured = [(r["env_steps"], r.get("servo_saturated_fraction")) for r in table]
+        measured.update((r["env_steps"], r.get("servo_saturated_fraction")) for r in table)
         ax.plot([r["env_steps"] for r in table], [100 * r["survived_fraction"] for r in table],
                 "s--", label="25 s under the schedule to 100 N, % of 10 (seeds 2000-2009)")
-    else:
+    if (run / "checkpoint_saturation.json").exists():
         table = json.loads((run / "checkpoint_saturation.json").read_text())["checkpoints"]
-        measured = [(r["env_steps"], r["seed2000"]) for r in table]
-    measured = [(steps, value) for steps, value in measured if value is not None]
+        measured.update((r["env_steps"], r["seed2000"]) for r in table)
+    measured = sorted((steps, value) for steps, value in measured.items() if value is not None)
     ax.plot([steps for steps, _ in measured], [100 * value for _, value in measured], "o-",
             label="checkpoint alone 10 s: samples saturated, % (gait_quality, seed 2000)")
     ax.axhline(5, color="k", lw=0.8, ls=":", label="FERL gait: saturated < 5 %")
