@@ -138,6 +138,19 @@ class _FootProbe:
         return forces
 
 
+def walk_alone(scenario, policy, include_phase: bool, seconds: float, seed: int,
+               meshcat=None, html: Path | None = None,
+               html_seconds: float | None = None) -> tuple[GaitRecording, dict]:
+    """``policy`` (or the reference alone, None) on ``scenario`` without pushes for ``seconds``
+    from the initial-state noise of ``seed``: the recording and its ``gait_metrics``. What
+    the CLI measures for each policy, and ``promote --max-saturation`` for each checkpoint."""
+    ferl = build_closed_loop(scenario, policy, include_phase=include_phase,
+                             include_pusher=False, meshcat=meshcat)
+    rec = record_gait(ferl, seconds, np.random.default_rng(seed), meshcat=meshcat, html=html,
+                      html_seconds=html_seconds)
+    return rec, gait_metrics(rec, scenario.gait.period)
+
+
 def record_gait(ferl: FerlDiagram, seconds: float, rng: np.random.Generator,
                 pushes: tuple[Push, ...] = (), meshcat=None, html: Path | None = None,
                 html_seconds: float | None = None) -> GaitRecording:
@@ -392,13 +405,11 @@ def _gait_quality(args: argparse.Namespace) -> int:
             from drake_ferl.viewer import start_meshcat
 
             meshcat = start_meshcat()
-        ferl = build_closed_loop(scenario, policy, include_phase=include_phase,
-                                 include_pusher=False, meshcat=meshcat)
         folder = args.out / label
-        rec = record_gait(ferl, settings.seconds, np.random.default_rng(settings.seed),
-                          meshcat=meshcat, html=folder / "replay.html" if meshcat else None,
-                          html_seconds=settings.html_seconds)
-        metrics = gait_metrics(rec, scenario.gait.period)
+        rec, metrics = walk_alone(scenario, policy, include_phase, settings.seconds,
+                                  settings.seed, meshcat=meshcat,
+                                  html=folder / "replay.html" if meshcat else None,
+                                  html_seconds=settings.html_seconds)
         write_json(folder / "metrics.json", metrics)
         times = strip_times(rec, scenario.gait.period, settings.frames)
         index = np.minimum(np.searchsorted(rec.time, times - 1e-9), len(rec.time) - 1)

@@ -57,19 +57,14 @@ def best_checkpoint(table: list[dict]) -> dict:
 def servo_saturation(run_dir: Path, checkpoint: str, task: str, seed: int) -> float | None:
     """``gait_quality``'s ``torque_saturated_fraction`` of one checkpoint walking alone on the
     ``task``'s terrain for ``GaitQualityConfig.seconds`` (None: it fell too early to measure)."""
-    import numpy as np
-
-    from drake_ferl.diagram import build_closed_loop
     from drake_ferl.evaluate import scenario_for_task
-    from drake_ferl.gait_quality import GaitQualityConfig, gait_metrics, record_gait
+    from drake_ferl.gait_quality import GaitQualityConfig, walk_alone
     from drake_ferl.policy_io import load_policy
 
     loaded = load_policy(run_dir, run_dir / CHECKPOINT_DIR / checkpoint)
-    scenario = scenario_for_task(loaded.scenario, task)
-    ferl = build_closed_loop(scenario, loaded.act, include_phase=loaded.include_phase,
-                             include_pusher=False)
-    rec = record_gait(ferl, GaitQualityConfig.seconds, np.random.default_rng(seed))
-    return gait_metrics(rec, scenario.gait.period).get("torque_saturated_fraction")
+    _, metrics = walk_alone(scenario_for_task(loaded.scenario, task), loaded.act,
+                            loaded.include_phase, GaitQualityConfig.seconds, seed)
+    return metrics.get("torque_saturated_fraction")
 
 
 def within_saturation(table: list[dict], max_saturation: float) -> list[dict]:

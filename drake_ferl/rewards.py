@@ -110,6 +110,13 @@ def reads_effort(reward: RewardFn | None) -> bool:
     """Whether ``reward`` looks at the joint torques (so a rollout must read them)."""
     return getattr(reward, "func", reward) in _READS_EFFORT
 
+def add_terms(total: dict[str, float], terms: dict[str, float]) -> None:
+    """Add each named term of ``terms`` into the running sums ``total`` (in place): an
+    episode's terms over its steps, or an update's over its episodes."""
+    for name, value in terms.items():
+        total[name] = total.get(name, 0.0) + float(value)
+
+
 FALL_TERM = "fall"
 
 

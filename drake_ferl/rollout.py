@@ -18,7 +18,7 @@ from pydrake.systems.analysis import Simulator
 from drake_ferl.config import EnvConfig, SimConfig
 from drake_ferl.diagram import FerlDiagram, set_initial_state
 from drake_ferl.orientation import roll_pitch_yaw
-from drake_ferl.rewards import RewardFn, RewardState, fall_charge, reads_effort
+from drake_ferl.rewards import RewardFn, RewardState, add_terms, fall_charge, reads_effort
 from drake_ferl.systems.pusher import Push
 from drake_ferl.terrain import ground_height
 
@@ -236,8 +236,7 @@ class EpisodeTally:
         self.last = outcome.state
         if self.fall_time is not None:
             return False
-        for name, value in outcome.terms.items():
-            self.terms[name] = self.terms.get(name, 0.0) + value
+        add_terms(self.terms, outcome.terms)
         if outcome.fell:
             self.fall_time, self.at_fall = t, outcome.state
             return self.stop_on_fall

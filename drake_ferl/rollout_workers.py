@@ -38,6 +38,7 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnv
 
 from drake_ferl.config import TrainConfig
 from drake_ferl.policy_files import normalize_observation
+from drake_ferl.rewards import add_terms
 
 LOG_SQRT_2PI = math.log(math.sqrt(2.0 * math.pi))
 
@@ -162,10 +163,6 @@ class _EnvSlot:
         self.episode_terms = {}
         return obs
 
-    def add_terms(self, terms: dict[str, float]) -> None:
-        for name, value in terms.items():
-            self.episode_terms[name] = self.episode_terms.get(name, 0.0) + float(value)
-
 
 class RolloutWorker:
     """Envs ``indices`` of a run and a copy of its policy; collects rollouts of them."""
@@ -241,7 +238,7 @@ class RolloutWorker:
                 raw, reward, terminated, truncated, info = slot.env.step(clipped[k])
                 slot.episode_return += float(reward)
                 slot.episode_length += 1
-                slot.add_terms(info["reward_terms"])
+                add_terms(slot.episode_terms, info["reward_terms"])
                 out["rewards"][t, k] = reward
                 done = terminated or truncated
                 terminal_raw = raw

@@ -26,6 +26,7 @@ import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback, CallbackList
 
 from drake_ferl.config import TrainConfig
+from drake_ferl.rewards import add_terms
 from drake_ferl.runs import (
     PAPER_TIME_STEP,
     PROGRESS_COLUMNS,
@@ -218,8 +219,7 @@ class LearningCurve(UpdateCallback):
             seconds = episode["l"] * self.period
             self.episodes.append((episode["r"], seconds, episode["x"] / seconds,
                                   episode["reached_goal"]))
-            for name, value in episode.get("terms", {}).items():
-                self.term_sums[name] = self.term_sums.get(name, 0.0) + value
+            add_terms(self.term_sums, episode.get("terms", {}))
             self.recent = (self.recent + [episode["r"]])[-20:]
         steps = self.model.num_timesteps
         self.bar.update(steps - self.bar.n)
