@@ -478,10 +478,16 @@ class EnvConfig:
     # The servo_effort reward's cost of a control step in which a servo saturated (1: the
     # step earns nothing for being alive). Read by no other reward.
     saturation_cost: float = 1.0
+    # Seconds from each push's start in which that cost is not charged (0: always charged):
+    # a step that overlaps [push time, push time + grace) is a pushed step. The FERL criterion
+    # (servos saturated < 5 %) is measured walking alone, and a recovery may need full torque.
+    saturation_grace: float = 0.0
 
     def __post_init__(self) -> None:
         _require(self.saturation_cost >= 0,
                  f"env.saturation_cost must be >= 0, got {self.saturation_cost}")
+        _require(self.saturation_grace >= 0,
+                 f"env.saturation_grace must be >= 0 s, got {self.saturation_grace}")
         _require(self.task in TASKS, f"unknown task {self.task!r} (known: {', '.join(TASKS)})")
         _require(self.episode_seconds > 0,
                  f"env.episode_seconds must be > 0 s, got {self.episode_seconds}")

@@ -218,7 +218,8 @@ class KHR3HVEnv(gym.Env):
         t_start = self._context.get_time()
         t_next = (self._steps + 1) * self.control_period
         outcome = episode_step(self.ferl, self._simulator, t_next, self._rules,
-                               self._episode_steps - self._steps - 1)
+                               self._episode_steps - self._steps - 1,
+                               self._pushed_within_grace(t_start, t_next))
         state = outcome.state
         info: dict[str, Any] = {}
         if outcome.simulator_error is not None:  # e.g. the contact solver failing to converge
@@ -250,6 +251,12 @@ class KHR3HVEnv(gym.Env):
         else:  # the observer's own selection, without a second read of the plant state
             obs = self.ferl.observer.observe(plant_state).astype(np.float32)
         return np.minimum(np.maximum(obs, -self._obs_bound), self._obs_bound)
+
+    def _pushed_within_grace(self, t0: float, t1: float) -> bool:
+        """Whether the step [t0, t1) overlaps [push time, push time + saturation_grace) of
+        some push (never with a grace of 0)."""
+        grace = self.config.saturation_grace
+        return grace > 0 and any(p.time < t1 and t0 < p.time + grace for p in self._pushes)
 
     def _impulse_between(self, t0: float, t1: float) -> float:
         return sum(p.impulse for p in self._pushes if t0 <= p.time < t1)

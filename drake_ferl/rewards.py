@@ -40,6 +40,9 @@ class RewardState:
     # (10,) each servo's largest |joint torque| / effort limit over the step's plant steps,
     # joint order; None where not read (only the rewards that ``reads_effort`` read it)
     effort_fraction: np.ndarray | None = None
+    # a push acted within ``EnvConfig.saturation_grace`` of this step (the env's schedule);
+    # the servo_effort reward does not charge saturation then
+    pushed: bool = False
 
 
 def _stability(s: RewardState) -> float:
@@ -92,12 +95,15 @@ def servo_effort_walk(s: RewardState, cost: float) -> dict[str, float]:
     push walkers bought their survival with saturated servos as they trained (10 % of the
     time at the 491 k checkpoint, over 28 % later, analysis/pushes/recovery_timing/); a FERL
     gait must stay under 5 % (gait_quality's ``torque_saturated_fraction``, the same test on
-    every plant step). ``cost`` is ``EnvConfig.saturation_cost``."""
+    every plant step). ``cost`` is ``EnvConfig.saturation_cost``. A ``pushed`` step is not
+    charged (the term is 0): the FERL criterion is measured walking alone, and a recovery
+    may need the servos' full torque."""
     if s.effort_fraction is None:
         raise ValueError("the servo_effort reward needs the joint torques "
                          "(RewardState.effort_fraction), and this engine gave none")
     terms = paper_walk(s)
-    terms["saturation"] = -cost * float(np.any(s.effort_fraction >= SATURATED))
+    saturated = not s.pushed and bool(np.any(s.effort_fraction >= SATURATED))
+    terms["saturation"] = -cost * float(saturated)
     return terms
 
 

@@ -83,13 +83,13 @@ def trace_tilt(trace: dict[str, np.ndarray]) -> np.ndarray:
 
 
 def reward_state(state: TrunkState, target_speed: float,
-                 effort_fraction: np.ndarray | None = None) -> RewardState:
+                 effort_fraction: np.ndarray | None = None, pushed: bool = False) -> RewardState:
     """What the rewards look at, from the trunk's state (and the servos' effort, for the
-    rewards that read it)."""
+    rewards that read it; ``pushed``: see ``RewardState.pushed``)."""
     roll, pitch, yaw = state.roll_pitch_yaw
     return RewardState(roll=roll, pitch=pitch, yaw=yaw, velocity=state.velocity,
                        position=state.position, target_speed=target_speed,
-                       effort_fraction=effort_fraction)
+                       effort_fraction=effort_fraction, pushed=pushed)
 
 
 def effort_fraction(ferl: FerlDiagram, root_context) -> np.ndarray:
@@ -151,12 +151,12 @@ def simulator_error_text(error: RuntimeError) -> str:
 
 
 def episode_step(ferl: FerlDiagram, simulator: Simulator, t_next: float, rules: EpisodeRules,
-                 steps_left: int) -> StepOutcome:
+                 steps_left: int, pushed: bool = False) -> StepOutcome:
     """Advance ``simulator`` to ``t_next`` and judge the step: the one episode step of the
     Gymnasium env, of every rollout and of gait_quality's recording.
 
     ``steps_left``: the episode's steps after this one (what a fall charges, with
-    ``rules.charge_falls``). A simulator error (say the contact solver failing to converge)
+    ``rules.charge_falls``). ``pushed``: a push acted near this step (``RewardState.pushed``). A simulator error (say the contact solver failing to converge)
     is returned, not raised; every caller ends its episode there.
     """
     context = simulator.get_mutable_context()
@@ -170,7 +170,7 @@ def episode_step(ferl: FerlDiagram, simulator: Simulator, t_next: float, rules: 
         return StepOutcome(trunk_state(ferl, context), None, {}, False, False,
                            simulator_error_text(error))
     plant_state = ferl.plant.GetPositionsAndVelocities(ferl.plant.GetMyContextFromRoot(context))
-    return judge_step(ferl, plant_state, rules, steps_left, effort)
+    return judge_step(ferl, plant_state, rules, steps_left, effort, pushed)
 
 
 def advance_reading_effort(ferl: FerlDiagram, simulator: Simulator, t_next: float) -> np.ndarray:
@@ -190,14 +190,15 @@ def advance_reading_effort(ferl: FerlDiagram, simulator: Simulator, t_next: floa
 
 
 def judge_step(ferl: FerlDiagram, plant_state: np.ndarray, rules: EpisodeRules,
-               steps_left: int, effort: np.ndarray | None = None) -> StepOutcome:
+               steps_left: int, effort: np.ndarray | None = None,
+               pushed: bool = False) -> StepOutcome:
     """The reward terms, fall (with its charge) and goal of a step that ended in
     ``plant_state`` ([q; v] in the plant's order), whichever engine simulated it.
     ``effort``: each servo's largest ``effort_fraction`` over the step's plant steps, for
-    the rewards that read it."""
+    the rewards that read it; ``pushed``: ``RewardState.pushed``."""
     state = trunk_state(ferl, None, plant_state)
     terms = ({} if rules.reward is None
-             else rules.reward(reward_state(state, rules.target_speed, effort)))
+             else rules.reward(reward_state(state, rules.target_speed, effort, pushed)))
     fell = is_fallen(ferl, state)
     if fell and rules.reward is not None and rules.charge_falls:
         terms.update(fall_charge(terms, steps_left, rules.fall_charge_cap))

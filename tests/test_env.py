@@ -447,6 +447,37 @@ def test_servo_effort_variant_charges_a_saturated_step_by_hand(env):
         EnvConfig(saturation_cost=-1.0)
 
 
+def test_a_pushed_step_is_not_charged_for_saturation():
+    """env.saturation_grace: the steps that overlap [push time, push time + grace) are not
+    charged (the windows by hand), and the rest are, with Table III's terms unchanged."""
+    from drake_ferl.config import EnvConfig
+    from drake_ferl.config_io import ConfigError
+    from drake_ferl.rewards import servo_effort_walk
+    from drake_ferl.systems.pusher import Push
+
+    env = KHR3HVEnv(weight=0.2, env_config=EnvConfig(reward="servo_effort",
+                                                     saturation_grace=0.11))
+    env.reset(seed=2)
+    env._pushes = [Push(0.5, 0.005, (50.0, 0.0, 0.0))]  # the grace's schedule only
+    windows = {round(t0, 2): env._pushed_within_grace(t0, t0 + 0.02)
+               for t0 in np.arange(0.44, 0.68, 0.02)}
+    assert [t0 for t0, pushed in windows.items() if pushed] == [0.5, 0.52, 0.54, 0.56, 0.58,
+                                                                0.6]
+    assert not KHR3HVEnv(weight=0.2)._pushed_within_grace(0.5, 0.52)  # grace 0: never
+    # the full span each way saturates a servo: free while pushed, charged after
+    env._pushes = [Push(0.0, 0.005, (50.0, 0.0, 0.0))]
+    terms = [env.step((-1) ** k * np.ones(10))[4]["reward_terms"] for k in range(9)]
+    assert [t["saturation"] for t in terms] == [0.0] * 6 + [-1.0] * 3  # up to 0.12 s
+    state = _pose_trunk(env, (10.0, -5.0, 20.0), (0.5, 0.1, 0.0), (1.0, 0.2, 0.21))
+    pushed = servo_effort_walk(reward_state(state, 0.3, np.ones(10), pushed=True), cost=4.0)
+    charged = servo_effort_walk(reward_state(state, 0.3, np.ones(10)), cost=4.0)
+    assert pushed["saturation"] == 0.0 and charged["saturation"] == -4.0
+    assert {k: v for k, v in pushed.items() if k != "saturation"} == {
+        k: v for k, v in charged.items() if k != "saturation"}
+    with pytest.raises(ConfigError, match="env.saturation_grace must be >= 0 s, got -0.1"):
+        EnvConfig(saturation_grace=-0.1)
+
+
 def _servo_pd_by_hand(ferl, root) -> np.ndarray:
     """Drake's joint PD, |clamp(kp (q_d - q) + kd (v_d - v), +-effort)| / effort, joint by
     joint, from the actuators' gains and the adder's desired state. The discrete plant's PD
