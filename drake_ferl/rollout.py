@@ -156,8 +156,9 @@ def episode_step(ferl: FerlDiagram, simulator: Simulator, t_next: float, rules: 
     Gymnasium env, of every rollout and of gait_quality's recording.
 
     ``steps_left``: the episode's steps after this one (what a fall charges, with
-    ``rules.charge_falls``). ``pushed``: a push acted near this step (``RewardState.pushed``). A simulator error (say the contact solver failing to converge)
-    is returned, not raised; every caller ends its episode there.
+    ``rules.charge_falls``). ``pushed``: a push acted near this step (``RewardState.pushed``).
+    A simulator error (say the contact solver failing to converge) is returned, not raised;
+    every caller ends its episode there.
     """
     context = simulator.get_mutable_context()
     effort = None
