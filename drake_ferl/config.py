@@ -65,6 +65,7 @@ def resolve_sdf(value: str) -> Path:
     raise ConfigError(f"sim.sdf: robot model {value} does not exist")
 
 
+SWING_SPACES = ("cartesian", "joint")  # GaitConfig.swing_space
 TRUNK_PLANS = ("sinusoid", "zmp")  # GaitConfig.trunk_plan
 
 
@@ -106,6 +107,14 @@ class GaitConfig:
     # the last r, peaking at 1 / (1 - r) times its mean; the same step at lower peak joint
     # rates, for larger accelerations near lift-off and touchdown.
     swing_ramp: float | None = None
+    # What the swing leg interpolates. "cartesian" (the paper's): the ankle target's path
+    # above, through the IK at every instant. "joint" (a variant, beyond the paper,
+    # ``SinusoidalGait.joint_reference``): the swing leg's joints move on a cubic Hermite
+    # from the lift-off pose to the touchdown pose (the stance's joint rates at both ends),
+    # plus the lift as a joint-space bump; the foot stays level (the pitch joints' sum is
+    # linear in the joints) and the peak joint rates fall (analysis/gait_walk_0.3/joint_swing/).
+    # The feasibility pass checks the swing sole's clearance, which this path does not keep.
+    swing_space: str = "cartesian"
 
     def __post_init__(self) -> None:
         _require(self.period > 0, f"gait.period must be > 0 s, got {self.period}")
@@ -123,6 +132,8 @@ class GaitConfig:
                  f"(known: {', '.join(TRUNK_PLANS)})")
         _require(self.swing_ramp is None or 0 < self.swing_ramp <= 0.5,
                  f"gait.swing_ramp must be null or in (0, 0.5], got {self.swing_ramp}")
+        _require(self.swing_space in SWING_SPACES, f"unknown gait.swing_space "
+                 f"{self.swing_space!r} (known: {', '.join(SWING_SPACES)})")
 
     @property
     def nominal_speed(self) -> float:

@@ -62,6 +62,7 @@ from drake_ferl.feasibility_checks import (
     ZMP_MODELS,
     SampledCycle,
     loaded_feet,
+    swing_sole_low,
 )
 from drake_ferl.gait import SinusoidalGait
 from drake_ferl.gait_posing import (
@@ -227,23 +228,24 @@ def check_gait(config: GaitConfig, robot: RobotModel | None = None, samples: int
     paths = gait.foot_paths(t)
     stance = stance_soles(paths)
     q, reachable = joint_references(paths, robot)
+    qdot_ref, reason = None, "some ankle targets are out of reach (see reach)"
+    if reachable.all():
+        try:  # the rates' central differences step 10 us either side of each sample
+            q, qdot_ref = gait.reference_and_rates(t)  # the IK's, but for a joint-space swing
+        except ValueError:
+            reason = "the gait sits on the edge of reach: just beside a sample it is unreachable"
     margins = np.stack([reach_margin(paths.left, robot.legs["left"]),
                         reach_margin(paths.right, robot.legs["right"])], axis=1)
     cycle = SampledCycle(period, t - t0, stance, q, reachable, margins, robot, zmp_model=zmp_model)
     trace_base = dict(time=cycle.time, gait_time=t, stance=stance, q=q, reach_margin=margins)
     checks = {check.name: check.run(cycle) for check in KINEMATIC_CHECKS}
+    if reachable.all() and qdot_ref is None:
+        checks["reach"] = dataclasses.replace(checks["reach"], feasible=False)
 
     def report(trace: CycleTrace) -> FeasibilityReport:
         return FeasibilityReport(config, checks, trace, samples, t0, zmp_model, support,
                                  _time.perf_counter() - start, robot)
 
-    qdot_ref, reason = None, "some ankle targets are out of reach (see reach)"
-    if reachable.all():
-        try:  # the rates' central differences step 10 us either side of each sample
-            _, qdot_ref = gait.reference_and_rates(t)
-        except ValueError:
-            reason = "the gait sits on the edge of reach: just beside a sample it is unreachable"
-            checks["reach"] = dataclasses.replace(checks["reach"], feasible=False)
     if qdot_ref is None:
         checks.update({check.name: check.not_evaluated(reason) for check in DYNAMIC_CHECKS})
         return report(CycleTrace(**trace_base))
@@ -278,7 +280,7 @@ def check_gait(config: GaitConfig, robot: RobotModel | None = None, samples: int
     cycle = dataclasses.replace(
         cycle, qdot=qdot_ref, balance_margin=used, other_balance_margin=other, slip=slip,
         sole_height=float(np.abs(points[:, :, :, 2][stance]).max()), torque=torque,
-        wrench=wrench, model=model)
+        wrench=wrench, model=model, swing_sole_low=swing_sole_low(points, stance))
     checks.update({check.name: check.run(cycle) for check in DYNAMIC_CHECKS})
     return report(CycleTrace(**trace_base, qdot=qdot_ref, p_WT=p_WT, com=posed.com, zmp=zmp,
                              zmp_cart_table=zmp_ct, support=polygons, balance_margin=used,
@@ -302,8 +304,11 @@ def _main(args: argparse.Namespace) -> int:
                          f"{args.walk_seconds} and {args.walk_seeds}")
     stairs = _stairs_input(args)
     model = whole_body_model(robot.sdf_path)
-    report = check_gait(config, robot, args.samples, model=model,
-                        zmp_model=args.zmp.replace("-", "_"), support=args.support)
+    try:
+        report = check_gait(config, robot, args.samples, model=model,
+                            zmp_model=args.zmp.replace("-", "_"), support=args.support)
+    except ValueError as error:  # the ZMP trunk plan cannot pose legs that are out of reach
+        raise UsageError(f"gait {args.gait or '(default)'} cannot be checked: {error}") from None
     if stairs is not None:
         from drake_ferl.feasibility_stairs import check_stairs
 

@@ -1,10 +1,10 @@
-"""The six checks of a sampled gait cycle, each one object (``checks.Check``).
+"""The seven checks of a sampled gait cycle, each one object (``checks.Check``).
 
 They read a ``SampledCycle``, which ``feasibility.check_gait`` fills in two stages: the
 kinematic part (joint references, reach) that every gait has, and the dynamic part (rates,
 ZMP margins, wrenches, torques) that needs every ankle target of the cycle to be reachable.
 ``KINEMATIC_CHECKS`` run on the first, ``DYNAMIC_CHECKS`` on the second; ``CHECKS`` names all
-six in the report's order.
+seven in the report's order.
 """
 
 from __future__ import annotations
@@ -19,6 +19,9 @@ from drake_ferl.robot import SIDES, RobotModel
 from drake_ferl.whole_body import WholeBodyModel
 
 ZMP_MODELS = ("multibody", "cart_table")
+# mm: how far below the ground a swing sole's point may be and still pass the clearance check
+# (a level swing sole starts and ends on the ground, so the exact margin is 0 there)
+CLEARANCE_TOLERANCE = 1e-3
 
 
 @dataclasses.dataclass(frozen=True)
@@ -45,6 +48,8 @@ class SampledCycle:
     torque: np.ndarray | None = None  # (N, 10) N m
     wrench: np.ndarray | None = None  # (N, 2, 6) ground wrench [torque; force] at each sole
     model: WholeBodyModel | None = None
+    # (N,) m, the lowest contact point of the swinging soles (NaN: no foot swings)
+    swing_sole_low: np.ndarray | None = None
 
     @property
     def samples(self) -> int:
@@ -242,11 +247,48 @@ class Contact(CycleCheck):
         return text + ")"
 
 
+class Clearance(CycleCheck):
+    """The swing soles stay above the ground: no contact point of a foot in the air goes
+    below it by more than ``CLEARANCE_TOLERANCE``. Margin (mm): the lowest such point's
+    height plus that tolerance, so at best about the tolerance (each swing starts and ends on
+    the ground). The paper's swing path keeps the sole level above its lifted ankle;
+    ``gait.swing_space: joint`` does not by construction, and this is its check."""
+
+    name, unit = "clearance", "mm"
+
+    def run(self, cycle: SampledCycle) -> CheckResult:
+        margin = clearance_margins(cycle.swing_sole_low)
+        if not np.isfinite(margin).any():
+            return self.result(True, CLEARANCE_TOLERANCE, *cycle.where(0), swing_samples=0)
+        i = int(np.nanargmin(margin))
+        return self.result(bool(margin[i] >= 0), float(margin[i]), *cycle.where(i),
+                           swing_samples=int(np.isfinite(margin).sum()))
+
+    @staticmethod
+    def describe_result(check: CheckResult) -> str:
+        return (f"lowest swing-sole point {check.worst_margin - CLEARANCE_TOLERANCE:+.2f} mm "
+                f"{worst_at(check)}")
+
+
+def swing_sole_low(sole_points: np.ndarray, stance: np.ndarray) -> np.ndarray:
+    """(N,) m, the lowest contact point of the soles not on the ground at each sample (NaN
+    where both are down); ``sole_points`` (N, 2, k, 3) in the world, ``stance`` (N, 2)."""
+    heights = np.where(stance, np.inf, sole_points[:, :, :, 2].min(axis=2)).min(axis=1)
+    return np.where(np.isfinite(heights), heights, np.nan)
+
+
+def clearance_margins(swing_low: np.ndarray) -> np.ndarray:
+    """The clearance check's margin (mm) at each sample, from ``swing_sole_low`` (m); NaN
+    where no foot swings."""
+    return 1e3 * swing_low + CLEARANCE_TOLERANCE
+
+
 def loaded_feet(wrench: np.ndarray) -> np.ndarray:
     """(N, 2) bool: the feet that carry a ground wrench."""
     return np.abs(wrench).sum(axis=-1) > 0
 
 
 KINEMATIC_CHECKS: tuple[CycleCheck, ...] = (Reach(), JointLimits())
-DYNAMIC_CHECKS: tuple[CycleCheck, ...] = (JointRates(), Balance(), Effort(), Contact())
+DYNAMIC_CHECKS: tuple[CycleCheck, ...] = (JointRates(), Balance(), Effort(), Contact(),
+                                           Clearance())
 CHECKS: tuple[str, ...] = tuple(c.name for c in KINEMATIC_CHECKS + DYNAMIC_CHECKS)

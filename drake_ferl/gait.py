@@ -59,6 +59,22 @@ def cruise_progress(s: np.ndarray, ramp: float) -> np.ndarray:
     return np.where(s < ramp, rising(s), np.where(s > 1.0 - ramp, 1.0 - rising(1.0 - s), cruise))
 
 
+def _joint_blend(s: np.ndarray, start: np.ndarray, end: np.ndarray, slope_start: np.ndarray,
+                 slope_end: np.ndarray, ramp: float | None) -> np.ndarray:
+    """Joints at swing progress ``s`` (K, 1) from ``start`` to ``end`` (K, J) with the end
+    slopes d/ds given: a cubic Hermite (``ramp`` None), or with a ramp r a part linear in s
+    that carries the end slopes plus the rest of the travel on ``cruise_progress(s, r)``,
+    whose slope is zero at both ends; the second peaks lower, at -m + (D + m) / (1 - r) per
+    swing for end slopes -m and travel D, against the Hermite's -m / 2 + 3 D / 2."""
+    if ramp is None:
+        h00, h10 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s
+        h01, h11 = -2 * s**3 + 3 * s**2, s**3 - s**2
+        return h00 * start + h10 * slope_start + h01 * end + h11 * slope_end
+    carried = slope_start * s + 0.5 * (slope_end - slope_start) * s**2
+    rest = end - start - (0.5 * (slope_start + slope_end))
+    return start + carried + rest * cruise_progress(s, ramp)
+
+
 @dataclasses.dataclass(frozen=True)
 class FootPaths:
     """Ankle targets of both legs in the trunk frame, and the trunk sway, at given times."""
@@ -86,6 +102,9 @@ class SinusoidalGait:
         if config.trunk_plan == "zmp" and heights is not None:
             raise ConfigError("gait.trunk_plan zmp plans flat ground only; it cannot be combined "
                               "with control.stairs_plan")
+        if config.swing_space == "joint" and heights is not None:
+            raise ConfigError("gait.swing_space joint lifts the swing foot over flat ground "
+                              "only; it cannot be combined with control.stairs_plan")
         if validate:
             self._validate()
 
@@ -192,8 +211,40 @@ class SinusoidalGait:
     # --- joint references -------------------------------------------------------------------
     def joint_reference(self, t: ArrayLike) -> np.ndarray:
         """q_ref at times ``t``: (10,) for a scalar time, (N, 10) for an array (SDF order)."""
-        q = self.joints_of(self.foot_paths(t))
+        times = np.atleast_1d(np.asarray(t, dtype=float))
+        q = self.joints_of(self.foot_paths(times))
+        if self.config.swing_space == "joint":
+            self._swing_in_joint_space(times, q)
         return q[0] if np.ndim(t) == 0 else q
+
+    def _swing_in_joint_space(self, t: np.ndarray, q: np.ndarray) -> None:
+        """``gait.swing_space: joint``: replace each swinging leg's joints in ``q`` (in place)
+        by a cubic Hermite from its lift-off pose to its touchdown pose, whose end slopes are
+        the stance's joint rates there (one-sided differences on the stance side), so q_ref
+        and its rates stay continuous, plus the lift: a cosine bump of the joint change that
+        puts the ankle at mid-swing where the Cartesian path has it (midway, ``step_height``
+        up). Every pose is the IK's, foot level, and so is every blend of them."""
+        c = self.config
+        single, h = c.single_support_time, _RATE_STEP
+        for side, progress in zip(("left", "right"), self.swing_progress(t), strict=True):
+            swinging = progress >= 0.0
+            if not swinging.any():
+                continue
+            s = progress[swinging][:, None]
+            lift_off = t[swinging] - s[:, 0] * single
+            ends = self.foot_paths(np.concatenate([lift_off - h, lift_off, lift_off + single,
+                                                   lift_off + single + h]))
+            leg = self.robot.legs[side]
+            targets = getattr(ends, side)
+            before, start, end, after = np.split(leg_ik(targets, leg), 4)
+            slope_start, slope_end = (start - before) * (single / h), (after - end) * (single / h)
+            blend = _joint_blend(s, start, end, slope_start, slope_end, c.swing_ramp)
+            _, first, last, _ = np.split(targets, 4)
+            apex = 0.5 * (first + last) + np.array([0.0, 0.0, c.step_height])
+            lift = leg_ik(apex, leg) - _joint_blend(np.full_like(s, 0.5), start, end,
+                                                    slope_start, slope_end, c.swing_ramp)
+            bump = 0.5 * (1.0 - np.cos(2.0 * np.pi * s))
+            q[swinging, self.robot.leg_slice(side)] = blend + bump * lift
 
     def joints_of(self, paths: FootPaths) -> np.ndarray:
         """(N, 10) joint angles (SDF order) that put the ankles on ``paths`` (the leg IK)."""

@@ -412,6 +412,9 @@ def test_cli_exit_1_for_an_unreachable_gait_with_null_margins(tmp_path):
     ("period: fast\n", "config field period must be a number, got 'fast'"),
     ("period: 0\n", "gait.period must be > 0 s"),
     ("period: [0.8\n", "not valid YAML"),
+    # the ZMP trunk plan poses the robot, and cannot out of reach: an error, not a traceback
+    ("trunk_plan: zmp\nstep_length: 0.0785\nperiod: 0.523\nstance_height: 0.207\n",
+     "out of reach of the left leg"),
 ])
 def test_cli_bad_gait_file_exits_2_naming_the_field(tmp_path, yaml_text, message, capsys):
     gait = tmp_path / "gait.yaml"
@@ -469,3 +472,42 @@ def test_cli_walk_check_joins_the_verdict_and_the_json(tmp_path, capsys):
     assert data["walks_alone"]["feasible"] is False and "walks_alone" in data["failed"]
     assert data["walks_alone"]["seeds"] == [0, 1] and data["walks_alone"]["rollouts"] == 2
     assert "walks_alone  FAIL" in capsys.readouterr().out
+
+
+def test_clearance_finds_the_lowest_swing_sole_point_by_hand(robot):
+    """swing_sole_low and the clearance check on hand-made sole points: a stance foot below
+    the ground is not the check's business; a swinging one is, beyond the tolerance."""
+    from drake_ferl.feasibility_checks import (
+        CLEARANCE_TOLERANCE,
+        Clearance,
+        SampledCycle,
+        swing_sole_low,
+    )
+
+    points = np.zeros((3, 2, 4, 3))
+    points[:, 0, :, 2] = -0.004  # the left foot stands (a little sunk): ignored
+    points[:, 1, :, 2] = [[0.003, 0.002, 0.004, 0.005],  # the right swings ...
+                          [0.001, -0.0005, 0.002, 0.003],  # ... and dips 0.5 mm here
+                          [0.0, 0.0, 0.0, 0.0]]
+    stance = np.array([[True, False], [True, False], [True, True]])
+    low = swing_sole_low(points, stance)
+    np.testing.assert_array_equal(low[:2], [0.002, -0.0005])
+    assert np.isnan(low[2])
+
+    def cycle(swing_low):
+        n = len(swing_low)
+        return SampledCycle(1.0, np.linspace(0.0, 0.5, n), np.ones((n, 2), bool),
+                            np.zeros((n, 10)), np.ones((n, 2), bool), np.ones((n, 2)), robot,
+                            swing_sole_low=swing_low)
+
+    dipped = Clearance().run(cycle(low))
+    assert not dipped.feasible and dipped.worst_margin == pytest.approx(-0.5 + CLEARANCE_TOLERANCE)
+    assert dipped.worst_time == pytest.approx(0.25)
+    level = Clearance().run(cycle(np.array([0.0, -1e-7, np.nan])))  # 0.1 um: within tolerance
+    assert level.feasible
+
+
+def test_the_paper_swing_clears_the_ground(model):
+    report = check_gait(GaitConfig(), samples=120, model=model)
+    assert report.checks["clearance"].feasible
+    assert report.checks["clearance"].extra["swing_samples"] > 0

@@ -167,7 +167,48 @@ def test_the_cruise_swing_foot_lands_and_lifts_at_rest_and_cruises(robot, ramp):
     ({"period": 0.0}, "gait.period must be > 0"),
     ({"period": -1.0}, "gait.period must be > 0"),
     ({"double_support_ratio": 1.0}, "double_support_ratio"),
+    ({"swing_space": "spline"}, "unknown gait.swing_space 'spline' \\(known: cartesian, joint\\)"),
 ])
 def test_bad_gait_parameters_are_named(robot, change, message):
     with pytest.raises(ConfigError, match=message):
         SinusoidalGait(GaitConfig(**change), robot)
+
+
+@pytest.mark.parametrize("ramp", [None, 0.2], ids=["hermite", "cruise"])
+def test_the_joint_space_swing_is_level_continuous_and_meets_the_apex(robot, ramp):
+    """gait.swing_space joint, by the leg's forward kinematics (``leg_fk``, itself checked
+    against Drake's): the stance leg is the paper's; the swing leg's joints and rates are
+    continuous at lift-off and touchdown; the foot stays level; at mid-swing the ankle is
+    where the Cartesian path has it (midway, step_height up)."""
+    from drake_ferl.kinematics import leg_fk
+
+    paper = SinusoidalGait(GaitConfig(ramp_time=0.0), robot)
+    config = GaitConfig(ramp_time=0.0, swing_space="joint", swing_ramp=ramp)
+    joint = SinusoidalGait(config, robot)
+    cartesian = SinusoidalGait(GaitConfig(ramp_time=0.0, swing_ramp=ramp), robot)
+    left, leg = robot.leg_slice("left"), robot.legs["left"]
+    lift_off, single = config.stance_time, config.single_support_time  # left touches down at 0
+    stance = np.linspace(0.0, lift_off - 1e-3, 50)
+    np.testing.assert_array_equal(joint.joint_reference(stance)[:, left],
+                                  paper.joint_reference(stance)[:, left])
+    eps = 1e-7
+    for edge in (lift_off, lift_off + single):
+        q, v = joint.reference_and_rates(np.array([edge - eps, edge + eps]))
+        np.testing.assert_allclose(q[0, left], q[1, left], atol=1e-5)
+        np.testing.assert_allclose(v[0, left], v[1, left], atol=1e-3 * np.abs(v).max())
+    swing = lift_off + np.linspace(0.0, single, 101)
+    ankle, foot = leg_fk(joint.joint_reference(swing)[:, left], leg)
+    np.testing.assert_allclose(foot, np.broadcast_to(np.eye(3), foot.shape), atol=1e-9)
+    ends = cartesian.foot_paths(np.array([lift_off, lift_off + single])).left
+    apex = ends.mean(axis=0) + np.array([0.0, 0.0, config.step_height])
+    np.testing.assert_allclose(ankle[50], apex, atol=1e-9)
+    assert ankle[:, 2].max() >= apex[2] - 1e-9  # it lifts the foot at least as high
+
+
+def test_the_joint_space_swing_is_refused_with_a_stairs_plan(robot):
+    from drake_ferl.config import SimConfig, StairsPlanConfig
+    from drake_ferl.stairs_plan import StairsPlan
+
+    plan = StairsPlan(GaitConfig(), SimConfig(terrain="stairs"), StairsPlanConfig(enabled=True))
+    with pytest.raises(ConfigError, match="swing_space joint .* control.stairs_plan"):
+        SinusoidalGait(GaitConfig(swing_space="joint"), robot, heights=plan)

@@ -13,8 +13,13 @@ import numpy as np
 
 from drake_ferl.config import GaitConfig
 from drake_ferl.config_io import ConfigError, to_dict
-from drake_ferl.feasibility import MIN_SAMPLES, FeasibilityReport, check_gait
-from drake_ferl.feasibility_checks import CHECKS
+from drake_ferl.feasibility import MIN_SAMPLES, CycleTrace, FeasibilityReport, check_gait
+from drake_ferl.feasibility_checks import (
+    CHECKS,
+    CLEARANCE_TOLERANCE,
+    clearance_margins,
+    swing_sole_low,
+)
 from drake_ferl.gait import SinusoidalGait
 from drake_ferl.gait_posing import reach_margin
 from drake_ferl.whole_body import WholeBodyModel
@@ -78,6 +83,7 @@ class RequiredMargins:
     balance: float = 0.5  # mm
     effort: float = 0.02  # N m
     contact: float = 0.2  # N
+    clearance: float = 0.0  # mm: a swing sole starts and ends on the ground (at best 0)
     friction: float = 0.03  # friction coefficient: needed ratio <= mu - this
 
 
@@ -99,6 +105,7 @@ class SearchSettings:
     friction: bool = True  # also require the needed friction ratio <= the sole's mu
     reach_scale: float = 10.0  # mm: one normalised unit of reach margin
     kinematics_scale: float = 0.2  # rad: one normalised unit of joint-limit margin
+    clearance_scale: float = 5.0  # mm: one normalised unit of swing-sole clearance
     free: tuple[str, ...] = FREE_PARAMETERS  # the parameters chosen; the rest come from the base
     required: RequiredMargins = dataclasses.field(default_factory=RequiredMargins)
     bounds: GaitBounds = dataclasses.field(default_factory=GaitBounds)
@@ -246,7 +253,8 @@ def margin_scales(model: WholeBodyModel, settings: SearchSettings | None = None)
     """One normalised unit of each margin; from the robot model wherever the robot defines it.
 
     balance: half the width of a sole's contact points (the most a ZMP on one foot can have);
-    joint_rates, effort: the smallest servo limit; contact: the robot's weight; friction: 1.
+    joint_rates, effort: the smallest servo limit; contact: the robot's weight; friction: 1;
+    reach, kinematics, clearance: the settings' scales.
     """
     settings = settings or SearchSettings()
     robot = model.robot
@@ -254,7 +262,8 @@ def margin_scales(model: WholeBodyModel, settings: SearchSettings | None = None)
     return {"reach": settings.reach_scale, "kinematics": settings.kinematics_scale,
             "joint_rates": float(robot.velocity_limit.min()), "balance": 1e3 * half_width,
             "effort": float(robot.effort_limit.min()),
-            "contact": float(model.mass * -model.gravity[2]), "friction": 1.0}
+            "contact": float(model.mass * -model.gravity[2]), "friction": 1.0,
+            "clearance": settings.clearance_scale}
 
 
 def sample_margins(report: FeasibilityReport) -> dict[str, np.ndarray] | None:
@@ -279,7 +288,16 @@ def sample_margins(report: FeasibilityReport) -> dict[str, np.ndarray] | None:
         "effort": (robot.effort_limit - np.abs(tr.torque)).min(axis=1),
         "contact": np.where(loaded, normal, np.inf).min(axis=1),
         "friction": report.checks["contact"].extra["sole_friction"] - ratio,
+        "clearance": _clearance_margins(tr),
     }
+
+
+def _clearance_margins(trace: CycleTrace) -> np.ndarray:
+    """The clearance check's margin at each sample; a sample with both feet down takes the
+    best swing sample's (it has nothing to clear)."""
+    low = clearance_margins(swing_sole_low(trace.sole_points, trace.stance))
+    best = float(np.nanmax(low)) if np.isfinite(low).any() else CLEARANCE_TOLERANCE
+    return np.where(np.isfinite(low), low, best)
 
 
 def evaluation_of(report: FeasibilityReport, settings: SearchSettings, scales: dict[str, float],
@@ -320,7 +338,11 @@ class GaitProblem:
         self.free = settings.free
         self.lower = np.array([settings.bounds.interval(n)[0] for n in self.free])
         self.upper = np.array([settings.bounds.interval(n)[1] for n in self.free])
-        self.constraint_names = tuple(n for n in CONSTRAINTS if settings.friction or n != "friction")
+        # The paper's swing path keeps the sole level above its lifted ankle: its clearance
+        # margin is ~0 by construction, and COBYLA would treat it as an active constraint.
+        skipped = {*(() if settings.friction else ("friction",)),
+                   *(("clearance",) if base.swing_space == "cartesian" else ())}
+        self.constraint_names = tuple(n for n in CONSTRAINTS if n not in skipped)
         self.scales = margin_scales(model, settings)
         self.evaluations = 0
         self._cache: dict[bytes, Evaluation] = {}
