@@ -2,7 +2,7 @@
 
 Each check is a ``Check`` subclass that holds everything about it: its ``name`` (the report's
 and the JSON's key), the ``unit`` of its margin, how it runs (``run``) and how it describes its
-result in the report's one line (``describe_result``). The six checks of the sampled cycle are
+result in the report's one line (``describe_result``). The seven checks of the sampled cycle are
 in ``feasibility_checks``, ``walks_alone`` in ``walk_alone``. Defining a subclass registers
 it, so the report prints any result through ``describe`` without knowing its check.
 """

@@ -16,9 +16,12 @@ is sampled densely and checked against the robot model in Drake:
   effort limit. Margin in N m.
 - ``contact``: the feet never need to pull on the ground: the normal force of every loaded
   foot stays positive. Margin: the smallest normal force (N).
+- ``clearance``: no contact point of a swinging sole goes below the ground. Margin: its lowest
+  height (mm, plus a 1 um tolerance; at best about 0, as each swing starts on the ground). The
+  paper's swing keeps it by construction; ``gait.swing_space: joint`` does not.
 - ``walks_alone`` (the command line adds it; ``with_walk_check`` in code): the reference played
   alone in the simulator stays up for ``--walk-seconds`` from each of ``--walk-seeds`` seeds
-  (``drake_ferl.walk_alone``). The six checks above judge the nominal motion; this one judges
+  (``drake_ferl.walk_alone``). The seven checks above judge the nominal motion; this one judges
   whether the simulated robot actually follows it without falling. Margin: trunk tilt to the
   fall threshold (rad).
 

@@ -373,7 +373,7 @@ def _max_speed(args, base, settings, model, command) -> int:
 
 
 def _walk_check(args: argparse.Namespace, result: OptimizationResult) -> dict:
-    """The simulated walks_alone check on a feasible result (the six nominal checks judge the
+    """The simulated walks_alone check on a feasible result (the seven nominal checks judge the
     planned motion only: the first optimised gaits passed them and fell within 2 s alone)."""
     if args.walk_seconds == 0 or not result.feasible:
         return {}
