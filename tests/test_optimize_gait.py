@@ -20,6 +20,7 @@ from drake_ferl.config_io import ConfigError, load_config
 from drake_ferl.feasibility import check_gait
 from drake_ferl.feasibility_checks import CHECKS
 from drake_ferl.gait_search import (
+    CONSTRAINTS,
     FREE_PARAMETERS,
     GaitBounds,
     GaitProblem,
@@ -346,3 +347,13 @@ def test_the_bisection_counts_a_speed_out_of_reach_as_infeasible(monkeypatch):
     search = speeds.fastest_feasible(0.1, 0.4, 0.01)
     assert (0.4, False, -math.inf) in search.tried
     assert 0.19 <= search.fastest.speed <= 0.2 < search.first_infeasible <= 0.21
+
+
+def test_the_clearance_constraint_is_kept_for_the_joint_space_swing_only(model):
+    """The paper's swing keeps its sole level above its lifted ankle (clearance ~0 by
+    construction, which COBYLA would treat as an active constraint); the joint swing does not."""
+    paper = GaitProblem(0.2, GaitConfig(), SearchSettings(), model)
+    joint = GaitProblem(0.2, GaitConfig(swing_space="joint"), SearchSettings(friction=False), model)
+    assert "clearance" not in paper.constraint_names and "friction" in paper.constraint_names
+    assert "clearance" in joint.constraint_names and "friction" not in joint.constraint_names
+    assert set(paper.constraint_names) | {"clearance"} == set(CONSTRAINTS)
