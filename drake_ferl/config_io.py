@@ -93,19 +93,52 @@ def to_dict(config: Any) -> dict[str, Any]:
     return dataclasses.asdict(config)
 
 
+BASE_KEY = "base"  # a config file's key naming the file it extends (relative to itself)
+
+
 def load_config[T](cls: type[T], path: str | os.PathLike[str]) -> T:
-    """Load dataclass ``cls`` from a YAML file; a bad field is reported with the file's name."""
+    """Load dataclass ``cls`` from a YAML file; a bad field is reported with the file's name.
+
+    A file may extend another: ``base: other.yaml`` (relative to the file) loads that one
+    first, and this file's fields replace its fields, section by section (a nested mapping
+    merges into the base's; anything else replaces it). Bases may have bases."""
     path = Path(path)
+    try:
+        return from_dict(cls, _load_yaml_with_bases(path, ()))
+    except ConfigError as error:
+        if str(error).startswith("config file "):
+            raise
+        raise ConfigError(f"{path}: {error}") from None
+
+
+def _load_yaml_with_bases(path: Path, chain: tuple[Path, ...]) -> dict[str, Any]:
     if not path.is_file():
-        raise ConfigError(f"config file {path} does not exist")
+        where = f" (the base of {chain[-1]})" if chain else ""
+        raise ConfigError(f"config file {path} does not exist{where}")
+    if path.resolve() in chain:
+        raise ConfigError(f"config file {path}: its bases form a loop "
+                          f"({' -> '.join(str(p) for p in (*chain, path.resolve()))})")
     try:
         data = yaml.safe_load(path.read_text()) or {}
     except yaml.YAMLError as error:
         raise ConfigError(f"config file {path} is not valid YAML: {error}") from None
-    try:
-        return from_dict(cls, data)
-    except ConfigError as error:
-        raise ConfigError(f"{path}: {error}") from None
+    if not isinstance(data, dict) or BASE_KEY not in data:
+        return data
+    base = data.pop(BASE_KEY)
+    if not isinstance(base, str):
+        raise ConfigError(f"config file {path}: {BASE_KEY} must be a file name, got {base!r}")
+    return _merged(_load_yaml_with_bases(path.parent / base, (*chain, path.resolve())), data)
+
+
+def _merged(base: dict[str, Any], changes: dict[str, Any]) -> dict[str, Any]:
+    """``base`` with ``changes`` laid over it: mappings merge key by key, the rest replaces."""
+    out = dict(base)
+    for key, value in changes.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = _merged(out[key], value)
+        else:
+            out[key] = value
+    return out
 
 
 def with_overrides[T](config: T, **changes: Any) -> T:

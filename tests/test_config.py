@@ -127,3 +127,59 @@ def test_the_robot_model_is_named_relative_to_the_package(tmp_path):
     assert "does not exist here" in str(caught[0].message)
     with pytest.raises(ConfigError, match="robot model /nowhere/robot.sdf does not exist"):
         resolve_sdf("/nowhere/robot.sdf")
+
+
+def test_a_config_file_extends_its_base_section_by_section(tmp_path):
+    """``base:``: the base's fields, then this file's over them (nested mappings merge)."""
+    from drake_ferl.config import TrainConfig
+
+    (tmp_path / "configs").mkdir()
+    (tmp_path / "grand.yaml").write_text(
+        "scenario: {control: {weight: 0.2}}\ntimesteps: 1000\n")
+    (tmp_path / "configs" / "parent.yaml").write_text(
+        "base: ../grand.yaml\n"
+        "env: {saturation_cost: 4.0, perturbation: {enabled: true, force_max: 200.0}}\n"
+        "ppo: {learning_rate: 1.0e-4}\n")
+    (tmp_path / "configs" / "child.yaml").write_text(
+        "base: parent.yaml\nenv: {saturation_cost: 10.0, perturbation: {force_max: 100.0}}\n")
+    child = load_config(TrainConfig, tmp_path / "configs" / "child.yaml")
+    assert child.env.saturation_cost == 10.0 and child.env.perturbation.force_max == 100.0
+    assert child.env.perturbation.enabled and child.env.perturbation.force_min == 10.0
+    assert child.ppo.learning_rate == 1.0e-4 and child.scenario.control.weight == 0.2
+    assert child.timesteps == 1000
+    parent = load_config(TrainConfig, tmp_path / "configs" / "parent.yaml")
+    assert parent.env.saturation_cost == 4.0 and parent.env.perturbation.force_max == 200.0
+
+
+@pytest.mark.parametrize(("files", "message"), [
+    ({"a.yaml": "base: a.yaml\n"}, "its bases form a loop"),
+    ({"a.yaml": "base: b.yaml\n", "b.yaml": "base: a.yaml\n"}, "its bases form a loop"),
+    ({"a.yaml": "base: missing.yaml\n"}, "missing.yaml does not exist \\(the base of"),
+    ({"a.yaml": "base: [b.yaml]\n"}, "base must be a file name, got \\['b.yaml'\\]"),
+    ({"a.yaml": "base: b.yaml\n", "b.yaml": "timestep: 3\n"}, "a.yaml: unknown config field"),
+])
+def test_bad_bases_are_named(tmp_path, files, message):
+    from drake_ferl.config import TrainConfig
+
+    for name, text in files.items():
+        (tmp_path / name).write_text(text)
+    with pytest.raises(ConfigError, match=message):
+        load_config(TrainConfig, tmp_path / "a.yaml")
+
+
+def test_every_shipped_config_loads():
+    """Each of drake_ferl/configs loads as what it configures (the ``base:`` chains too)."""
+    from pathlib import Path
+
+    import drake_ferl
+    from drake_ferl.config import StairsPlanConfig, TrainConfig
+
+    configs = sorted((Path(drake_ferl.__file__).parent / "configs").glob("*.yaml"))
+    assert len(configs) > 40
+    for path in configs:
+        if path.stem.startswith("gait_") or path.stem.endswith("_gait"):
+            load_config(GaitConfig, path)
+        elif path.stem.endswith("_plan"):
+            load_config(StairsPlanConfig, path)
+        elif not path.stem.startswith("sweep_"):  # a sweep grid, tested in test_sweep
+            load_config(TrainConfig, path)
