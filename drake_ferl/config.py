@@ -410,6 +410,10 @@ class PerturbationConfig:
     # cycle of every ``every_cycles`` (the rest undisturbed).
     axes: str = "xyz"
     every_cycles: int = 1
+    # ... and this share of the episodes without any push (each episode draws it; 0 draws
+    # nothing, so the schedule stays the paper's bit for bit): with env.saturation_grace,
+    # the walking the FERL criterion measures, undisturbed, keeps being charged.
+    calm_fraction: float = 0.0
 
     def __post_init__(self) -> None:
         _require(0 <= self.force_min <= self.force_max,
@@ -424,6 +428,8 @@ class PerturbationConfig:
                  f"perturbation.axes must be distinct letters of xyz, got {self.axes!r}")
         _require(self.every_cycles >= 1,
                  f"perturbation.every_cycles must be >= 1, got {self.every_cycles}")
+        _require(0 <= self.calm_fraction < 1,
+                 f"perturbation.calm_fraction must be in [0, 1), got {self.calm_fraction}")
 
 
 TASKS = ("walk", "stairs")

@@ -52,8 +52,11 @@ def sample_pushes(rng: np.random.Generator, perturbation: PerturbationConfig, pe
                   seconds: float) -> list[Push]:
     """The paper's push schedule: in each gait cycle, ``pushes_per_cycle`` pushes at uniform
     random moments, each with a uniform random force along a random world axis and sign.
-    ``perturbation.axes`` and ``every_cycles`` narrow it (a training variant): only those
-    axes, and only every ``every_cycles``-th cycle (the first cycle included)."""
+    ``perturbation.axes``, ``every_cycles`` and ``calm_fraction`` narrow it (a training
+    variant): only those axes, only every ``every_cycles``-th cycle (the first cycle
+    included), and no push at all in a ``calm_fraction`` of the episodes."""
+    if perturbation.calm_fraction > 0 and rng.uniform() < perturbation.calm_fraction:
+        return []
     axes = ["xyz".index(axis) for axis in perturbation.axes]
     pushes = []
     for cycle in range(0, int(np.ceil(seconds / period)), perturbation.every_cycles):

@@ -359,15 +359,16 @@ def run_env_config(run_dir: Path, perturb: bool | None,
                    force_range: tuple[float, float] | None = None) -> EnvConfig:
     """The env a run trained on, with the pushes switched as asked (None: as it trained),
     over the task's own episode length (``EnvConfig``'s, the paper's 25 s) and with the paper's
-    push schedule (every cycle, any axis), whatever the run trained with: every evaluation
-    scores the same episodes."""
+    push schedule (every cycle, any axis, every episode), whatever the run trained with: every
+    evaluation scores the same episodes."""
     from drake_ferl.policy_io import read_run_config
 
     env = from_dict(TrainConfig, read_run_config(run_dir)).env
     paper = PerturbationConfig()
     env = with_overrides(env, episode_seconds=EnvConfig.episode_seconds,
                          perturbation=with_overrides(env.perturbation, axes=paper.axes,
-                                                     every_cycles=paper.every_cycles))
+                                                     every_cycles=paper.every_cycles,
+                                                     calm_fraction=paper.calm_fraction))
     if perturb is None and force_range is None:
         return env
     return with_pushes(env, bool(perturb), force_range)

@@ -302,11 +302,31 @@ def test_a_narrowed_schedule_pushes_only_along_its_axes_and_cycles():
     assert {int(np.flatnonzero(p.force)[0]) for p in pushes} == {0, 1}
 
 
+def test_calm_episodes_have_no_push_and_the_rest_the_papers_draws():
+    """calm_fraction: each episode first draws whether it is calm (and only then); a pushed
+    episode's schedule is the paper's schedule drawn from the generator after that draw."""
+    from drake_ferl.env import sample_pushes
+
+    period, calm = 0.69, PerturbationConfig(enabled=True, calm_fraction=0.3)
+    schedules = [sample_pushes(np.random.default_rng(seed), calm, period, 5.0)
+                 for seed in range(400)]
+    calm_share = np.mean([not s for s in schedules])
+    assert calm_share == pytest.approx(0.3, abs=0.07)  # 400 draws: sd 0.023
+    for seed, schedule in enumerate(schedules[:40]):
+        rng = np.random.default_rng(seed)
+        if rng.uniform() < 0.3:
+            assert schedule == []
+        else:
+            assert schedule == sample_pushes(rng, PerturbationConfig(enabled=True), period, 5.0)
+
+
 @pytest.mark.parametrize(("changes", "message"), [
     ({"axes": ""}, "axes must be distinct letters of xyz, got ''"),
     ({"axes": "xw"}, "axes must be distinct letters of xyz, got 'xw'"),
     ({"axes": "xx"}, "axes must be distinct letters of xyz, got 'xx'"),
     ({"every_cycles": 0}, "every_cycles must be >= 1, got 0"),
+    ({"calm_fraction": 1.0}, "calm_fraction must be in \\[0, 1\\), got 1.0"),
+    ({"calm_fraction": -0.1}, "got -0.1"),
 ])
 def test_bad_schedule_variants_are_named(changes, message):
     from drake_ferl.config_io import ConfigError

@@ -24,13 +24,14 @@ def test_a_run_trained_on_short_episodes_is_evaluated_over_25_s(tmp_path):
 def test_a_run_trained_on_a_narrowed_schedule_is_evaluated_on_the_papers(tmp_path):
     """A run may train with pushes along x and y only, every other cycle; every evaluation
     still pushes as the paper does, every cycle along any axis."""
-    pushes = PerturbationConfig(enabled=True, force_max=175.0, axes="xy", every_cycles=2)
+    pushes = PerturbationConfig(enabled=True, force_max=175.0, axes="xy", every_cycles=2,
+                                calm_fraction=0.5)
     config = TrainConfig(env=dataclasses.replace(EnvConfig(), perturbation=pushes))
     save_yaml(tmp_path / CONFIG_FILE, config)
     for env in (run_env_config(tmp_path, perturb=None),
                 run_env_config(tmp_path, perturb=True, force_range=(10.0, 100.0))):
         assert env.perturbation.axes == "xyz" and env.perturbation.every_cycles == 1
-        assert env.perturbation.enabled
+        assert env.perturbation.enabled and env.perturbation.calm_fraction == 0.0
 
 
 def test_checkpoints_of_a_stairs_run_are_evaluated_on_the_stairs(tmp_path, monkeypatch):
