@@ -29,9 +29,11 @@ for ax, run in zip(axes[0], runs, strict=True):
     config = yaml.safe_load((run / "config.yaml").read_text())
     cost = config["env"]["saturation_cost"]
     rows = list(csv.DictReader((run / "progress.csv").open()))
+    grace = config["env"].get("saturation_grace", 0.0)
+    charged = "" if not grace else f", charged ones only (grace {grace:g} s after a push)"
     ax.plot([int(r["env_steps"]) for r in rows],
             [-100 * float(r["term_saturation"]) / cost for r in rows], "-",
-            label="training: control steps with a servo saturated, % (noise on)")
+            label=f"training: control steps with a servo saturated, % (noise on{charged})")
     measured = {}  # env steps -> saturation walking alone, seed 2000 (both files measure it)
     selection = run / "best" / "selection.json"
     if selection.exists():
@@ -49,8 +51,12 @@ for ax, run in zip(axes[0], runs, strict=True):
     source = "/".join(config["init_from"].split("/")[-2:])
     ax.set_xlabel(f"env steps (after the warm start from {source})")
     ax.set_ylabel("%")
-    ceiling = ("pushes to 100 N" if not config.get("push_curriculum", {}).get("enabled")
-               else "push curriculum from 100 N")
+    pushes = config["env"]["perturbation"]
+    calm = pushes.get("calm_fraction", 0.0)
+    ceiling = (f"pushes to {pushes['force_max']:g} N"
+               if not config.get("push_curriculum", {}).get("enabled")
+               else f"push curriculum from {config['push_curriculum']['start_force_max']:g} N")
+    ceiling += f", {100 * calm:g} % of episodes calm" if calm else ""
     ax.set_title(f"{run.name}\nsaturation cost {cost:g} per step, {ceiling}", fontsize=10)
     ax.set_ylim(bottom=0)
     ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=1)
