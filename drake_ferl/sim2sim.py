@@ -62,6 +62,7 @@ from drake_ferl.evaluate import (
 from drake_ferl.rewards import reads_effort
 from drake_ferl.robot import TRUNK_BODY
 from drake_ferl.rollout import EpisodeRules, EpisodeTally, episode_rules, judge_step, trunk_state
+from drake_ferl.systems.capture_reference import CaptureStepMemory, CaptureStepReference
 from drake_ferl.systems.servo_limit import speed_slope
 
 ENGINES = ("mujoco",)
@@ -144,10 +145,9 @@ class MujocoEpisodes:
 
         if substeps < 1:
             raise ValueError(f"substeps must be >= 1, got {substeps}")
-        if scenario.control.capture_step.enabled:
-            raise UsageError("sim2sim plays the paper's time-based reference; this policy's "
-                             "reference has capture-point footholds (control.capture_step), "
-                             "which it does not model")
+        if scenario.control.capture_step.enabled and include_phase:
+            raise UsageError("sim2sim does not model the capture-step reference's phase "
+                             "observation (its gait clock); this policy observes it")
         self.scenario = scenario
         self.policy = policy
         self.include_phase = include_phase
@@ -180,15 +180,29 @@ class MujocoEpisodes:
         self.actuator_dof = self.model.jnt_dofadr[joints]
         self.trunk = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, TRUNK_BODY)
         self.size = self.ferl.plant.num_positions() + self.ferl.plant.num_velocities()
+        self.capture = (self.ferl.reference.control_update
+                        if isinstance(self.ferl.reference, CaptureStepReference) else None)
+        self.capture_memory = CaptureStepMemory.start()
 
-    def _command(self, t: float, action: np.ndarray) -> np.ndarray:
-        """The servos' control (MuJoCo's actuator order) for q_cmd, v_cmd at time t."""
+    def _reference(self, t: float, plant_state: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+        """q_ref, v_ref of the control update at t (``plant_state``: the state it reads; None
+        before the first update, which holds the gait's start as Drake's discrete state does).
+        The capture-step reference runs the same update as Drake's (``CaptureStepUpdate``),
+        carrying its memory through the episode; like Drake's, it reads the state of t + one
+        plant step (measured: Drake's discrete plant steps before the reference's update)."""
         n = self.ferl.robot.num_joints
-        if self.ferl.reference is not None:
+        if self.ferl.reference is None:
+            return np.zeros(n), np.zeros(n)
+        if self.capture is None or plant_state is None:
             q_ref, v_ref = self.ferl.gait.reference_and_rates(np.array([t]))
-            q_ref, v_ref = q_ref[0], v_ref[0]
-        else:
-            q_ref, v_ref = np.zeros(n), np.zeros(n)
+            return q_ref[0], v_ref[0]
+        q_ref, v_ref, _, self.capture_memory = self.capture(t, plant_state, self.capture_memory)
+        return q_ref, v_ref
+
+    def _command(self, t: float, action: np.ndarray,
+                 plant_state: np.ndarray | None = None) -> np.ndarray:
+        """The servos' control (MuJoCo's actuator order) for q_cmd, v_cmd of the update at t."""
+        q_ref, v_ref = self._reference(t, plant_state)
         q_cmd = self.ferl.adder.command(q_ref, action)
         i = self.actuator_joint
         return q_cmd[i] + self.kd_over_kp * v_ref[i]
@@ -246,6 +260,7 @@ class MujocoEpisodes:
         steps = int(round(seconds / period))
         n = self.ferl.robot.num_joints
         start = trunk_state(self.ferl, None, state0)
+        self.capture_memory = CaptureStepMemory.start()
         ctrl = self._command(0.0, np.zeros(n))  # before the first update, as in Drake
         tally = EpisodeTally(start, rules, stop_on_fall)
         plant_state = state0
@@ -254,7 +269,9 @@ class MujocoEpisodes:
             action = np.zeros(n)
             if self.policy is not None:
                 action = np.clip(self.policy(self._observe(t_k, plant_state)), -1.0, 1.0)
-            new_ctrl = self._command(t_k, action)
+            # the update at t_k; Drake's capture-step update reads the state that the plant
+            # step from t_k ended in (the plant steps first), so it is made after that step
+            new_ctrl = None if self.capture is not None else self._command(t_k, action)
             reading_effort = reads_effort(tally.step_rules.reward)
             effort = np.zeros(n) if reading_effort else None
             for j in range(per_control):
@@ -266,8 +283,9 @@ class MujocoEpisodes:
                 self._step(ctrl)
                 if reading_effort:  # the largest over the plant steps, as rollout's
                     effort = np.maximum(effort, self._effort_fraction())
-                if j == 0:
-                    ctrl = new_ctrl  # from the plant step after t_k on
+                if j == 0:  # from the plant step after t_k on
+                    ctrl = new_ctrl if new_ctrl is not None else self._command(
+                        t_k, action, self.map.to_drake(self.data, self.size))
             plant_state = self.map.to_drake(self.data, self.size)
             outcome = judge_step(self.ferl, plant_state, tally.step_rules, steps - k - 1, effort)
             if tally.add(outcome, (k + 1) * period):

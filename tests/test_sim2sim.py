@@ -62,6 +62,50 @@ def test_the_servo_commands_are_the_drake_diagrams(runner):
         assert np.allclose(control, q_d[order] + runner.kd_over_kp * v_d[order], atol=1e-12)
 
 
+def test_the_capture_step_commands_are_the_drake_diagrams():
+    """The capture-step reference (feedback: footholds and, with step timing, the gait's
+    clock move with the trunk's velocity): fed the plant states that Drake's closed loop
+    went through, pushed, MuJoCo's control updates give the Drake adder's desired state at
+    every update, memory and clock carried as Drake carries them. Drake's update at t_k
+    reads the state after the plant's step from t_k (its plant steps first); the state at
+    t_k itself gives other targets (the last assertion)."""
+    import dataclasses
+
+    from drake_ferl.config import CaptureStepConfig
+    from drake_ferl.systems.pusher import Push
+
+    base = Scenario()
+    capture = CaptureStepConfig(enabled=True, timing_gain=2.0, max_speedup=0.5)
+    scenario = dataclasses.replace(
+        base, control=dataclasses.replace(base.control, capture_step=capture))
+    ferl = build_closed_loop(scenario, None)
+    rollout = Rollout(ferl)
+    rollout.reset(np.random.default_rng(0), [Push(1.0, 0.005, (120.0, 0.0, 0.0))])
+    plant_context = ferl.plant.GetMyContextFromRoot(rollout.context)
+    adder_context = ferl.adder.GetMyContextFromRoot(rollout.context)
+    runner = sim2sim.MujocoEpisodes(scenario)
+    n, order = ferl.robot.num_joints, runner.actuator_joint
+    runner.capture_memory = runner.capture_memory.start()
+    moved, misread = 0, runner.capture_memory.start()
+    for k in range(100):  # 2 s: the push at 1 s and the steps after it
+        t_k = 0.02 * k
+        rollout.simulator.AdvanceTo(t_k)
+        before = ferl.plant.GetPositionsAndVelocities(plant_context)
+        rollout.simulator.AdvanceTo(t_k + 1e-4)  # the update at t_k has happened
+        state = ferl.plant.GetPositionsAndVelocities(plant_context)  # after the plant step
+        desired = ferl.adder.desired_state_port.Eval(adder_context)
+        control = runner._command(t_k, np.zeros(n), state)
+        np.testing.assert_allclose(control, desired[:n][order]
+                                   + runner.kd_over_kp * desired[n:][order], atol=1e-12)
+        misread = runner.capture(t_k, before, misread)[3]
+        q_time_based = ferl.gait.joint_reference(t_k)
+        moved += not np.allclose(desired[:n], q_time_based, atol=1e-6)
+    clock = ferl.reference.gait_clock(ferl.reference.GetMyContextFromRoot(rollout.context))
+    assert clock > 2.0 + 0.02  # it stepped sooner
+    assert moved > 10  # and its footholds moved: the comparison is not of the time-based gait
+    assert np.abs(misread.offsets - runner.capture_memory.offsets).max() > 1e-4
+
+
 def test_both_engines_run_the_same_seeds_with_evaluates_keys(tmp_path, capsys):
     out = tmp_path / "s.json"
     assert sim2sim.main([str(WALKER), "--episodes", "1", "--json", str(out)]) == 0

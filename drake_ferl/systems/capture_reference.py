@@ -2,12 +2,58 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from drake_ferl.capture_step import MEMORY_SIZE, CaptureStepper, to_heading_frame
 from drake_ferl.orientation import heading_yaw
 from drake_ferl.systems.reference import ReferenceGaitSystem
+
+
+@dataclasses.dataclass
+class CaptureStepMemory:
+    """What the capture-step reference carries from one control update to the next: the
+    feet's offsets and targets (``capture_step.MEMORY_SIZE``) and the gait's clock (s)."""
+
+    offsets: np.ndarray
+    clock: float = 0.0
+
+    @classmethod
+    def start(cls) -> CaptureStepMemory:
+        return cls(np.zeros(MEMORY_SIZE))
+
+
+class CaptureStepUpdate:
+    """One control update of the capture-step reference, engine-free: from the plant state
+    [q; v] (Drake's order) at t_k and the memory, q_ref, v_ref, the phase features and the
+    next memory. ``CaptureStepReference`` runs it in Drake; ``sim2sim`` in MuJoCo."""
+
+    def __init__(self, stepper: CaptureStepper, control_period: float, trunk_q: slice,
+                 trunk_v: slice) -> None:
+        self.stepper = stepper
+        self.control_period = control_period
+        self._trunk_q, self._trunk_v = trunk_q, trunk_v
+        self.timing = stepper.config.timing_gain > 0
+
+    def velocity_error(self, t: float, plant_state: np.ndarray) -> np.ndarray:
+        """Measured minus planned horizontal trunk velocity, in the trunk's heading frame."""
+        quaternion = plant_state[self._trunk_q][:4]
+        v_world = plant_state[self._trunk_v][3:5]
+        measured = to_heading_frame(v_world, heading_yaw(quaternion))
+        return measured - self.stepper.nominal_trunk_velocity(t)
+
+    def __call__(self, t_sim: float, plant_state: np.ndarray, memory: CaptureStepMemory
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, CaptureStepMemory]:
+        # with step timing the gait plays at its own clock, advanced at this step's rate
+        t = memory.clock if self.timing else t_sim
+        error = self.velocity_error(t, plant_state)
+        old, targets, offsets = self.stepper.update(t, error, memory.offsets)
+        q, v = self.stepper.reference_and_rates(t, old, targets)
+        rate = self.stepper.clock_rate(error) if self.timing else 1.0
+        phase = ReferenceGaitSystem.phase_features(self.stepper.gait, t)
+        return q, rate * v, phase, CaptureStepMemory(offsets, t + rate * self.control_period)
 
 
 class CaptureStepReference(LeafSystem):
@@ -42,16 +88,16 @@ class CaptureStepReference(LeafSystem):
         super().__init__()
         self.stepper = stepper
         self.control_period = control_period
-        self._trunk_q, self._trunk_v = trunk_q, trunk_v
+        self.control_update = CaptureStepUpdate(stepper, control_period, trunk_q, trunk_v)
         gait = stepper.gait
         q0, v0 = gait.reference_and_rates(0.0)
-        self._phase_of = ReferenceGaitSystem.phase_features
+        start = CaptureStepMemory.start()
         self._q_index = self.DeclareDiscreteState(BasicVector(q0))
         self._v_index = self.DeclareDiscreteState(BasicVector(v0))
-        self._phase_index = self.DeclareDiscreteState(BasicVector(self._phase_of(gait, 0.0)))
-        self._memory_index = self.DeclareDiscreteState(BasicVector(np.zeros(MEMORY_SIZE)))
-        self._clock_index = self.DeclareDiscreteState(BasicVector(np.zeros(1)))
-        self.timing = stepper.config.timing_gain > 0
+        self._phase_index = self.DeclareDiscreteState(
+            BasicVector(ReferenceGaitSystem.phase_features(gait, 0.0)))
+        self._memory_index = self.DeclareDiscreteState(BasicVector(start.offsets))
+        self._clock_index = self.DeclareDiscreteState(BasicVector([start.clock]))
         self.plant_state_port = self.DeclareVectorInputPort("plant_state", state_size)
         self.q_ref_port = self.DeclareStateOutputPort("q_ref", self._q_index)
         self.v_ref_port = self.DeclareStateOutputPort("v_ref", self._v_index)
@@ -65,25 +111,15 @@ class CaptureStepReference(LeafSystem):
 
     def velocity_error(self, t: float, plant_state: np.ndarray) -> np.ndarray:
         """Measured minus planned horizontal trunk velocity, in the trunk's heading frame."""
-        quaternion = plant_state[self._trunk_q][:4]
-        v_world = plant_state[self._trunk_v][3:5]
-        measured = to_heading_frame(v_world, heading_yaw(quaternion))
-        return measured - self.stepper.nominal_trunk_velocity(t)
+        return self.control_update.velocity_error(t, plant_state)
 
     def _update(self, context, discrete_state) -> None:
-        state = self.plant_state_port.Eval(context)
-        memory = context.get_discrete_state(self._memory_index).get_value()
-        t = context.get_time()
-        if self.timing:  # the gait's own clock, advanced at the last step's rate below
-            t = self.gait_clock(context)
-        error = self.velocity_error(t, state)
-        old, targets, memory = self.stepper.update(t, error, memory)
-        q, v = self.stepper.reference_and_rates(t, old, targets)
-        rate = self.stepper.clock_rate(error) if self.timing else 1.0
-        discrete_state.get_mutable_vector(self._clock_index).SetFromVector(
-            [t + rate * self.control_period])
+        memory = CaptureStepMemory(context.get_discrete_state(self._memory_index).get_value(),
+                                   self.gait_clock(context))
+        q, v, phase, memory = self.control_update(
+            context.get_time(), self.plant_state_port.Eval(context), memory)
+        discrete_state.get_mutable_vector(self._clock_index).SetFromVector([memory.clock])
         discrete_state.get_mutable_vector(self._q_index).SetFromVector(q)
-        discrete_state.get_mutable_vector(self._v_index).SetFromVector(rate * v)
-        discrete_state.get_mutable_vector(self._phase_index).SetFromVector(
-            self._phase_of(self.stepper.gait, t))
-        discrete_state.get_mutable_vector(self._memory_index).SetFromVector(memory)
+        discrete_state.get_mutable_vector(self._v_index).SetFromVector(v)
+        discrete_state.get_mutable_vector(self._phase_index).SetFromVector(phase)
+        discrete_state.get_mutable_vector(self._memory_index).SetFromVector(memory.offsets)
