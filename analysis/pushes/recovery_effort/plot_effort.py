@@ -24,8 +24,13 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 here = Path(__file__).resolve().parent
 runs = sorted(p.parent for p in here.glob("*/progress.csv"))
-fig, axes = plt.subplots(1, len(runs), figsize=(6.5 * len(runs), 4.6), squeeze=False)
-for ax, run in zip(axes[0], runs, strict=True):
+columns = min(3, len(runs))
+rows_of_panels = -(-len(runs) // columns)
+fig, axes = plt.subplots(rows_of_panels, columns, figsize=(6.5 * columns, 6.2 * rows_of_panels),
+                         squeeze=False)
+for ax in axes.flat[len(runs):]:
+    ax.set_visible(False)
+for ax, run in zip(axes.flat, runs):
     config = yaml.safe_load((run / "config.yaml").read_text())
     cost = config["env"]["saturation_cost"]
     rows = list(csv.DictReader((run / "progress.csv").open()))
@@ -60,5 +65,6 @@ for ax, run in zip(axes[0], runs, strict=True):
     ax.set_title(f"{run.name}\nsaturation cost {cost:g} per step, {ceiling}", fontsize=10)
     ax.set_ylim(bottom=0)
     ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=1)
+fig.subplots_adjust(hspace=0.85, wspace=0.25)  # room for each panel's legend below it
 fig.savefig(here / "saturation_by_checkpoint.png", dpi=120, bbox_inches="tight")
 print(f"wrote {here / 'saturation_by_checkpoint.png'}")
