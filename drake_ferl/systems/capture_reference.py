@@ -76,8 +76,9 @@ class CaptureStepReference(LeafSystem):
       origin's world velocity are read from it (``trunk_q`` and ``trunk_v`` index it).
     - ``q_ref``, ``v_ref`` (10 each) and ``phase`` (2): as ``ReferenceGaitSystem``'s.
 
-    The update at t_k reads the plant state of t_k and solves the leg IK (no table: the
-    footholds depend on the state). Discrete state holds the outputs, the feet's offsets and
+    The update at t_k reads its ``plant_state`` input and solves the leg IK (no table: the
+    footholds depend on the state); in this diagram that input already holds the state after
+    the plant's step from t_k (measured: tests/test_sim2sim.py, which ``sim2sim`` follows). Discrete state holds the outputs, the feet's offsets and
     the gait's clock: with step timing (``capture_step.timing_gain``) the gait is played at
     its own clock, which runs ahead of the simulation's while the trunk is pushed; without
     it the clock is the simulation's time.
