@@ -78,10 +78,11 @@ class CaptureStepReference(LeafSystem):
 
     The update at t_k reads its ``plant_state`` input and solves the leg IK (no table: the
     footholds depend on the state); in this diagram that input already holds the state after
-    the plant's step from t_k (measured: tests/test_sim2sim.py, which ``sim2sim`` follows). Discrete state holds the outputs, the feet's offsets and
-    the gait's clock: with step timing (``capture_step.timing_gain``) the gait is played at
-    its own clock, which runs ahead of the simulation's while the trunk is pushed; without
-    it the clock is the simulation's time.
+    the plant's step from t_k (measured: tests/test_sim2sim.py, which ``sim2sim`` follows).
+    Discrete state holds the outputs, the feet's offsets and the gait's clock: with step
+    timing (``capture_step.timing_gain``) the gait is played at its own clock, which runs
+    ahead of the simulation's while the trunk is pushed; without it the clock is the
+    simulation's time.
     """
 
     def __init__(self, stepper: CaptureStepper, control_period: float, state_size: int,
