@@ -5,7 +5,7 @@
 # The push curriculum stayed at 100 N in every earlier run (its promotion asks half of the
 # episodes whole under a push every cycle), so the policy never trained on the 100-175 N
 # pushes where its failures are. Evaluation still plays the paper's schedule.
-init_from: analysis/policies/ferl_push_recovery
+init_from: analysis/policies/ferl_push_recovery_v1
 scenario:
   control:
     weight: 0.2

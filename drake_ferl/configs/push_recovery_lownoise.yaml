@@ -1,5 +1,5 @@
 # Issue 18's push-recovery walker, trained on at low, time-correlated exploration noise.
-# The shipped walker (analysis/policies/ferl_push_recovery, push_recovery.yaml) trained at
+# The shipped walker (analysis/policies/ferl_push_recovery_v1, push_recovery.yaml) trained at
 # its source's learned std of about 0.37, under which only 26-29 % of its 5 s training
 # episodes lasted; the stairs walker (issue 19) learned at std 0.018 and a small learning
 # rate. Here: a warm start from it with the std reset (init_reset_std) to 0.03, noise
@@ -7,7 +7,7 @@
 # the paper's schedule (one push per cycle) of 10 N up to a ceiling that starts at 100 N
 # (where the shipped walker is) and rises by 25 N after each update in which half of the
 # 10 s training episodes last, up to 200 N. Table III's walking reward.
-init_from: analysis/policies/ferl_push_recovery
+init_from: analysis/policies/ferl_push_recovery_v1
 init_reset_std: true
 scenario:
   control: {weight: 0.2}

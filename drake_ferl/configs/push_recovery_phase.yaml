@@ -1,11 +1,11 @@
 # Issue 18's phase-observation lever on the push-recovery walker: the shipped push-recovery
-# walker (analysis/policies/ferl_push_recovery, Table II's 20 observations) trained on with the
+# walker (analysis/policies/ferl_push_recovery_v1, Table II's 20 observations) trained on with the
 # gait phase's sin and cos added to its observation (env.include_phase), so that it can tell
 # a push at lift-off from one at touchdown. The warm start gives the two new inputs zero
 # weights (train.grow_observations), so the walker starts out as the source. The push
 # curriculum continues from the source's last ceiling (125 N) to 200 N; the rest as
 # configs/push_recovery.yaml (w = 0.2, 5 s episodes, one push per cycle, target_kl 0.02).
-init_from: analysis/policies/ferl_push_recovery
+init_from: analysis/policies/ferl_push_recovery_v1
 scenario:
   control: {weight: 0.2}
 env:

@@ -120,5 +120,5 @@ stairs_curriculum:
   start_rise: 0.002
   step: 0.001
   promote_at: 0.3
-init_from: analysis/policies/ferl_push_recovery
+init_from: analysis/policies/ferl_push_recovery_v1
 init_reset_std: false
