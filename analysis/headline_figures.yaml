@@ -207,26 +207,26 @@ figures:
     what: "push-recovery walker (issue 18): share of 100 single pushes forward or backward, 10-175 N x 5 ms, survived (target 0.9)"
     command: montecarlo analysis/policies/ferl_push_recovery analysis/policies/ferl_w0.2 --reference-only --trials 100 --seed 8000 --force-range 10 175 --directions x+ x- --horizon 5
     value: [policies, ferl_push_recovery, survival, p]
-    stated: 0.73
-    interval: [0.636, 0.807]
+    stated: 0.79
+    interval: [0.700, 0.858]
     format: ".2f"
-    commit: "76ab458"
+    commit: "6490c0e"
   - claim: III-C
     what: "the same walker, sideways pushes 10-100 N x 5 ms (target 0.9)"
     command: montecarlo analysis/policies/ferl_push_recovery analysis/policies/ferl_w0.2 --reference-only --trials 100 --seed 8000 --force-range 10 100 --directions y+ y- --horizon 5
     value: [policies, ferl_push_recovery, survival, p]
-    stated: 0.93
-    interval: [0.863, 0.966]
+    stated: 0.97
+    interval: [0.915, 0.990]
     format: ".2f"
-    commit: "76ab458"
+    commit: "6490c0e"
   - claim: III-C
     what: "the same walker, the paper's schedule for 25 s up to 100 N: share of 20 episodes (target 0.9)"
     command: push_ceiling analysis/policies/ferl_push_recovery analysis/policies/ferl_w0.2 --ceilings 100 --episodes 20
     value: [policies, ferl_push_recovery, "0", p]
-    stated: 0.25
-    interval: [0.112, 0.469]
+    stated: 0.70
+    interval: [0.481, 0.855]
     format: ".2f"
-    commit: "76ab458"
+    commit: "6490c0e"
   - claim: III-D
     what: "FERL w = 0.2 with the riser curriculum (seed 0): share of 10 episodes reaching the top of 6 mm steps"
     command: evaluate analysis/policies/ferl_w0.2_stairs_curriculum --episodes 10 --rise 0.006
