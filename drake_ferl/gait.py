@@ -59,6 +59,14 @@ def cruise_progress(s: np.ndarray, ramp: float) -> np.ndarray:
     return np.where(s < ramp, rising(s), np.where(s > 1.0 - ramp, 1.0 - rising(1.0 - s), cruise))
 
 
+def _hermite(s, start, slope_start, end, slope_end):
+    """The cubic Hermite from ``start`` to ``end`` with end slopes d/ds given, at ``s`` in
+    [0, 1] (arrays broadcast): the swing's curve, in the trunk frame or in joint space."""
+    h00, h10 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s
+    h01, h11 = -2 * s**3 + 3 * s**2, s**3 - s**2
+    return h00 * start + h10 * slope_start + h01 * end + h11 * slope_end
+
+
 def _joint_blend(s: np.ndarray, start: np.ndarray, end: np.ndarray, slope_start: np.ndarray,
                  slope_end: np.ndarray, ramp: float | None) -> np.ndarray:
     """Joints at swing progress ``s`` (K, 1) from ``start`` to ``end`` (K, J) with the end
@@ -67,9 +75,7 @@ def _joint_blend(s: np.ndarray, start: np.ndarray, end: np.ndarray, slope_start:
     whose slope is zero at both ends; the second peaks lower, at -m + (D + m) / (1 - r) per
     swing for end slopes -m and travel D, against the Hermite's -m / 2 + 3 D / 2."""
     if ramp is None:
-        h00, h10 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s
-        h01, h11 = -2 * s**3 + 3 * s**2, s**3 - s**2
-        return h00 * start + h10 * slope_start + h01 * end + h11 * slope_end
+        return _hermite(s, start, slope_start, end, slope_end)
     carried = slope_start * s + 0.5 * (slope_end - slope_start) * s**2
     rest = end - start - (0.5 * (slope_start + slope_end))
     return start + carried + rest * cruise_progress(s, ramp)
@@ -184,9 +190,7 @@ class SinusoidalGait:
         s = np.clip((u - stance_time) / single, 0.0, 1.0)
         slope = -speed * single  # dx/ds at both ends of the swing
         if c.swing_ramp is None:
-            h00, h10 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s
-            h01, h11 = -2 * s**3 + 3 * s**2, s**3 - s**2
-            swing_x = -reach * h00 + slope * h10 + reach * h01 + slope * h11
+            swing_x = _hermite(s, -reach, slope, reach, slope)
         else:  # world travel 2 reach + V single, less the trunk's advance V single s
             swing_x = (-reach + (2.0 * reach - slope) * cruise_progress(s, c.swing_ramp)
                        + slope * s)
