@@ -257,9 +257,8 @@ class KHR3HVEnv(gym.Env):
 
     def _pushed_within_grace(self, t0: float, t1: float) -> bool:
         """Whether the step [t0, t1) overlaps [push time, push time + saturation_grace) of
-        some push (never with a grace of 0)."""
-        grace = self.config.saturation_grace
-        return grace > 0 and any(p.time < t1 and t0 < p.time + grace for p in self._pushes)
+        some push (never with a grace of 0): ``EpisodeRules.pushed``."""
+        return self._rules.pushed(self._pushes, t0, t1)
 
     def _impulse_between(self, t0: float, t1: float) -> float:
         return sum(p.impulse for p in self._pushes if t0 <= p.time < t1)

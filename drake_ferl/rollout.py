@@ -119,6 +119,15 @@ class EpisodeRules:
     goal_x: float | None = None  # m, reaching it ends the episode (the stairs' top)
     charge_falls: bool = False  # a fall pays the living reward of the steps it cuts off
     fall_charge_cap: int | None = None  # ... of at most this many steps
+    # s: a step that overlaps [push time, push time + this) is a pushed one
+    # (``RewardState.pushed``; the servo_effort reward does not charge it)
+    saturation_grace: float = 0.0
+
+    def pushed(self, pushes: Sequence[Push], t0: float, t1: float) -> bool:
+        """Whether the control step [t0, t1) overlaps [push time, push time +
+        ``saturation_grace``) of one of ``pushes`` (never with a grace of 0)."""
+        grace = self.saturation_grace
+        return grace > 0 and any(p.time < t1 and t0 < p.time + grace for p in pushes)
 
 
 UNSCORED = EpisodeRules()
@@ -130,7 +139,7 @@ def episode_rules(env: EnvConfig, sim: SimConfig) -> EpisodeRules:
 
     return EpisodeRules(reward_function(env.reward, env.task, env.saturation_cost),
                         env.target_speed, env.goal_x(sim),
-                        env.charge_falls, env.fall_charge_cap)
+                        env.charge_falls, env.fall_charge_cap, env.saturation_grace)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -295,6 +304,7 @@ class Rollout:
         self.ferl = ferl
         self.simulator = Simulator(ferl.diagram)
         self.context = self.simulator.get_mutable_context()
+        self._pushes: tuple[Push, ...] = ()  # the episode's, set by reset
 
     def reset(self, rng: np.random.Generator | None = None,
               pushes: Sequence[Push] = ()) -> None:
@@ -306,6 +316,7 @@ class Rollout:
             pusher.set_schedule(pusher.GetMyMutableContextFromRoot(self.context), pushes)
         elif pushes:
             raise ValueError("this diagram was built without a Pusher (include_pusher=False)")
+        self._pushes = tuple(pushes)  # for the rules' saturation grace
         self.simulator.Initialize()
 
     def run(self, seconds: float, *, record: bool = False, stop_on_fall: bool = False,
@@ -325,7 +336,9 @@ class Rollout:
             rows.append(self._row(tally.start))
         error = None
         for k in range(1, steps + 1):
-            outcome = episode_step(ferl, self.simulator, k * period, tally.step_rules, steps - k)
+            pushed = rules.pushed(self._pushes, (k - 1) * period, k * period)
+            outcome = episode_step(ferl, self.simulator, k * period, tally.step_rules, steps - k,
+                                   pushed)
             if outcome.simulator_error is not None:
                 error = outcome.simulator_error
                 tally.last = outcome.state  # the state the failed step was left in

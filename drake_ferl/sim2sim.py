@@ -20,7 +20,7 @@ falls in MuJoCo at 5 ms from 3 of 3 seeds, after 2.17 s on average (contact time
   force at the trunk's centre of mass (``xfrc_applied``), active over [time, time + duration);
 - the initial state is the Drake diagram's for the same seed (``set_initial_state``), copied;
 - each control step is judged by ``rollout.judge_step``: the same fall test, reward terms,
-  fall charge and goal as the env and ``evaluate``.
+  fall charge, goal and saturation grace as the env and ``evaluate``.
 
 A policy is a run folder (read by the safe loader) or an exported ``FILE.onnx`` (run by
 onnxruntime, with the scenario from the file's metadata and the task's default reward).
@@ -287,7 +287,8 @@ class MujocoEpisodes:
                     ctrl = new_ctrl if new_ctrl is not None else self._command(
                         t_k, action, self.map.to_drake(self.data, self.size))
             plant_state = self.map.to_drake(self.data, self.size)
-            outcome = judge_step(self.ferl, plant_state, tally.step_rules, steps - k - 1, effort)
+            outcome = judge_step(self.ferl, plant_state, tally.step_rules, steps - k - 1, effort,
+                                 rules.pushed(pushes, t_k, t_k + period))
             if tally.add(outcome, (k + 1) * period):
                 break
         t_end = tally.survival_time((k + 1) * period)

@@ -571,3 +571,36 @@ def test_the_saturation_term_reads_every_plant_step():
     assert env._context.get_time() == pytest.approx(t_next)
     assert np.all(largest >= last) and np.sum(largest >= SATURATED) >= 3
     assert last.max() < 0.5
+
+
+def test_evaluate_leaves_the_steps_near_a_push_uncharged_as_the_env_does():
+    """``evaluate`` scores a servo_effort run with its saturation grace: a walker that
+    saturates (alternating full-span actions) under pushes gets the env's return, step for
+    step, with the grace and without it; and the grace changes that return."""
+    import dataclasses
+
+    from drake_ferl.config import EnvConfig, PerturbationConfig
+    from drake_ferl.evaluate import evaluate_episodes, reference_scenario
+
+    scenario = reference_scenario()
+    scenario = dataclasses.replace(scenario,
+                                   control=dataclasses.replace(scenario.control, weight=0.2))
+    action = np.array([1.0, -1.0] * 5)
+    saturation = {}
+    for grace in (0.0, 0.4):
+        config = EnvConfig(reward="servo_effort", saturation_grace=grace, episode_seconds=3.0,
+                           perturbation=PerturbationConfig(enabled=True, force_min=100.0,
+                                                           force_max=175.0))
+        env = KHR3HVEnv(scenario=scenario, env_config=config)
+        env.reset(seed=3)
+        total, charged, done = 0.0, 0.0, False
+        while not done:
+            _, reward, terminated, truncated, info = env.step(action)
+            total, done = total + reward, terminated or truncated
+            charged += info["reward_terms"]["saturation"]
+        (episode,) = evaluate_episodes(scenario, config, policy=lambda obs: action,
+                                       episodes=1, seed=3)["episodes"]
+        assert episode["return"] == pytest.approx(total, rel=1e-9)
+        assert episode["reward_terms"]["saturation"] == pytest.approx(charged)
+        saturation[grace] = charged
+    assert saturation[0.0] < saturation[0.4] <= 0.0  # the pushed steps went free

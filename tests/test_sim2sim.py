@@ -167,3 +167,29 @@ def test_mujoco_reads_the_servo_effort_in_joint_order(runner):
         u = np.clip(g.kp * (runner.data.ctrl[k] - q[k]) - g.kd * v[k], -g.effort, g.effort)
         assert fraction[joint] == pytest.approx(abs(u) / g.effort, abs=1e-9)
     assert np.any(fraction >= 0.99) and np.any(fraction < 0.99)
+
+
+def test_mujoco_leaves_the_steps_near_a_push_uncharged():
+    """The saturation grace in MuJoCo as in the env: a walker that saturates in every step
+    (the full span, its sign flipped in every control step) is charged for fewer steps with
+    a 0.2 s grace after a push at 0 s, and for none when the grace covers the episode."""
+    from drake_ferl.config import EnvConfig
+    from drake_ferl.rollout import episode_rules
+    from drake_ferl.systems.pusher import Push
+
+    calls = []
+
+    def flipping(obs: np.ndarray) -> np.ndarray:  # called once per control step
+        calls.append(None)
+        return (-1.0) ** len(calls) * np.ones(10)
+
+    runner = sim2sim.MujocoEpisodes(Scenario(), flipping)
+    pushes = [Push(0.0, 0.005, (20.0, 0.0, 0.0))]
+    charged = {}
+    for grace in (0.0, 0.2, 1.0):
+        rules = episode_rules(EnvConfig(reward="servo_effort", saturation_grace=grace),
+                              runner.scenario.sim)
+        calls.clear()
+        result = runner.run(0.4, np.random.default_rng(0), pushes, rules)
+        charged[grace] = result["reward_terms"]["saturation"]
+    assert charged[0.0] < charged[0.2] < charged[1.0] == 0.0
