@@ -2,7 +2,11 @@
 swing (``gait.swing_space: joint``), every gait judged by the feasibility pass (120 samples per
 cycle, no walking check); prints the ten with the best joint-rate margin and what they fail.
 
-    python analysis/gait_walk_0.3/joint_swing/grid.py SPEED [SWING_RAMP]
+    python analysis/gait_walk_0.3/joint_swing/grid.py SPEED [SWING_RAMP] [--crouch M ...]
+        [--period S ...] [--double-support R ...] [--lift M ...] [--all]
+
+Each option replaces that axis of the grid (the defaults below); ``--all`` prints every gait
+checked instead of the ten best.
 
 The other parameters come from ``base.yaml`` beside this file (the ZMP-plan gait of
 ../cruise_swing/max_speed/zmp_cubic/best.yaml with the joint swing).
@@ -10,10 +14,10 @@ The other parameters come from ``base.yaml`` beside this file (the ZMP-plan gait
 
 from __future__ import annotations
 
+import argparse
 import dataclasses
 import itertools
 import logging
-import sys
 from pathlib import Path
 
 from drake_ferl.config import GaitConfig
@@ -28,17 +32,31 @@ DOUBLE_SUPPORT = (0.0, 0.05, 0.1, 0.15, 0.2)
 LIFT = (0.012, 0.015)  # m, step_height
 
 
+def _arguments() -> argparse.Namespace:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("speed", type=float, help="nominal speed, m/s")
+    parser.add_argument("swing_ramp", type=float, nargs="?", default=None,
+                        help="gait.swing_ramp (default: the Hermite)")
+    parser.add_argument("--crouch", type=float, nargs="+", default=CROUCH)
+    parser.add_argument("--period", type=float, nargs="+", default=PERIOD)
+    parser.add_argument("--double-support", type=float, nargs="+", default=DOUBLE_SUPPORT)
+    parser.add_argument("--lift", type=float, nargs="+", default=LIFT)
+    parser.add_argument("--all", action="store_true", help="print every gait checked")
+    return parser.parse_args()
+
+
 def main() -> None:
     # ZmpPlanner warns of every plan's end (the plan's tail cycles, which are not used)
     logging.getLogger("drake").addFilter(lambda r: "stationary condition" not in r.getMessage())
-    speed = float(sys.argv[1])
-    ramp = float(sys.argv[2]) if len(sys.argv) > 2 else None
+    args = _arguments()
+    speed, ramp = args.speed, args.swing_ramp
     robot = load_robot()
     model = whole_body_model(robot.sdf_path)
     base = dataclasses.replace(load_config(GaitConfig, Path(__file__).with_name("base.yaml")),
                                swing_ramp=ramp)
     rows, unreachable = [], 0
-    for crouch, period, dsr, lift in itertools.product(CROUCH, PERIOD, DOUBLE_SUPPORT, LIFT):
+    for crouch, period, dsr, lift in itertools.product(args.crouch, args.period,
+                                                       args.double_support, args.lift):
         gait = dataclasses.replace(base, stance_height=crouch, period=period, ramp_time=period,
                                    step_length=0.5 * speed * period, double_support_ratio=dsr,
                                    step_height=lift)
@@ -50,13 +68,15 @@ def main() -> None:
         rates = report.checks["joint_rates"].worst_margin
         failing = [name for name, check in report.checks.items() if not check.feasible]
         rows.append((-99.0 if rates is None else rates, crouch, period, dsr, lift, failing,
-                     report.checks["balance"].worst_margin))
+                     report.checks["balance"].worst_margin,
+                     report.checks["joint_rates"].extra.get("worst_joint", "-")))
     rows.sort(key=lambda row: -row[0])
     print(f"{speed} m/s, swing_ramp {ramp}: {len(rows)} gaits checked, {unreachable} out of "
           f"reach, {sum(not row[5] for row in rows)} feasible")
-    for rates, crouch, period, dsr, lift, failing, balance in rows[:10]:
-        print(f"  rate margin {rates:+.2f} rad/s, balance {balance:+.1f} mm: crouch {crouch} "
-              f"period {period} double support {dsr} lift {lift}; fails {', '.join(failing) or '-'}")
+    for rates, crouch, period, dsr, lift, failing, balance, joint in rows[:None if args.all else 10]:
+        print(f"  rate margin {rates:+.2f} rad/s ({joint}), balance {balance:+.1f} mm: crouch "
+              f"{crouch} period {period} double support {dsr} lift {lift}; fails "
+              f"{', '.join(failing) or '-'}")
 
 
 if __name__ == "__main__":
