@@ -100,6 +100,13 @@ class GaitConfig:
     # follows the support sole (drake_ferl/zmp_plan.py); sway_amplitude and sway_phase are
     # then unused. Either way the reference stays a function of time.
     trunk_plan: str = "sinusoid"
+    # With trunk_plan "zmp": how many times the plan is corrected by the multibody ZMP (a
+    # variant, beyond the paper; Kajita et al.'s two-stage preview in spirit). Each pass
+    # poses the planned cycle as the feasibility pass does, takes how far the whole-body ZMP
+    # lies from the plan's point-mass one (the swing leg's momentum), and plans again with the
+    # desired ZMP moved the other way by that gap (a fixed-point iteration: summing the gaps
+    # overshot). 0: the point-mass plan alone; 2 settle within a millimetre (tests/test_zmp_plan.py).
+    zmp_corrections: int = 0
     # How the swing foot travels forward. None (the default): a cubic Hermite in the trunk
     # frame, so the foot's world velocity is a smoothstep's, peaking at 1.5 times its mean. A
     # fraction r in (0, 0.5] (a variant, beyond the paper, ``gait.cruise_progress``): the world
@@ -130,6 +137,11 @@ class GaitConfig:
         _require(self.ramp_time >= 0, f"gait.ramp_time must be >= 0 s, got {self.ramp_time}")
         _require(self.trunk_plan in TRUNK_PLANS, f"unknown gait.trunk_plan {self.trunk_plan!r} "
                  f"(known: {', '.join(TRUNK_PLANS)})")
+        _require(self.zmp_corrections >= 0,
+                 f"gait.zmp_corrections must be >= 0, got {self.zmp_corrections}")
+        _require(self.zmp_corrections == 0 or self.trunk_plan == "zmp",
+                 f"gait.zmp_corrections ({self.zmp_corrections}) corrects a ZMP plan: it needs "
+                 f"gait.trunk_plan zmp, got {self.trunk_plan!r}")
         _require(self.swing_ramp is None or 0 < self.swing_ramp <= 0.5,
                  f"gait.swing_ramp must be null or in (0, 0.5], got {self.swing_ramp}")
         _require(self.swing_space in SWING_SPACES, f"unknown gait.swing_space "

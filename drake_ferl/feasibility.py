@@ -204,7 +204,8 @@ def _json_safe(value: Any) -> Any:
 
 def check_gait(config: GaitConfig, robot: RobotModel | None = None, samples: int = DEFAULT_SAMPLES,
                *, model: WholeBodyModel | None = None, zmp_model: str = "multibody",
-               support: str = "contacts") -> FeasibilityReport:
+               support: str = "contacts", gait: SinusoidalGait | None = None
+               ) -> FeasibilityReport:
     """Check one gait against the robot; see the module docstring for what each check means.
 
     ``model`` (a WholeBodyModel) is built once per SDF and cached when not given; pass one to
@@ -212,7 +213,9 @@ def check_gait(config: GaitConfig, robot: RobotModel | None = None, samples: int
     the contact spheres touch the ground, ``"outline"`` of the soles' outer outline (the
     spheres' extent, 3 mm larger on every side). Unreachable targets make ``reach`` and
     ``kinematics`` fail and leave the checks that need the whole cycle not evaluated (and
-    failed). Bad arguments raise ValueError.
+    failed). ``gait``: the SinusoidalGait of ``config`` already built (the ZMP plan's
+    multibody corrections check the plan they hold; None: built here). Bad arguments raise
+    ValueError.
     """
     start = _time.perf_counter()
     if zmp_model not in ZMP_MODELS:
@@ -224,7 +227,7 @@ def check_gait(config: GaitConfig, robot: RobotModel | None = None, samples: int
     if model is None:
         model = whole_body_model(robot.sdf_path if robot is not None else load_robot().sdf_path)
     robot = robot if robot is not None else model.robot
-    gait = SinusoidalGait(config, robot, validate=False)
+    gait = gait if gait is not None else SinusoidalGait(config, robot, validate=False)
     period = config.period
     t = gait.sample_cycle(samples)
     t0, dt = float(t[0]), period / samples

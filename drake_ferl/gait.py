@@ -142,9 +142,9 @@ class SinusoidalGait:
     @functools.cached_property
     def zmp_plan(self) -> ZmpTrunkPlan:
         """The ``trunk_plan: zmp`` variant's planned trunk motion (planned on first use)."""
-        from drake_ferl.zmp_plan import ZmpTrunkPlan
+        from drake_ferl.zmp_plan import multibody_corrected_plan
 
-        return ZmpTrunkPlan(self)
+        return multibody_corrected_plan(self)
 
     def _paths(self, t: np.ndarray, shift: np.ndarray) -> FootPaths:
         """Ankle targets with the trunk moved by ``shift`` (N, 2): x forward of the steady

@@ -25,6 +25,14 @@ converges within a cycle): it is taken from the plan for one cycle starting at
 ``periodic_from`` and repeated from there, so the reference is still a function of time,
 defined for ever, and the reference system's table still repeats.
 
+With ``gait.zmp_corrections`` (``multibody_corrected_plan``) the point-mass plan is corrected
+by the whole-body ZMP: the legs' momentum moves the real ZMP by centimetres around each
+touchdown, and each pass moves the desired ZMP the other way by the gap measured on the
+last plan's cycle, so that the whole-body ZMP, not the point mass's, follows the sole. A gait
+with no double support gains nothing from it: its desired ZMP jumps from sole to sole, and
+the plan's own point-mass ZMP misses the sole there by centimetres (its offset is a smooth
+series, and the jump asks for a step in the centre of mass's acceleration).
+
 Assumptions: the whole robot is one point mass at the centre of mass of the zero pose (the
 legs are 40 % of the mass, so the feasibility pass's whole-body ZMP is the check that
 counts), at a constant height, on flat ground.
@@ -32,6 +40,7 @@ counts), at a constant height, on flat ground.
 
 from __future__ import annotations
 
+import dataclasses
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -54,12 +63,15 @@ TAIL_CYCLES = 3  # cycles planned past the repeated one, so the plan's end does 
 # the centre of mass that the last plan's leg motion gives (the swing leg moves it by mm).
 COM_ITERATIONS = 3
 HARMONICS = 10  # of the gait cycle kept in the repeated cycle's offset
+CORRECTION_SAMPLES = 200  # per cycle, where a multibody correction measures the ZMP's gap
 
 
 class ZmpTrunkPlan:
     """The trunk's planned offset (x forward, y left, in m) from the gait's steady advance."""
 
-    def __init__(self, gait: SinusoidalGait) -> None:
+    def __init__(self, gait: SinusoidalGait, zmp_bias: ZmpBias | None = None) -> None:
+        """``zmp_bias``: moved off the desired ZMP (the sole's) at each phase of the cycle,
+        grown in with the gait's start-up ramp (None: the sole's ZMP as it is)."""
         from pydrake.planning import ZmpPlanner
         from pydrake.trajectories import PiecewisePolynomial
 
@@ -79,6 +91,8 @@ class ZmpTrunkPlan:
                           + robot.legs["right"].p_F_sole_center[:2]], axis=1)  # (N, 2, 2)
         share = left_support_share(t, c.period, c.double_support_time)
         zmp = share[:, None] * soles[:, 0] + (1.0 - share[:, None]) * soles[:, 1]
+        if zmp_bias is not None:
+            zmp -= gait.envelope(t)[:, None] * zmp_bias.at(t)
         first = round(self.periodic_from / knot)
         cycle = np.zeros(len(t), dtype=bool)
         cycle[first:first + round(c.period / knot) + 1] = True
@@ -128,6 +142,48 @@ class ZmpTrunkPlan:
         waves = np.exp(1j * np.multiply.outer(angle, k))  # (N, K)
         weights = np.where(k == 0, 1.0, 2.0)  # the real series of a real signal's rfft
         return np.real(waves @ (weights[:, None] * self._coefficients))
+
+
+@dataclasses.dataclass(frozen=True)
+class ZmpBias:
+    """A periodic shift (m, x forward and y left) of the desired ZMP, sampled over one cycle."""
+
+    period: float  # s
+    phase: np.ndarray  # (M,) sample phases in [0, 1), increasing
+    shift: np.ndarray  # (M, 2)
+
+    def at(self, t: np.ndarray) -> np.ndarray:
+        """(N, 2) the shift at gait times ``t`` (s), linear between the samples, periodic."""
+        phase = np.mod(np.asarray(t, dtype=float) / self.period, 1.0)
+        return np.stack([np.interp(phase, self.phase, self.shift[:, k], period=1.0)
+                         for k in range(2)], axis=-1)
+
+
+def multibody_zmp_gap(gait: SinusoidalGait, samples: int = CORRECTION_SAMPLES) -> ZmpBias:
+    """How far the whole-body ZMP lies from the point-mass (cart-table) one over a cycle of
+    ``gait`` as it is planned now, from the feasibility pass's inverse dynamics; zero where
+    there is no ZMP (the ground would have to pull)."""
+    from drake_ferl.feasibility import check_gait
+
+    trace = check_gait(gait.config, gait.robot, samples, gait=gait).trace
+    if trace.zmp is None:
+        raise ValueError("the ZMP plan's legs are out of reach: no whole-body ZMP to correct by")
+    gap = np.nan_to_num(trace.zmp - trace.zmp_cart_table)
+    phase = np.mod(trace.gait_time / gait.config.period, 1.0)
+    order = np.argsort(phase)
+    return ZmpBias(gait.config.period, phase[order], gap[order])
+
+
+def multibody_corrected_plan(gait: SinusoidalGait) -> ZmpTrunkPlan:
+    """The gait's ZMP plan after ``gait.config.zmp_corrections`` multibody corrections."""
+    plan = ZmpTrunkPlan(gait)
+    for _ in range(gait.config.zmp_corrections):
+        gait.__dict__["zmp_plan"] = plan  # the cycle to measure: the gait with this plan
+        # A fixed point: the next plan absorbs the gap of the last (summing the gaps, which
+        # would be right if the gap did not move with the plan, overshot within two passes).
+        plan = ZmpTrunkPlan(gait, multibody_zmp_gap(gait))
+    gait.__dict__.pop("zmp_plan", None)
+    return plan
 
 
 def _smootherstep(x: np.ndarray) -> np.ndarray:

@@ -103,3 +103,42 @@ def test_bad_trunk_plans_are_refused(robot):
     plan = StairsPlan(GaitConfig(), sim, StairsPlanConfig(enabled=True))
     with pytest.raises(ConfigError, match="flat ground only"):
         SinusoidalGait(dataclasses.replace(GaitConfig(), trunk_plan="zmp"), robot, heights=plan)
+
+
+def test_a_zmp_bias_is_periodic_and_linear_between_its_samples_by_hand():
+    from drake_ferl.zmp_plan import ZmpBias
+
+    bias = ZmpBias(2.0, np.array([0.0, 0.5]), np.array([[0.0, 0.0], [1.0, -2.0]]))
+    t = np.array([0.0, 0.5, 1.0, 1.5, 2.0, -0.5, 4.5])  # phases 0, .25, .5, .75, 0, .75, .25
+    expected = [[0, 0], [0.5, -1], [1, -2], [0.5, -1], [0, 0], [0.5, -1], [0.5, -1]]
+    np.testing.assert_allclose(bias.at(t), expected, atol=1e-12)
+
+
+# The fastest feasible joint-swing gait of the speed search (analysis/gait_walk_0.3/joint_swing/
+# best.yaml, 0.21 m/s nominal), which the point-mass plan balances with 0.4 mm to spare.
+FAST_ZMP_GAIT = GaitConfig(
+    period=0.5489, step_length=0.057635, step_height=0.015, stance_width=0.01025,
+    stance_height=0.20571, stance_x=0.00053, double_support_ratio=0.1, ramp_time=0.607,
+    trunk_plan="zmp", swing_space="joint")
+
+
+def test_multibody_corrections_move_the_whole_body_zmp_further_into_the_sole(robot):
+    """Judged by the feasibility pass's own inverse dynamics of the posed robot, which the
+    plan's pendulum does not see: the corrected plan balances with millimetres more margin
+    (measured: 0.4 mm, then 7.5 mm after one correction and 8.4 mm after two, at 200
+    samples); a correction of the wrong sign would lose margin instead."""
+    from drake_ferl.feasibility import check_gait
+
+    def margin(corrections: int) -> float:
+        gait = dataclasses.replace(FAST_ZMP_GAIT, zmp_corrections=corrections)
+        return check_gait(gait, robot, 200).checks["balance"].worst_margin
+
+    plain, corrected = margin(0), margin(2)
+    assert corrected > plain + 5.0, (plain, corrected)
+
+
+def test_zmp_corrections_need_a_zmp_plan_and_a_count():
+    with pytest.raises(ConfigError, match="zmp_corrections \\(2\\).*trunk_plan zmp"):
+        GaitConfig(zmp_corrections=2)
+    with pytest.raises(ConfigError, match="zmp_corrections must be >= 0, got -1"):
+        GaitConfig(trunk_plan="zmp", zmp_corrections=-1)

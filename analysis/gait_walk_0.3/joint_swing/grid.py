@@ -3,7 +3,7 @@ swing (``gait.swing_space: joint``), every gait judged by the feasibility pass (
 cycle, no walking check); prints the ten with the best joint-rate margin and what they fail.
 
     python analysis/gait_walk_0.3/joint_swing/grid.py SPEED [SWING_RAMP] [--crouch M ...]
-        [--period S ...] [--double-support R ...] [--lift M ...] [--all]
+        [--period S ...] [--double-support R ...] [--lift M ...] [--zmp-corrections N] [--all]
 
 Each option replaces that axis of the grid (the defaults below); ``--all`` prints every gait
 checked instead of the ten best.
@@ -41,6 +41,8 @@ def _arguments() -> argparse.Namespace:
     parser.add_argument("--period", type=float, nargs="+", default=PERIOD)
     parser.add_argument("--double-support", type=float, nargs="+", default=DOUBLE_SUPPORT)
     parser.add_argument("--lift", type=float, nargs="+", default=LIFT)
+    parser.add_argument("--zmp-corrections", type=int, default=0,
+                        help="gait.zmp_corrections: multibody corrections of the ZMP plan")
     parser.add_argument("--all", action="store_true", help="print every gait checked")
     return parser.parse_args()
 
@@ -53,7 +55,7 @@ def main() -> None:
     robot = load_robot()
     model = whole_body_model(robot.sdf_path)
     base = dataclasses.replace(load_config(GaitConfig, Path(__file__).with_name("base.yaml")),
-                               swing_ramp=ramp)
+                               swing_ramp=ramp, zmp_corrections=args.zmp_corrections)
     rows, unreachable = [], 0
     for crouch, period, dsr, lift in itertools.product(args.crouch, args.period,
                                                        args.double_support, args.lift):
@@ -71,7 +73,7 @@ def main() -> None:
                      report.checks["balance"].worst_margin,
                      report.checks["joint_rates"].extra.get("worst_joint", "-")))
     rows.sort(key=lambda row: -row[0])
-    print(f"{speed} m/s, swing_ramp {ramp}: {len(rows)} gaits checked, {unreachable} out of "
+    print(f"{speed} m/s, swing_ramp {ramp}, zmp_corrections {args.zmp_corrections}: {len(rows)} gaits checked, {unreachable} out of "
           f"reach, {sum(not row[5] for row in rows)} feasible")
     for rates, crouch, period, dsr, lift, failing, balance, joint in rows[:None if args.all else 10]:
         print(f"  rate margin {rates:+.2f} rad/s ({joint}), balance {balance:+.1f} mm: crouch "
