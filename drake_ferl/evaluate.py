@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import sys
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -37,7 +38,22 @@ from drake_ferl.config_io import ConfigError, atomic_write_text, from_dict, load
 from drake_ferl.diagram import build_closed_loop
 from drake_ferl.env import episode_pushes
 from drake_ferl.rollout import Rollout, episode_rules
+from drake_ferl.systems.pusher import Push
 from drake_ferl.terrain import tread_of
+
+def last_push_before(pushes: Sequence[Push], fall_time: float | None) -> dict | None:
+    """The last push that began before a fall, as a record (None: no fall, or no push before
+    it): which push felled a walker under the paper's schedule, and how long it fought."""
+    if fall_time is None:
+        return None
+    before = [p for p in pushes if p.time <= fall_time]
+    if not before:
+        return None
+    push = max(before, key=lambda p: p.time)
+    return {"time": float(push.time), "seconds_before_fall": float(fall_time - push.time),
+            "force": [float(f) for f in push.force],
+            "magnitude": float(np.linalg.norm(push.force))}
+
 
 EPISODE_KEYS = ("survival_time", "fell", "distance_x", "lateral_drift", "mean_vx", "return")
 
@@ -88,6 +104,7 @@ def evaluate_episodes(scenario: Scenario, env: EnvConfig, *, policy=None,
             "lateral_drift": result.lateral_drift, "mean_vx": result.mean_vx,
             "return": result.episode_return, "reward_terms": result.reward_terms,
             "pushes": len(pushes), "impulse_total": float(sum(p.impulse for p in pushes)),
+            "last_push_before_fall": last_push_before(pushes, result.fall_time if result.fell else None),
             **({"simulator_error": result.simulator_error} if result.simulator_error else {})})
     mean = {k: float(np.mean([r[k] for r in records])) for k in EPISODE_KEYS}
     terms = sorted({t for r in records for t in r["reward_terms"]})

@@ -92,3 +92,17 @@ def test_the_flight_down_starts_the_robot_on_its_platform(tmp_path, capsys):
     assert episode["survival_time"] > 1.0 and episode["steps_climbed"] >= 0
     assert evaluate.main(["--reference-only", "--descend", "--episodes", "1"]) == 2
     assert "--descend needs the stairs task" in capsys.readouterr().err
+
+
+def test_the_last_push_before_a_fall_is_the_latest_one_begun_by_then():
+    from drake_ferl.evaluate import last_push_before
+    from drake_ferl.systems.pusher import Push
+
+    pushes = [Push(0.5, 0.005, (30.0, 0.0, 0.0)), Push(1.2, 0.005, (0.0, -40.0, 0.0)),
+              Push(1.9, 0.005, (0.0, 0.0, 50.0))]
+    record = last_push_before(pushes, 1.5)
+    assert record["time"] == 1.2 and record["force"] == [0.0, -40.0, 0.0]
+    assert abs(record["seconds_before_fall"] - 0.3) < 1e-12 and record["magnitude"] == 40.0
+    assert last_push_before(pushes, 1.9)["time"] == 1.9  # begun as it fell
+    assert last_push_before(pushes, 0.4) is None  # it fell before any push
+    assert last_push_before(pushes, None) is None  # it did not fall
