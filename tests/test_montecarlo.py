@@ -13,7 +13,7 @@ import pytest
 import yaml
 
 from drake_ferl.config import GaitConfig, Scenario
-from drake_ferl.config_io import to_dict
+from drake_ferl.config_io import ConfigError, to_dict
 from drake_ferl.montecarlo import (
     AXIS_DIRECTIONS,
     RECORDS_FILE,
@@ -300,3 +300,19 @@ def test_a_stopped_run_leaves_no_worker_behind(tmp_path, how):
     time.sleep(1.0)
     assert not [pid for pid in workers if _alive(pid)]
     assert (out / "records.jsonl").read_text().count("\n") >= 1
+
+
+def test_a_later_pushed_cycle_moves_every_push_by_whole_periods():
+    """--cycles-after-ramp N draws the same trial N periods later: same phases, forces and
+    directions, and the record names the later cycle."""
+    gait = GaitConfig(period=0.6, ramp_time=0.8)
+    assert push_cycle(gait, 3) == 5
+    early = sample_trial(trial_rng(4, 7), MonteCarloConfig(pushes_max=3), gait)
+    late = sample_trial(trial_rng(4, 7), MonteCarloConfig(pushes_max=3, cycles_after_ramp=3),
+                        gait)
+    assert [s.phase for s in late] == [s.phase for s in early]
+    assert [s.push.force for s in late] == [s.push.force for s in early]
+    for a, b in zip(early, late, strict=True):
+        assert abs(b.push.time - a.push.time - 3 * 0.6) < 1e-12
+    with pytest.raises(ConfigError, match="--cycles-after-ramp must be >= 0, got -1"):
+        MonteCarloConfig(cycles_after_ramp=-1)

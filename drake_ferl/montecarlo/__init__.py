@@ -8,7 +8,8 @@ file that ``--resume`` reads back), ``report`` (summary and plots) and ``command
 Trial design. Every trial walks one policy (a run folder, or the reference gait alone with
 w = 0) in the closed-loop Drake diagram for ``--horizon`` seconds from rest, and pushes it in
 ONE gait cycle: the first whole cycle after the start-up ramp (cycle
-``ceil(ramp_time / period)``, at least 1: the second cycle for the default gait). The trial's
+``ceil(ramp_time / period)``, at least 1: the second cycle for the default gait), or
+``--cycles-after-ramp N`` cycles later, when the walker has settled further. The trial's
 *primary* push starts at a gait phase drawn uniformly in [0, 1) of that cycle, with a
 magnitude uniform in ``--force-range`` (default the paper's 10-300 N), a duration uniform in
 ``--duration`` (default 5 ms) and a direction drawn uniformly from ``--directions``: the six

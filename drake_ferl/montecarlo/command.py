@@ -88,6 +88,9 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--directions", nargs="+", choices=AXIS_DIRECTIONS, metavar="D",
                    help=f"world directions to draw from (default all: {' '.join(d.directions)})")
     p.add_argument("--horizon", type=float, help=f"seconds per trial (default {d.horizon:g})")
+    p.add_argument("--cycles-after-ramp", type=int, metavar="N",
+                   help="push N whole gait cycles later than the first one after the start-up "
+                        f"ramp, into steadier walking (default {d.cycles_after_ramp})")
     p.add_argument("--recover-tilt", type=float, metavar="DEG",
                    help=f"recovered: trunk tilt back under this (default {d.recover_tilt:g} deg)")
     p.add_argument("--workers", type=int, help=f"worker processes (default {d.workers})")
@@ -126,7 +129,8 @@ def _settings(args: argparse.Namespace, base: MonteCarloConfig) -> MonteCarloCon
         duration_min=duration[0] if duration else None, duration_max=duration[1] if duration else None,
         pushes_min=pushes[0] if pushes else None, pushes_max=pushes[1] if pushes else None,
         directions=tuple(args.directions) if args.directions else None,
-        horizon=args.horizon, recover_tilt=args.recover_tilt, workers=args.workers,
+        horizon=args.horizon, cycles_after_ramp=args.cycles_after_ramp,
+        recover_tilt=args.recover_tilt, workers=args.workers,
         backend=args.backend, impulse_bins=args.impulse_bins, phase_bins=args.phase_bins,
         torque_speed_servo=True if args.torque_speed_servo else None)
 
@@ -167,7 +171,7 @@ def _validate_policy(policy: PolicySpec, settings: MonteCarloConfig) -> None:
 
         load_policy(policy.run_dir)  # a missing model or normalisation is a UsageError
     gait = policy_scenario(policy).gait
-    end = (push_cycle(gait) + 1) * gait.period
+    end = (push_cycle(gait, settings.cycles_after_ramp) + 1) * gait.period
     if settings.horizon < end:
         raise UsageError(f"--horizon {settings.horizon:g} s ends before the pushed gait cycle of "
                          f"{policy.label} does ({end:g} s)")

@@ -23,9 +23,10 @@ def trial_rng(seed: int, index: int) -> np.random.Generator:
     return np.random.default_rng(np.random.SeedSequence([seed, index]))
 
 
-def push_cycle(gait: GaitConfig) -> int:
-    """Index of the pushed gait cycle: the first whole cycle after the start-up ramp."""
-    return max(1, math.ceil(gait.ramp_time / gait.period - 1e-9))
+def push_cycle(gait: GaitConfig, cycles_after_ramp: int = 0) -> int:
+    """Index of the pushed gait cycle: the first whole cycle after the start-up ramp, or
+    ``cycles_after_ramp`` cycles later."""
+    return max(1, math.ceil(gait.ramp_time / gait.period - 1e-9)) + cycles_after_ramp
 
 
 def direction_vector(direction: str) -> np.ndarray:
@@ -48,7 +49,7 @@ def sample_trial(rng: np.random.Generator, settings: MonteCarloConfig,
     """A trial's pushes, the primary push first. Draws, in order: k, then per push its phase,
     magnitude, duration and direction."""
     count = int(rng.integers(settings.pushes_min, settings.pushes_max + 1))
-    cycle = push_cycle(gait)
+    cycle = push_cycle(gait, settings.cycles_after_ramp)
     pushes = []
     for _ in range(count):
         phase = float(rng.uniform())

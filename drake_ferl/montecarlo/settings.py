@@ -33,6 +33,9 @@ class MonteCarloConfig:
     pushes_max: int = PerturbationConfig.pushes_per_cycle
     directions: tuple[str, ...] = AXIS_DIRECTIONS  # world axis directions to draw from
     horizon: float = 5.0  # s simulated per trial
+    # Whole gait cycles walked after the start-up ramp's first one before the pushed one (0:
+    # push the first whole cycle after the ramp, where every earlier result pushed).
+    cycles_after_ramp: int = 0
     recover_tilt: float = 15.0  # deg, "recovered" threshold on the trunk tilt
     workers: int = 2  # local worker processes (the Ray backend starts this many CPUs locally)
     backend: str = "local"  # local (process pool) or ray
@@ -69,6 +72,8 @@ class MonteCarloConfig:
                 f"--directions {' '.join(self.directions)} repeats a direction")
         require(math.isfinite(self.horizon) and self.horizon > 0,
                 f"--horizon must be > 0 s, got {self.horizon:g}")
+        require(self.cycles_after_ramp >= 0,
+                f"--cycles-after-ramp must be >= 0, got {self.cycles_after_ramp}")
         require(0 < self.recover_tilt < 180, f"--recover-tilt must be in (0, 180) deg, "
                                              f"got {self.recover_tilt:g}")
         require(self.workers >= 1, f"--workers must be >= 1, got {self.workers}")

@@ -124,7 +124,7 @@ def simulate_trial(simulation: TrialSimulation, policy: PolicySpec, settings: Mo
         "duration": primary.push.duration, "impulse": primary.push.impulse,
         "impulse_applied": applied_impulse(primary.push, time_step),
         "direction": primary.direction, "direction_vector": direction_vector(primary.direction).tolist(),
-        "phase": primary.phase, "time": primary.push.time, "cycle": push_cycle(scenario.gait),
+        "phase": primary.phase, "time": primary.push.time, "cycle": push_cycle(scenario.gait, settings.cycles_after_ramp),
         "pushes_per_cycle": len(sampled),
         "pushes": [{"time": s.push.time, "phase": s.phase, "duration": s.push.duration,
                     "force": list(s.push.force), "magnitude": s.magnitude,
