@@ -41,6 +41,7 @@ from drake_ferl.rollout import Rollout, episode_rules
 from drake_ferl.systems.pusher import Push
 from drake_ferl.terrain import tread_of
 
+
 def last_push_before(pushes: Sequence[Push], fall_time: float | None) -> dict | None:
     """The last push that began before a fall, as a record (None: no fall, or no push before
     it): which push felled a walker under the paper's schedule, and how long it fought."""

@@ -73,8 +73,9 @@ def main() -> None:
                      report.checks["balance"].worst_margin,
                      report.checks["joint_rates"].extra.get("worst_joint", "-")))
     rows.sort(key=lambda row: -row[0])
-    print(f"{speed} m/s, swing_ramp {ramp}, zmp_corrections {args.zmp_corrections}: {len(rows)} gaits checked, {unreachable} out of "
-          f"reach, {sum(not row[5] for row in rows)} feasible")
+    print(f"{speed} m/s, swing_ramp {ramp}, zmp_corrections {args.zmp_corrections}: "
+          f"{len(rows)} gaits checked, {unreachable} out of reach, "
+          f"{sum(not row[5] for row in rows)} feasible")
     for rates, crouch, period, dsr, lift, failing, balance, joint in rows[:None if args.all else 10]:
         print(f"  rate margin {rates:+.2f} rad/s ({joint}), balance {balance:+.1f} mm: crouch "
               f"{crouch} period {period} double support {dsr} lift {lift}; fails "
