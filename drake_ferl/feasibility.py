@@ -64,25 +64,21 @@ from drake_ferl.feasibility_checks import (
     KINEMATIC_CHECKS,
     ZMP_MODELS,
     SampledCycle,
-    loaded_feet,
     swing_sole_low,
 )
 from drake_ferl.gait import SinusoidalGait
 from drake_ferl.gait_posing import (
-    contact_wrenches,
-    evaluate_poses,
     joint_references,
-    periodic_derivatives,
+    pose_cycle,
     reach_margin,
     stance_soles,
     support_polygon,
-    trunk_positions,
 )
 from drake_ferl.robot import RobotModel, load_robot
 from drake_ferl.walk_alone import DEFAULT_SECONDS as WALK_SECONDS
 from drake_ferl.walk_alone import DEFAULT_SEEDS as WALK_SEEDS
 from drake_ferl.whole_body import WholeBodyModel, whole_body_model
-from drake_ferl.zmp import cart_table_zmp, center_of_pressure, signed_distance
+from drake_ferl.zmp import signed_distance
 
 SUPPORTS = ("contacts", "outline")
 DEFAULT_SAMPLES = 400
@@ -204,8 +200,7 @@ def _json_safe(value: Any) -> Any:
 
 def check_gait(config: GaitConfig, robot: RobotModel | None = None, samples: int = DEFAULT_SAMPLES,
                *, model: WholeBodyModel | None = None, zmp_model: str = "multibody",
-               support: str = "contacts", gait: SinusoidalGait | None = None
-               ) -> FeasibilityReport:
+               support: str = "contacts") -> FeasibilityReport:
     """Check one gait against the robot; see the module docstring for what each check means.
 
     ``model`` (a WholeBodyModel) is built once per SDF and cached when not given; pass one to
@@ -213,9 +208,7 @@ def check_gait(config: GaitConfig, robot: RobotModel | None = None, samples: int
     the contact spheres touch the ground, ``"outline"`` of the soles' outer outline (the
     spheres' extent, 3 mm larger on every side). Unreachable targets make ``reach`` and
     ``kinematics`` fail and leave the checks that need the whole cycle not evaluated (and
-    failed). ``gait``: the SinusoidalGait of ``config`` already built (the ZMP plan's
-    multibody corrections check the plan they hold; None: built here). Bad arguments raise
-    ValueError.
+    failed). Bad arguments raise ValueError.
     """
     start = _time.perf_counter()
     if zmp_model not in ZMP_MODELS:
@@ -227,10 +220,10 @@ def check_gait(config: GaitConfig, robot: RobotModel | None = None, samples: int
     if model is None:
         model = whole_body_model(robot.sdf_path if robot is not None else load_robot().sdf_path)
     robot = robot if robot is not None else model.robot
-    gait = gait if gait is not None else SinusoidalGait(config, robot, validate=False)
+    gait = SinusoidalGait(config, robot, validate=False)
     period = config.period
     t = gait.sample_cycle(samples)
-    t0, dt = float(t[0]), period / samples
+    t0 = float(t[0])
     paths = gait.foot_paths(t)
     stance = stance_soles(paths)
     q, reachable = joint_references(paths, robot)
@@ -257,25 +250,11 @@ def check_gait(config: GaitConfig, robot: RobotModel | None = None, samples: int
         return report(CycleTrace(**trace_base))
 
     # Pose the floating-base trajectory and differentiate it over the periodic grid.
-    leg = robot.legs["left"]
-    t_ext = np.append(t, t0 + period)
-    paths_ext = gait.foot_paths(t_ext)
-    p_WT_ext, slip = trunk_positions(paths_ext, stance_soles(paths_ext), leg.sole_drop)
-    p_WT, drift = p_WT_ext[:-1], p_WT_ext[-1] - p_WT_ext[0]
-    v_WT, a_WT = periodic_derivatives(p_WT, dt, drift)
-    qdot, qddot = periodic_derivatives(q, dt)
-
-    posed = evaluate_poses(model, p_WT, v_WT, a_WT, q, qdot, qddot)
-    wrench, torque = contact_wrenches(posed.tau_id, posed.jacobian, stance, model)
+    cyc = pose_cycle(gait, t, q, stance, model)
+    posed, wrench, torque, loaded = cyc.posed, cyc.wrench, cyc.torque, cyc.loaded
+    p_WT, slip, zmp, zmp_ct = cyc.p_WT, cyc.slip, cyc.zmp, cyc.zmp_cart_table
     normal = wrench[:, :, 5]
-    loaded = loaded_feet(wrench)
     points, centers = posed.sole_points, posed.sole_centers
-
-    # The multibody ZMP: the centre of pressure of the ground wrenches (the same for any split).
-    zmp = np.array([center_of_pressure(centers[i, loaded[i]], wrench[i, loaded[i]])[0]
-                    for i in range(samples)])
-    _, a_com = periodic_derivatives(posed.com, dt, drift)
-    zmp_ct = cart_table_zmp(posed.com, a_com, float(-model.gravity[2]))
     outline = support == "outline"
     polygons = [support_polygon(points[i], stance[i], model, outline) for i in range(samples)]
     # NaN where there is no ZMP: the ground would have to pull the robot down.

@@ -14,7 +14,7 @@ import dataclasses
 import numpy as np
 
 from drake_ferl.checks import Check, CheckResult, worst_at
-from drake_ferl.gait_posing import phase_name
+from drake_ferl.gait_posing import loaded_feet, phase_name
 from drake_ferl.robot import SIDES, RobotModel
 from drake_ferl.whole_body import WholeBodyModel
 
@@ -281,11 +281,6 @@ def clearance_margins(swing_low: np.ndarray) -> np.ndarray:
     """The clearance check's margin (mm) at each sample, from ``swing_sole_low`` (m); NaN
     where no foot swings."""
     return 1e3 * swing_low + CLEARANCE_TOLERANCE
-
-
-def loaded_feet(wrench: np.ndarray) -> np.ndarray:
-    """(N, 2) bool: the feet that carry a ground wrench."""
-    return np.abs(wrench).sum(axis=-1) > 0
 
 
 KINEMATIC_CHECKS: tuple[CycleCheck, ...] = (Reach(), JointLimits())

@@ -22,10 +22,10 @@ import numpy as np
 from drake_ferl.kinematics import leg_ik
 from drake_ferl.robot import SIDES, LegGeometry, RobotModel
 from drake_ferl.whole_body import WholeBodyModel, solve_contact_wrenches
-from drake_ferl.zmp import convex_hull
+from drake_ferl.zmp import cart_table_zmp, center_of_pressure, convex_hull
 
 if TYPE_CHECKING:  # annotations only: the gait's ZMP trunk plan poses the gait with this module
-    from drake_ferl.gait import FootPaths
+    from drake_ferl.gait import FootPaths, SinusoidalGait
 
 
 def reach_margin(p_T_ankle: np.ndarray, leg: LegGeometry) -> np.ndarray:
@@ -197,3 +197,48 @@ def contact_wrenches(tau_id: np.ndarray, jac: np.ndarray, stance: np.ndarray,
                 k, Fk, uk = max(options, key=lambda o: float(o[1][5]))
             wrench[i, k], torque[i] = Fk, uk
     return wrench, torque
+
+
+def loaded_feet(wrench: np.ndarray) -> np.ndarray:
+    """(N, 2) bool: the feet that carry a ground wrench."""
+    return np.abs(wrench).sum(axis=-1) > 0
+
+
+@dataclasses.dataclass(frozen=True)
+class PosedCycle:
+    """One sampled gait cycle posed on the floating base, with its ground wrenches and ZMPs."""
+
+    p_WT: np.ndarray  # (N, 3) trunk origin in the world
+    slip: float  # how far a stance sole would have to slide (m), from trunk_positions
+    drift: np.ndarray  # (3,) trunk advance over the cycle
+    posed: PosedSamples
+    wrench: np.ndarray  # (N, 2, 6) ground wrenches at the sole centres
+    torque: np.ndarray  # (N, 10) joint torques
+    loaded: np.ndarray  # (N, 2) bool
+    zmp: np.ndarray  # (N, 2) multibody ZMP (NaN where the ground would have to pull)
+    zmp_cart_table: np.ndarray  # (N, 2)
+
+
+def pose_cycle(gait: SinusoidalGait, t: np.ndarray, q: np.ndarray, stance: np.ndarray,
+               model: WholeBodyModel) -> PosedCycle:
+    """Pose ``gait``'s joint references ``q`` at the cycle's sample times ``t`` (uniform over one
+    period) and solve the ground wrenches of the motion: what the feasibility pass judges and
+    what the ZMP plan's multibody correction measures."""
+    period = gait.config.period
+    dt = period / len(t)
+    t_ext = np.append(t, t[0] + period)
+    paths_ext = gait.foot_paths(t_ext)
+    p_WT_ext, slip = trunk_positions(paths_ext, stance_soles(paths_ext),
+                                     gait.robot.legs["left"].sole_drop)
+    p_WT, drift = p_WT_ext[:-1], p_WT_ext[-1] - p_WT_ext[0]
+    v_WT, a_WT = periodic_derivatives(p_WT, dt, drift)
+    qdot, qddot = periodic_derivatives(q, dt)
+    posed = evaluate_poses(model, p_WT, v_WT, a_WT, q, qdot, qddot)
+    wrench, torque = contact_wrenches(posed.tau_id, posed.jacobian, stance, model)
+    loaded = loaded_feet(wrench)
+    # The multibody ZMP: the centre of pressure of the ground wrenches (the same for any split).
+    zmp = np.array([center_of_pressure(posed.sole_centers[i, loaded[i]], wrench[i, loaded[i]])[0]
+                    for i in range(len(t))])
+    _, a_com = periodic_derivatives(posed.com, dt, drift)
+    zmp_ct = cart_table_zmp(posed.com, a_com, float(-model.gravity[2]))
+    return PosedCycle(p_WT, slip, drift, posed, wrench, torque, loaded, zmp, zmp_ct)

@@ -46,7 +46,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from scipy.interpolate import CubicSpline
 
-from drake_ferl.gait_posing import stance_soles, trunk_positions
+from drake_ferl.gait_posing import pose_cycle, stance_soles, trunk_positions
 from drake_ferl.whole_body import whole_body_model
 
 if TYPE_CHECKING:
@@ -161,15 +161,14 @@ class ZmpBias:
 
 def multibody_zmp_gap(gait: SinusoidalGait, samples: int = CORRECTION_SAMPLES) -> ZmpBias:
     """How far the whole-body ZMP lies from the point-mass (cart-table) one over a cycle of
-    ``gait`` as it is planned now, from the feasibility pass's inverse dynamics; zero where
-    there is no ZMP (the ground would have to pull)."""
-    from drake_ferl.feasibility import check_gait
-
-    trace = check_gait(gait.config, gait.robot, samples, gait=gait).trace
-    if trace.zmp is None:
-        raise ValueError("the ZMP plan's legs are out of reach: no whole-body ZMP to correct by")
-    gap = np.nan_to_num(trace.zmp - trace.zmp_cart_table)
-    phase = np.mod(trace.gait_time / gait.config.period, 1.0)
+    ``gait`` as it is planned now, posed as the feasibility pass poses it; zero where there is
+    no ZMP (the ground would have to pull). Legs out of reach raise ValueError."""
+    t = gait.sample_cycle(samples)
+    q, _ = gait.reference_and_rates(t)
+    posed = pose_cycle(gait, t, q, stance_soles(gait.foot_paths(t)),
+                       whole_body_model(gait.robot.sdf_path))
+    gap = np.nan_to_num(posed.zmp - posed.zmp_cart_table)
+    phase = np.mod(t / gait.config.period, 1.0)
     order = np.argsort(phase)
     return ZmpBias(gait.config.period, phase[order], gap[order])
 
