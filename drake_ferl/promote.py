@@ -8,9 +8,11 @@ so the reported evaluation is not the one that chose the model), and the best on
 out with its normalisation, the run's config, command, commit and learning curve.
 
 With ``--max-saturation F``, only checkpoints that stay a FERL gait compete: each one also
-walks ``gait_quality``'s 10 s alone on the first validation seed, and one whose servos sit at
-their effort limit in F of the samples or more (or that falls) is passed over; a push-recovery
-run can buy survival with saturated servos as it trains.
+walks ``gait_quality``'s 10 s alone on the first validation seed (on the first K with
+``--saturation-seeds K``, judged by the worst), and one whose servos sit at their effort limit
+in F of the samples or more (or that falls) is passed over; a push-recovery run can buy
+survival with saturated servos as it trains. One 10 s walk is a noisy measure: a checkpoint
+saturated 0.2 % on seed 2000 and 6.4 % on seed 1000 (analysis/pushes/recovery_effort/).
 
 Best = on the stairs, the highest fraction of episodes that reached the top; then the highest
 fraction of episodes survived whole (on the stairs, standing 25 s at the foot of the flight
@@ -23,6 +25,7 @@ import argparse
 import dataclasses
 import shutil
 import sys
+from collections.abc import Sequence
 from pathlib import Path
 
 from drake_ferl.cli import UsageError, describe, require_at_least, run_main, write_json
@@ -45,6 +48,9 @@ SELECTION_FILE = "selection.json"
 class PromoteConfig:
     episodes: int = 5  # validation episodes per checkpoint
     seed: int = 2000  # validation seeds: seed, seed + 1, ...; evaluate's default starts at 1000
+    # walks alone per checkpoint under --max-saturation, on the first validation seeds (1: as
+    # every selection recorded before 2026-12-22 was made)
+    saturation_seeds: int = 1
 
 
 def best_checkpoint(table: list[dict]) -> dict:
@@ -54,17 +60,26 @@ def best_checkpoint(table: list[dict]) -> dict:
                                        row["survived_fraction"], row["return"]))
 
 
-def servo_saturation(run_dir: Path, checkpoint: str, task: str, seed: int) -> float | None:
-    """``gait_quality``'s ``torque_saturated_fraction`` of one checkpoint walking alone on the
-    ``task``'s terrain for ``GaitQualityConfig.seconds`` (None: it fell too early to measure)."""
+def servo_saturation(run_dir: Path, checkpoint: str, task: str,
+                     seeds: Sequence[int]) -> float | None:
+    """The worst of ``gait_quality``'s ``torque_saturated_fraction`` of one checkpoint walking
+    alone on the ``task``'s terrain for ``GaitQualityConfig.seconds``, once from each seed
+    (None: it fell too early to measure on one of them)."""
     from drake_ferl.evaluate import scenario_for_task
     from drake_ferl.gait_quality import GaitQualityConfig, walk_alone
     from drake_ferl.policy_io import load_policy
 
     loaded = load_policy(run_dir, run_dir / CHECKPOINT_DIR / checkpoint)
-    _, metrics = walk_alone(scenario_for_task(loaded.scenario, task), loaded.act,
-                            loaded.include_phase, GaitQualityConfig.seconds, seed)
-    return metrics.get("torque_saturated_fraction")
+    scenario = scenario_for_task(loaded.scenario, task)
+    worst = 0.0
+    for seed in seeds:
+        _, metrics = walk_alone(scenario, loaded.act, loaded.include_phase,
+                                GaitQualityConfig.seconds, seed)
+        saturated = metrics.get("torque_saturated_fraction")
+        if saturated is None:
+            return None
+        worst = max(worst, saturated)
+    return worst
 
 
 def within_saturation(table: list[dict], max_saturation: float) -> list[dict]:
@@ -132,6 +147,10 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--max-saturation", type=float, metavar="F",
                    help="choose only among checkpoints whose servos are saturated in under F "
                         "(0-1) of gait_quality's samples, walking alone (default: any)")
+    p.add_argument("--saturation-seeds", type=int, metavar="K",
+                   default=d.saturation_seeds,
+                   help="with --max-saturation: walk alone from the first K validation seeds "
+                        "and judge by the worst (default %(default)s)")
     p.add_argument("--slim", action="store_true",
                    help="the safe policy files only, without SB3's pickles (no warm starts)")
     p.add_argument("--force", action="store_true", help="overwrite a non-empty --out")
@@ -148,6 +167,7 @@ def _promote(args: argparse.Namespace) -> int:
         raise UsageError("--out must be a different folder from RUN_DIR")
     if args.out.exists() and any(args.out.iterdir()) and not args.force:
         raise UsageError(f"{args.out} already exists; pass --force to overwrite it")
+    require_at_least(args.saturation_seeds, 1, "--saturation-seeds")
     if args.max_saturation is not None and not 0 < args.max_saturation <= 1:
         raise UsageError(f"--max-saturation must be in (0, 1], got {args.max_saturation}")
     env = run_env_config(args.run_dir, perturb=True if args.perturb else None,
@@ -157,8 +177,9 @@ def _promote(args: argparse.Namespace) -> int:
     candidates = table
     if args.max_saturation is not None:
         for row in table:
-            row["servo_saturated_fraction"] = servo_saturation(args.run_dir, row["checkpoint"],
-                                                               env.task, args.seed)
+            row["servo_saturated_fraction"] = servo_saturation(
+                args.run_dir, row["checkpoint"], env.task,
+                range(args.seed, args.seed + args.saturation_seeds))
             saturated = row["servo_saturated_fraction"]
             print(f"{row['env_steps']:>10,} servos saturated: "
                   + ("fell" if saturated is None else f"{saturated:.1%}"))
@@ -172,6 +193,7 @@ def _promote(args: argparse.Namespace) -> int:
         "episodes": args.episodes, "seed": args.seed, "perturb": env.perturbation.enabled,
         "min_steps": args.min_steps, "max_steps": args.max_steps,
         "force_range": args.force_range, "max_saturation": args.max_saturation,
+        "saturation_seeds": args.saturation_seeds,
         "checkpoints": table})
     print(f"best: {best['checkpoint']} ({best['env_steps']:,} env steps, survived "
           f"{best['survived_fraction']:.0%}, return {best['return']:.1f}); wrote {args.out}")

@@ -450,6 +450,20 @@ def test_promote_exports_the_best_checkpoint(tmp_path, small_config):
     metrics = json.loads((tmp_path / "gq" / "gait_quality.json").read_text())["policies"]
     assert row["servo_saturated_fraction"] == metrics["within"].get("torque_saturated_fraction")
     assert promote.main([str(run), "--out", str(tmp_path / "x"), "--max-saturation", "0"]) == 2
+    # With --saturation-seeds 2 the worst of the first two validation seeds' walks decides.
+    two = tmp_path / "two"
+    assert promote.main([str(run), "--out", str(two), "--episodes", "1", "--slim",
+                         "--max-saturation", "1", "--saturation-seeds", "2"]) == 0
+    assert gait_quality.main([str(within), "--out", str(tmp_path / "gq1"), "--seed", "2001",
+                              "--html-seconds", "0", "--frames", "1"]) == 0
+    second = json.loads((tmp_path / "gq1" / "gait_quality.json").read_text())["policies"]
+    both = [metrics["within"].get("torque_saturated_fraction"),
+            second["within"].get("torque_saturated_fraction")]
+    chosen = json.loads((two / "selection.json").read_text())
+    assert chosen["saturation_seeds"] == 2
+    assert chosen["checkpoints"][0]["servo_saturated_fraction"] == (
+        None if None in both else max(both))
+    assert promote.main([str(run), "--out", str(tmp_path / "y"), "--saturation-seeds", "0"]) == 2
 
 
 def test_a_saturation_bound_keeps_only_the_checkpoints_under_it():
