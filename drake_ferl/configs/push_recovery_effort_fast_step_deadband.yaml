@@ -3,8 +3,9 @@
 # walker on the fast clock (timing_gain 4, max_speedup 1.5) with the 0.1 m/s deadband steps
 # at 3.94-4.06 swings/s against the gait's 2.9, and its servos saturate 10.7-13.6 % of the
 # samples: the velocity error's noise, times gain 4, races the clock. At 0.15 m/s it steps at
-# 3.13 swings/s and saturates 0.2-0.3 % (seeds 2000-2001). So the fast-step run's saturation
-# (5.4-23.5 %) was its clock's, not its recoveries'.
+# 3.13 swings/s and saturates 0.23-0.41 % (analysis/pushes/recovery_effort/fast_step/
+# clock_saturation.txt). So the fast-step run's saturation (5.4-23.5 %) was likely its
+# clock's, not its recoveries'.
 base: push_recovery_effort_fast_step.yaml
 scenario:
   control:
