@@ -210,7 +210,6 @@ class PosedCycle:
 
     p_WT: np.ndarray  # (N, 3) trunk origin in the world
     slip: float  # how far a stance sole would have to slide (m), from trunk_positions
-    drift: np.ndarray  # (3,) trunk advance over the cycle
     posed: PosedSamples
     wrench: np.ndarray  # (N, 2, 6) ground wrenches at the sole centres
     torque: np.ndarray  # (N, 10) joint torques
@@ -241,4 +240,4 @@ def pose_cycle(gait: SinusoidalGait, t: np.ndarray, q: np.ndarray, stance: np.nd
                     for i in range(len(t))])
     _, a_com = periodic_derivatives(posed.com, dt, drift)
     zmp_ct = cart_table_zmp(posed.com, a_com, float(-model.gravity[2]))
-    return PosedCycle(p_WT, slip, drift, posed, wrench, torque, loaded, zmp, zmp_ct)
+    return PosedCycle(p_WT, slip, posed, wrench, torque, loaded, zmp, zmp_ct)

@@ -4,12 +4,13 @@ posed robot, the stance feet, the repetition, and where it refuses."""
 from __future__ import annotations
 
 import dataclasses
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from drake_ferl.config import GaitConfig, SimConfig, StairsPlanConfig
-from drake_ferl.config_io import ConfigError
+from drake_ferl.config_io import ConfigError, load_config
 from drake_ferl.gait import SinusoidalGait
 from drake_ferl.gait_posing import stance_soles, trunk_positions
 from drake_ferl.whole_body import whole_body_model
@@ -114,12 +115,10 @@ def test_a_zmp_bias_is_periodic_and_linear_between_its_samples_by_hand():
     np.testing.assert_allclose(bias.at(t), expected, atol=1e-12)
 
 
-# The fastest feasible joint-swing gait of the speed search (analysis/gait_walk_0.3/joint_swing/
-# best.yaml, 0.21 m/s nominal), which the point-mass plan balances with 0.4 mm to spare.
-FAST_ZMP_GAIT = GaitConfig(
-    period=0.5489, step_length=0.057635, step_height=0.015, stance_width=0.01025,
-    stance_height=0.20571, stance_x=0.00053, double_support_ratio=0.1, ramp_time=0.607,
-    trunk_plan="zmp", swing_space="joint")
+# The fastest feasible joint-swing gait of the speed search (0.21 m/s nominal), which the
+# point-mass plan balances with 0.4 mm to spare.
+FAST_ZMP_GAIT = (Path(__file__).resolve().parents[1] / "analysis" / "gait_walk_0.3" / "joint_swing"
+                 / "best.yaml")
 
 
 def test_multibody_corrections_move_the_whole_body_zmp_further_into_the_sole(robot):
@@ -130,7 +129,8 @@ def test_multibody_corrections_move_the_whole_body_zmp_further_into_the_sole(rob
     from drake_ferl.feasibility import check_gait
 
     def margin(corrections: int) -> float:
-        gait = dataclasses.replace(FAST_ZMP_GAIT, zmp_corrections=corrections)
+        gait = dataclasses.replace(load_config(GaitConfig, FAST_ZMP_GAIT),
+                                   zmp_corrections=corrections)
         return check_gait(gait, robot, 200).checks["balance"].worst_margin
 
     plain, corrected = margin(0), margin(2)
