@@ -555,6 +555,10 @@ class PPOConfig:
     # step (white noise at 50 Hz is mostly filtered out by the servos); every action keeps the
     # marginal N(mean, std^2) that PPO's ratios use (drake_ferl.rollout_workers).
     noise_correlation_time: float = 0.0
+    # A variant beyond the paper: the policy averaged with its own left-right mirror image
+    # (drake_ferl.symmetric_policy), so both legs learn every recovery. It needs init_from: the
+    # source's normalisation statistics (the observations' symmetrized) stay fixed.
+    symmetric_policy: bool = False
 
     def __post_init__(self) -> None:
         for name in ("buffer_size", "batch_size", "n_epochs", "hidden_units", "hidden_layers",
@@ -653,6 +657,9 @@ class TrainConfig:
         _require(not self.init_reset_std or self.init_from is not None,
                  "init_reset_std needs init_from (a run without a warm start starts at "
                  "ppo.log_std_init anyway)")
+        _require(not self.ppo.symmetric_policy or self.init_from is not None,
+                 "ppo.symmetric_policy needs init_from: the run keeps the source's observation "
+                 "statistics, symmetrized, fixed")
         stairs = self.stairs_curriculum
         _require(not stairs.enabled or (self.env.task == "stairs" and self.env.end_at_top),
                  "stairs_curriculum.enabled needs env.task: stairs and env.end_at_top")

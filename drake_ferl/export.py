@@ -13,6 +13,7 @@ file gives radians only.
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from pathlib import Path
 
@@ -45,7 +46,8 @@ def export_policy(run_dir: Path, onnx_path: Path):
         scenario, span=robot.span(scenario.control.span_fraction), lower=robot.lower,
         upper=robot.upper, joint_names=list(robot.joint_names),
         include_phase=loaded.include_phase, source=str(run_dir))
-    model = policy_graph(loaded.actor, loaded.normalizer, metadata)
+    metadata["symmetric_policy"] = json.dumps(loaded.mirror is not None)
+    model = policy_graph(loaded.actor, loaded.normalizer, metadata, loaded.mirror)
     atomic_write_bytes(onnx_path, model.SerializeToString())
     return OnnxPolicy.load(onnx_path, loaded.num_observations, loaded.actor.num_actions), loaded
 

@@ -6,6 +6,8 @@ VecNormalize's observation transform folded in:
     observation [batch, n] -> (x - mean) / sqrt(var + eps) -> clip(+-c)
         -> (Gemm -> Tanh) per hidden layer -> Gemm -> clip(-1, 1) -> action [batch, 10]
 
+(a symmetric policy runs the layers on the mirror image too and averages, before the clip),
+
 so the file alone is the policy. Its metadata holds what turns the action into servo
 commands, ``q_cmd = clip(q_ref + w * span * action, lower, upper)`` (plain RL: about the zero
 pose, with w = 1), and the scenario it was trained in (gait, control period, physics step), so
@@ -19,6 +21,7 @@ from __future__ import annotations
 import dataclasses
 import json
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -26,14 +29,21 @@ from drake_ferl.config import Scenario
 from drake_ferl.config_io import ConfigError, from_dict
 from drake_ferl.policy_files import Actor, Normalizer, RunFolderError
 
+if TYPE_CHECKING:
+    from drake_ferl.mirror import SignedPermutation
+
 OPSET = 17
 IR_VERSION = 8  # onnxruntime 1.10 and later read it; newer IRs add nothing this graph uses
 FORMAT = "drake_ferl.policy/1"
 INPUT, OUTPUT = "observation", "action"
 
 
-def policy_graph(actor: Actor, normalizer: Normalizer, metadata: dict[str, str]):
-    """The ONNX model (an ``onnx.ModelProto``) of ``normalizer`` then ``actor``."""
+def policy_graph(actor: Actor, normalizer: Normalizer, metadata: dict[str, str],
+                 mirror: tuple[SignedPermutation, SignedPermutation] | None = None):
+    """The ONNX model (an ``onnx.ModelProto``) of ``normalizer`` then ``actor``. With the
+    (observation, action) ``mirror`` of a symmetric policy, the actor runs on the normalised
+    observation and on its mirror image, and the action is the mean of the first and the
+    mirrored second (``drake_ferl.symmetric_policy``; its statistics are symmetric)."""
     import onnx
     from onnx import TensorProto, helper, numpy_helper
 
@@ -55,14 +65,38 @@ def policy_graph(actor: Actor, normalizer: Normalizer, metadata: dict[str, str])
         x = "obs_normalised"
     for i, (weight, bias) in enumerate(actor.layers):
         initializers += [constant(f"layer{i}_weight", weight), constant(f"layer{i}_bias", bias)]
-        out = f"layer{i}_linear"
-        nodes.append(helper.make_node("Gemm", [x, f"layer{i}_weight", f"layer{i}_bias"], [out],
-                                      transB=1))
-        if i < len(actor.layers) - 1:
-            nodes.append(helper.make_node("Tanh", [out], [f"layer{i}_tanh"]))
-            x = f"layer{i}_tanh"
-        else:
-            x = out
+
+    def network(x: str, prefix: str) -> str:
+        for i in range(len(actor.layers)):
+            out = f"{prefix}layer{i}_linear"
+            nodes.append(helper.make_node("Gemm", [x, f"layer{i}_weight", f"layer{i}_bias"],
+                                          [out], transB=1))
+            if i < len(actor.layers) - 1:
+                nodes.append(helper.make_node("Tanh", [out], [f"{prefix}layer{i}_tanh"]))
+                x = f"{prefix}layer{i}_tanh"
+            else:
+                x = out
+        return x
+
+    def signed_permutation(x: str, name: str, mirror_map: SignedPermutation) -> str:
+        initializers.extend([numpy_helper.from_array(mirror_map.source.astype(np.int64),
+                                                     f"{name}_source"),
+                             constant(f"{name}_sign", mirror_map.sign)])
+        nodes.extend([helper.make_node("Gather", [x, f"{name}_source"], [f"{name}_gathered"],
+                                       axis=1),
+                      helper.make_node("Mul", [f"{name}_gathered", f"{name}_sign"], [name])])
+        return name
+
+    if mirror is None:
+        x = network(x, "")
+    else:
+        own = network(x, "")
+        other = network(signed_permutation(x, "obs_mirrored", mirror[0]), "mirror_")
+        other = signed_permutation(other, "action_mirrored", mirror[1])
+        initializers.append(constant("half", 0.5))
+        nodes += [helper.make_node("Add", [own, other], ["action_sum"]),
+                  helper.make_node("Mul", ["action_sum", "half"], ["action_mean"])]
+        x = "action_mean"
     initializers += [constant("action_low", -1.0), constant("action_high", 1.0)]
     nodes.append(helper.make_node("Clip", [x, "action_low", "action_high"], [OUTPUT]))
     graph = helper.make_graph(

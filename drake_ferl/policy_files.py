@@ -124,11 +124,15 @@ class Actor:
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         """Mean action, clipped to [-1, 1], for one normalised observation (or a batch)."""
+        return np.clip(self.mean(obs), -1.0, 1.0)
+
+    def mean(self, obs: np.ndarray) -> np.ndarray:
+        """The Gaussian's mean before the clip to the action bounds."""
         x = np.asarray(obs, dtype=np.float32)
         for weight, bias in self.layers[:-1]:
             x = np.tanh(x @ weight.T + bias)
         weight, bias = self.layers[-1]
-        return np.clip(x @ weight.T + bias, -1.0, 1.0)
+        return x @ weight.T + bias
 
     @classmethod
     def from_state_dict(cls, state: dict, where: str = "policy") -> Actor:

@@ -14,6 +14,7 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import yaml
@@ -22,6 +23,9 @@ from drake_ferl.config import Scenario
 from drake_ferl.config_io import ConfigError, from_dict
 from drake_ferl.policy_files import Actor, Normalizer, RunFolderError, policy_paths
 from drake_ferl.systems.observer import observation_size
+
+if TYPE_CHECKING:
+    from drake_ferl.mirror import SignedPermutation
 
 CONFIG_FILE = "config.yaml"
 MODEL_FILE = "model.zip"
@@ -40,6 +44,9 @@ class LoadedPolicy:
     model_path: Path  # the policy file read
     actor: Actor
     normalizer: Normalizer
+    # (observation mirror, action mirror) of a symmetric policy (ppo.symmetric_policy), whose
+    # action is the mean of the actor's at o and mirrored at the mirror of o; None otherwise
+    mirror: tuple[SignedPermutation, SignedPermutation] | None = None
 
 
 def normalization_path_for(model_path: Path) -> Path:
@@ -107,8 +114,22 @@ def load_policy(run_dir: str | Path, model_path: str | Path | None = None) -> Lo
             f"observation size mismatch in {run_dir}: the policy takes {num_obs}, the "
             f"normalisation has {normalize.mean.shape[0]}, the env gives {expected}")
 
+    mirror = None
+    if bool((data.get("ppo") or {}).get("symmetric_policy", False)):
+        from drake_ferl.mirror import joint_mirror, observation_mirror
+        from drake_ferl.robot import load_robot
+
+        robot = load_robot(scenario.sim.sdf_path)
+        mirror = observation_mirror(robot, include_phase), joint_mirror(robot)
+
     def act(obs: np.ndarray) -> np.ndarray:
-        return np.asarray(actor(normalize(np.asarray(obs, dtype=np.float32))), dtype=float)
+        obs = np.asarray(obs, dtype=np.float32)
+        if mirror is None:
+            return np.asarray(actor(normalize(obs)), dtype=float)
+        observation_mirror_map, action_mirror_map = mirror
+        mean = 0.5 * (actor.mean(normalize(obs))
+                      + action_mirror_map(actor.mean(normalize(observation_mirror_map(obs)))))
+        return np.clip(np.asarray(mean, dtype=float), -1.0, 1.0)
 
     return LoadedPolicy(act, scenario, include_phase, num_obs, run_dir, policy_path, actor,
-                        normalize)
+                        normalize, mirror)

@@ -16,6 +16,10 @@ from drake_ferl.config import DEFAULT_SDF
 
 SIDES = ("left", "right")
 LEG_JOINTS = ("hip_roll", "thigh_pitch", "knee_pitch", "ankle_pitch", "foot_roll")
+# Each leg joint's revolute axis in its parent frame, as the paper's IK needs it;
+# ``load_robot`` refuses an SDF whose axes differ.
+JOINT_AXES = {"hip_roll": (1, 0, 0), "thigh_pitch": (0, 1, 0), "knee_pitch": (0, 1, 0),
+              "ankle_pitch": (0, 1, 0), "foot_roll": (1, 0, 0)}
 TRUNK_BODY = "trunk"
 MODEL_NAME = "khr3hv"
 
@@ -189,11 +193,9 @@ def _actuator_of(plant, joint):
 
 def _check_leg_structure(path, side, joints, origin, hip_to_pitch, pitch_to_roll) -> None:
     """Fail loudly if the SDF breaks the assumptions of the paper's two-link IK."""
-    axes = {"hip_roll": [1, 0, 0], "thigh_pitch": [0, 1, 0], "knee_pitch": [0, 1, 0],
-            "ankle_pitch": [0, 1, 0], "foot_roll": [1, 0, 0]}
-    for name, axis in axes.items():
+    for name, axis in JOINT_AXES.items():
         if not np.allclose(joints[name].revolute_axis(), axis, atol=1e-9):
-            raise ModelError(f"{path}: {side}_{name} axis must be {axis}")
+            raise ModelError(f"{path}: {side}_{name} axis must be {list(axis)}")
     tol = 1e-9
     checks = {
         "thigh and shank must hang straight down at the zero pose": np.allclose(

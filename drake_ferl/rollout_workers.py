@@ -172,6 +172,7 @@ class RolloutWorker:
 
         self.slots = [_EnvSlot(config, i) for i in indices]
         self.policy = None
+        self._symmetric = False
         self._torch = torch
 
     @property
@@ -191,15 +192,26 @@ class RolloutWorker:
     def _mean_action(self, obs: np.ndarray) -> np.ndarray:
         """The actor's mean action for a batch of normalised observations (inside
         ``torch.inference_mode``, which ``collect`` holds for the whole rollout)."""
-        features = self.policy.extract_features(self._torch.from_numpy(obs))
+        obs = self._torch.from_numpy(obs)
+        if self._symmetric:
+            return self.policy.mean_actions(obs).numpy()
+        features = self.policy.extract_features(obs)
         return self.policy.action_net(self.policy.mlp_extractor.forward_actor(features)).numpy()
+
+    def _log_std(self) -> np.ndarray:
+        """The per-joint log std the actions are drawn with."""
+        log_std = self.policy.symmetric_log_std() if self._symmetric else self.policy.log_std
+        return log_std.detach().numpy()
 
     def collect(self, n_steps: int, recipe: PolicyRecipe | None, state_dict: dict,
                 normalization: Normalization) -> Rollout:
         """``n_steps`` steps of every env, with the given weights and statistics."""
         if self.policy is None:
+            from drake_ferl.symmetric_policy import SymmetricActorCriticPolicy
+
             self.policy = recipe.policy_class(**recipe.kwargs)
             self.policy.set_training_mode(False)
+            self._symmetric = isinstance(self.policy, SymmetricActorCriticPolicy)
         self.policy.load_state_dict(state_dict)
         with self._torch.inference_mode():
             return self._collect(n_steps, normalization)
@@ -209,7 +221,7 @@ class RolloutWorker:
 
         torch = self._torch
         start = time.perf_counter()
-        log_std = self.policy.log_std.detach().numpy()
+        log_std = self._log_std()
         std, log_std_sum = np.exp(log_std).astype(np.float32), float(log_std.sum())
         space = self.slots[0].env.action_space
         stats = [normalization.statistics() for _ in self.slots]

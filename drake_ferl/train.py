@@ -54,14 +54,36 @@ def build_model(config: TrainConfig, venv, run_dir: Path):
 
     ppo = config.ppo
     layers = [ppo.hidden_units] * ppo.hidden_layers
-    return RolloutPPO("MlpPolicy", venv, n_steps=config.n_steps, batch_size=ppo.batch_size,
+    policy, mirror_kwargs = _policy_class(config)
+    model = RolloutPPO(policy, venv, n_steps=config.n_steps, batch_size=ppo.batch_size,
                       learning_rate=ppo.learning_rate, ent_coef=ppo.ent_coef,
                       clip_range=ppo.clip_range, gae_lambda=ppo.gae_lambda, n_epochs=ppo.n_epochs,
                       gamma=ppo.gamma, target_kl=ppo.target_kl, seed=config.seed, device="cpu",
                       verbose=0,
                       tensorboard_log=str(run_dir / TENSORBOARD_DIR),
                       policy_kwargs={"net_arch": {"pi": layers, "vf": layers},
-                                     "log_std_init": ppo.log_std_init})
+                                     "log_std_init": ppo.log_std_init, **mirror_kwargs})
+    return model
+
+
+def _policy_class(config: TrainConfig) -> tuple:
+    """SB3's MlpPolicy, or the symmetric one with its mirror maps (``ppo.symmetric_policy``)."""
+    if not config.ppo.symmetric_policy:
+        return "MlpPolicy", {}
+    from drake_ferl.mirror import joint_mirror
+    from drake_ferl.robot import load_robot
+    from drake_ferl.symmetric_policy import SymmetricActorCriticPolicy, mirror_spec
+
+    return SymmetricActorCriticPolicy, {
+        "observation_mirror": mirror_spec(_observation_mirror(config)),
+        "action_mirror": mirror_spec(joint_mirror(load_robot(config.scenario.sim.sdf_path)))}
+
+
+def _observation_mirror(config: TrainConfig):
+    from drake_ferl.mirror import observation_mirror
+    from drake_ferl.robot import load_robot
+
+    return observation_mirror(load_robot(config.scenario.sim.sdf_path), config.env.include_phase)
 
 
 def warm_start_files(config: TrainConfig) -> tuple[Path, Path]:
@@ -179,7 +201,14 @@ def warm_start(config: TrainConfig, run_dir: Path):
 
         with torch.no_grad():
             model.policy.log_std.fill_(config.ppo.log_std_init)
-    loaded.training = True
+    if config.ppo.symmetric_policy:
+        from drake_ferl.symmetric_policy import symmetrized_statistics
+
+        rms = loaded.obs_rms
+        rms.mean, rms.var = symmetrized_statistics(rms.mean, rms.var, _observation_mirror(config))
+    # A symmetric policy's statistics stay as symmetrized (symmetric_policy); VecNormalize
+    # would otherwise move them at every reset and update (and the reward scale with them).
+    loaded.training = not config.ppo.symmetric_policy
     loaded.norm_obs, loaded.norm_reward = (config.ppo.normalize_observations,
                                            config.ppo.normalize_rewards)
     return loaded, model
@@ -348,6 +377,7 @@ def train(config: TrainConfig, run_dir: Path, resume: bool = False) -> int:
         venv = build_vec_env(config, run_dir / NORMALIZATION_FILE)
         model = RolloutPPO.load(run_dir / MODEL_FILE, env=venv, device="cpu",
                          tensorboard_log=str(run_dir / TENSORBOARD_DIR))
+        venv.training = not config.ppo.symmetric_policy  # see warm_start
     elif config.init_from:
         venv, model = warm_start(config, run_dir)
     else:

@@ -32,6 +32,7 @@ from drake_ferl.cli import (
 )
 from drake_ferl.config import GaitConfig
 from drake_ferl.config_io import ConfigError, atomic_write_text, from_dict, with_overrides
+from drake_ferl.mirror import MIRROR_MODES
 from drake_ferl.montecarlo.backends import run_local, run_ray
 from drake_ferl.montecarlo.records import (
     RECORDS_FILE,
@@ -99,6 +100,10 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--torque-speed-servo", action="store_true",
                    help="every policy on the servos' torque-speed line (sim.servo_torque_speed, "
                         "a variant), whatever it trained on")
+    p.add_argument("--mirror", choices=MIRROR_MODES, default="none",
+                   help="each run folder's policy as trained (none), in the mirror world "
+                        "(mirrored: left and right swapped) or the mean of both (symmetrized); "
+                        "labelled RUN+MODE (default none)")
     p.add_argument("--impulse-bins", type=int, help=f"default {d.impulse_bins}")
     p.add_argument("--phase-bins", type=int, help=f"default {d.phase_bins}")
     mode = p.add_mutually_exclusive_group()
@@ -157,7 +162,9 @@ def _policies(args: argparse.Namespace) -> list[PolicySpec]:
     for path, name in zip(args.run_dirs, names, strict=True):
         label = (name if names.count(name) == 1 and name not in (REFERENCE_LABEL, CAPTURE_STEP_LABEL)
                  else str(path))
-        specs.append(PolicySpec(label, str(path)))
+        if args.mirror != "none":
+            label = f"{label}+{args.mirror}"
+        specs.append(PolicySpec(label, str(path), mirror=args.mirror))
     if not specs:
         raise UsageError("give one or more RUN_DIRs, --reference-only or --capture-step")
     if len({s.label for s in specs}) != len(specs):

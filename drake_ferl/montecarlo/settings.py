@@ -101,3 +101,4 @@ class PolicySpec:
     gait: str | None = None  # the reference's gait YAML (None: the GaitConfig defaults)
     capture_step: bool = False  # the reference alone with capture-point footholds (a variant)
     torque_speed_servo: bool = False  # sim.servo_torque_speed on, whatever the run trained on
+    mirror: str = "none"  # a run folder's policy as trained, mirrored or symmetrized (mirror.py)

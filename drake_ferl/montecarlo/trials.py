@@ -92,6 +92,12 @@ def build_simulation(policy: PolicySpec, meshcat=None) -> TrialSimulation:
         torch.set_num_threads(1)  # the same arithmetic in every process
         loaded = load_policy(policy.run_dir)
         act, include_phase = loaded.act, loaded.include_phase
+        if policy.mirror != "none":
+            from drake_ferl.mirror import with_mirror
+            from drake_ferl.robot import load_robot
+
+            act = with_mirror(act, policy.mirror, load_robot(scenario.sim.sdf_path),
+                              include_phase)
     ferl = build_closed_loop(scenario, act, include_phase=include_phase, include_pusher=True,
                              meshcat=meshcat)
     return TrialSimulation(ferl, Rollout(ferl), scenario)
