@@ -16,7 +16,11 @@ capture-point (Raibert-style) foothold rule. Here
   backward within ``max_backward`` when it is set;
 - over a swing, the foot's offset blends (smoothstep of the swing's progress) from the offset
   it stood on to the latest target, so the reference stays continuous at lift-off; at
-  touchdown the target of the last swing sample is kept for the whole stance.
+  touchdown the target of the last swing sample is kept for the whole stance;
+- with ``reverse_gain`` the gait's clock can run backward (``clock_rate``): a swing played
+  backward keeps the target it had, so it returns over the same path and lands where it
+  lifted off, on the offset it stood on; a swing entered from its end has that stance offset
+  as its target, so no offset jumps either way.
 
 Everything here is numpy; ``systems.capture_reference`` is the Drake system around it.
 """
@@ -32,7 +36,7 @@ from drake_ferl.gait import SinusoidalGait, smoothstep
 from drake_ferl.kinematics import leg_ik
 
 _RATE_STEP = 1e-5  # s, central difference for the nominal velocity and the joint rates
-MEMORY_SIZE = 10  # old offsets (2 x 2), last swing targets (2 x 2), swinging flags (2)
+MEMORY_SIZE = 10  # old offsets (2 x 2), last swing targets (2 x 2), last swing progress (2)
 LEFT, RIGHT = 0, 1
 
 
@@ -91,8 +95,15 @@ class CaptureStepper:
 
     def clock_rate(self, error_xy: np.ndarray) -> float:
         """How fast the gait's clock runs against real time for a trunk velocity error:
-        1 + min(timing_gain max(|e| - timing_deadband, 0), max_speedup) (1 without timing)."""
+        1 + min(timing_gain max(|e| - timing_deadband, 0), max_speedup) (1 without timing).
+        With ``reverse_gain``, a backward error e_x < -timing_deadband slows it instead, to
+        1 - min(reverse_gain (-e_x - timing_deadband), max_reverse), below 0 playing the
+        gait backward: the stance leg then sweeps forward under a trunk that moves back, and
+        the swing foot steps back."""
         c = self.config
+        backward = -float(error_xy[0]) - c.timing_deadband
+        if c.reverse_gain > 0 and backward > 0:
+            return 1.0 - min(c.reverse_gain * backward, c.max_reverse)
         excess = max(float(np.linalg.norm(error_xy)) - c.timing_deadband, 0.0)
         return 1.0 + min(c.timing_gain * excess, c.max_speedup)
 
@@ -114,19 +125,25 @@ class CaptureStepper:
         offset blends between the two, a standing foot's is its old offset."""
         old = memory[0:4].reshape(2, 2).copy()
         last = memory[4:8].reshape(2, 2).copy()
-        swinging = memory[8:10] > 0.5
+        before = memory[8:10]  # each foot's swing progress at the step before, < 0 standing
         targets = self.targets(error_xy)
         progress = np.array([p[0] for p in self.gait.swing_progress(t)])
         for foot in (LEFT, RIGHT):
             if progress[foot] >= 0:
-                last[foot] = targets[foot]
-                swinging[foot] = True
+                played_backward = (progress[foot] < before[foot] if before[foot] >= 0
+                                   else progress[foot] > 0.5)  # entered from its end
+                if played_backward:
+                    targets[foot] = last[foot]
+                else:
+                    last[foot] = targets[foot]
             else:
-                if swinging[foot]:  # touched down: stand on the last swing sample's target
-                    old[foot] = last[foot]
-                    swinging[foot] = False
+                if before[foot] >= 0:  # touched down
+                    if before[foot] > 0.5:  # at the swing's end: stand on its last target
+                        old[foot] = last[foot]
+                    last[foot] = old[foot]  # (at its start, played back: where it stood)
                 targets[foot] = old[foot]
-        memory = np.concatenate([old.ravel(), last.ravel(), swinging.astype(float)])
+        memory = np.concatenate([old.ravel(), last.ravel(),
+                                 np.where(progress >= 0, progress, -1.0)])
         return old, targets, memory
 
     def ankle_targets(self, times: np.ndarray, swing_at: np.ndarray, old: np.ndarray,

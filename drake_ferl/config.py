@@ -279,6 +279,11 @@ class CaptureStepConfig:
     timing_gain: float = 0.0  # per m/s
     timing_deadband: float = 0.1  # m/s
     max_speedup: float = 0.5
+    # A backward error e_x < -timing_deadband slows the clock instead, to 1 - min(reverse_gain
+    # * (-e_x - timing_deadband), max_reverse) times real time; below 0 the gait plays
+    # backward and steps back. 0: off (a backward error speeds the clock up like any other).
+    reverse_gain: float = 0.0  # per m/s
+    max_reverse: float = 2.0
 
     def __post_init__(self) -> None:
         _require(self.gain >= 0, f"control.capture_step.gain must be >= 0, got {self.gain}")
@@ -288,6 +293,10 @@ class CaptureStepConfig:
                  f">= 0 m/s, got {self.timing_deadband}")
         _require(self.max_speedup >= 0,
                  f"control.capture_step.max_speedup must be >= 0, got {self.max_speedup}")
+        _require(self.reverse_gain >= 0, f"control.capture_step.reverse_gain must be >= 0 "
+                 f"per m/s, got {self.reverse_gain}")
+        _require(self.max_reverse >= 0,
+                 f"control.capture_step.max_reverse must be >= 0, got {self.max_reverse}")
         _require(self.max_forward >= 0,
                  f"control.capture_step.max_forward must be >= 0 m, got {self.max_forward}")
         _require(self.max_backward is None or self.max_backward >= 0,

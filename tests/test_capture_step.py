@@ -115,6 +115,57 @@ def test_the_reference_stays_continuous_when_the_error_jumps(stepper):
     assert max(jumps) < 1.5 * plain
 
 
+def test_a_backward_error_slows_the_clock_and_can_reverse_it(stepper):
+    """The clock rates of control.capture_step.reverse_gain by hand."""
+    reverse = CaptureStepper(stepper.gait, dataclasses.replace(
+        stepper.config, timing_gain=2.0, reverse_gain=6.0, max_reverse=2.0), OMEGA,
+        stepper.nominal_trunk_velocity)
+    # e_x = -0.2 m/s: 1 - 6 (0.2 - 0.1) = 0.4; -0.3: 1 - 1.2 = -0.2; -0.6: held at 1 - 2 = -1
+    for e_x, rate in ((-0.2, 0.4), (-0.3, -0.2), (-0.6, -1.0)):
+        assert reverse.clock_rate(np.array([e_x, 0.05])) == pytest.approx(rate)
+    # forward, sideways or within the band: the speed-up, 1 + min(2 (|e| - 0.1), 0.5)
+    assert reverse.clock_rate(np.array([0.2, 0.0])) == pytest.approx(1.2)
+    assert reverse.clock_rate(np.array([-0.05, 0.3])) == pytest.approx(1.0 + 2 * (np.hypot(
+        0.05, 0.3) - 0.1))
+    # without reverse_gain a backward error speeds the clock up like any other
+    timing = dataclasses.replace(reverse.config, reverse_gain=0.0)
+    plain = CaptureStepper(stepper.gait, timing, OMEGA, stepper.nominal_trunk_velocity)
+    assert plain.clock_rate(np.array([-0.3, 0.0])) == pytest.approx(1.4)
+    with pytest.raises(ConfigError, match="reverse_gain must be >= 0 per m/s, got -1"):
+        CaptureStepConfig(reverse_gain=-1.0)
+
+
+def test_a_swing_played_backward_lands_where_it_lifted_off(stepper):
+    """Forward into the left swing with a forward error, then (pushed back: a backward error,
+    whose targets are 20 mm back) the clock backward through the
+    swing's start and the double support into the right swing's end: the left foot lands on
+    the offset it lifted off from, the right one keeps its own, and no control step moves a
+    joint reference more than the forward walk does."""
+    gait = stepper.gait
+    error = np.array([0.1, 0.0])
+    grid = np.arange(0, 5, 0.02)
+    left = np.array([gait.swing_progress(t)[0][0] for t in grid])
+    lift = next(t for t, p, p_before in zip(grid[1:], left[1:], left[:-1], strict=True)
+                if t > gait.config.ramp_time + gait.config.period and p >= 0 > p_before)
+    times = np.r_[np.arange(0, lift + 0.1, 0.02), np.arange(lift + 0.1, lift - 0.2, -0.02)]
+    memory, steps = np.zeros(10), []
+    for k, t in enumerate(times):
+        pushed_back = k > 0 and t < times[k - 1]  # the clock runs backward after a push back
+        old, targets, memory = stepper.update(t, np.array([-0.3, 0.0]) if pushed_back
+                                              else error, memory)
+        q, _ = stepper.reference_and_rates(t, old, targets)
+        steps.append((t, q, old.copy(), targets.copy()))
+    turn = int(np.argmax(np.diff(times) < 0))
+    stood_on = steps[turn - int(0.1 / 0.02) - 1][2]  # offsets before the left foot lifted
+    t_end, _, old_end, targets_end = steps[-1]
+    progress = [p[0] for p in gait.swing_progress(t_end)]
+    assert progress[0] < 0 and progress[1] > 0.5  # left standing, right in its swing's end
+    np.testing.assert_allclose(old_end[0], stood_on[0])  # the left lands where it lifted off
+    np.testing.assert_allclose(targets_end[1], old_end[1])  # the right swings on its own
+    jumps = [np.abs(b[1] - a[1]).max() for a, b in zip(steps, steps[1:])]
+    assert max(jumps[turn:]) < 1.05 * max(jumps[:turn])  # backward as smooth as forward
+
+
 def test_the_periodic_fit_recovers_a_known_series(gait):
     period = gait.config.period
     times = gait.config.ramp_time + np.arange(300) * 0.02

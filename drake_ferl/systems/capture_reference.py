@@ -35,7 +35,7 @@ class CaptureStepUpdate:
         self.stepper = stepper
         self.control_period = control_period
         self._trunk_q, self._trunk_v = trunk_q, trunk_v
-        self.timing = stepper.config.timing_gain > 0
+        self.timing = stepper.config.timing_gain > 0 or stepper.config.reverse_gain > 0
 
     def velocity_error(self, t: float, plant_state: np.ndarray) -> np.ndarray:
         """Measured minus planned horizontal trunk velocity, in the trunk's heading frame."""
