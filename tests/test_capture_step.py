@@ -162,7 +162,7 @@ def test_a_swing_played_backward_lands_where_it_lifted_off(stepper):
     assert progress[0] < 0 and progress[1] > 0.5  # left standing, right in its swing's end
     np.testing.assert_allclose(old_end[0], stood_on[0])  # the left lands where it lifted off
     np.testing.assert_allclose(targets_end[1], old_end[1])  # the right swings on its own
-    jumps = [np.abs(b[1] - a[1]).max() for a, b in zip(steps, steps[1:])]
+    jumps = [np.abs(b[1] - a[1]).max() for a, b in zip(steps, steps[1:], strict=False)]
     assert max(jumps[turn:]) < 1.05 * max(jumps[:turn])  # backward as smooth as forward
 
 
