@@ -67,6 +67,7 @@ def resolve_sdf(value: str) -> Path:
 
 SWING_SPACES = ("cartesian", "joint")  # GaitConfig.swing_space
 TRUNK_PLANS = ("sinusoid", "zmp")  # GaitConfig.trunk_plan
+ZMP_CYCLES = ("harmonics", "exact")  # GaitConfig.zmp_cycle
 
 
 @dataclasses.dataclass(frozen=True)
@@ -107,6 +108,13 @@ class GaitConfig:
     # desired ZMP moved the other way by that gap (a fixed-point iteration: summing the gaps
     # overshot). 0: the point-mass plan alone; 2 settle within a millimetre (tests/test_zmp_plan.py).
     zmp_corrections: int = 0
+    # With trunk_plan "zmp": how the repeated cycle of the plan is represented. "harmonics"
+    # (the default): the first ten harmonics of the preview plan's cycle, smooth, so a desired
+    # ZMP that jumps from sole to sole (no double support) is missed by centimetres around each
+    # touchdown. "exact" (a variant): the periodic solution of the cart-table equation for the
+    # cycle's desired ZMP, solved on a 0.5 ms grid, whose centre-of-mass acceleration steps
+    # where the desired ZMP does (drake_ferl/zmp_plan.py, analysis/gait_walk_0.3/exact_cycle/).
+    zmp_cycle: str = "harmonics"
     # How the swing foot travels forward. None (the default): a cubic Hermite in the trunk
     # frame, so the foot's world velocity is a smoothstep's, peaking at 1.5 times its mean. A
     # fraction r in (0, 0.5] (a variant, beyond the paper, ``gait.cruise_progress``): the world
@@ -141,6 +149,11 @@ class GaitConfig:
                  f"gait.zmp_corrections must be >= 0, got {self.zmp_corrections}")
         _require(self.zmp_corrections == 0 or self.trunk_plan == "zmp",
                  f"gait.zmp_corrections ({self.zmp_corrections}) corrects a ZMP plan: it needs "
+                 f"gait.trunk_plan zmp, got {self.trunk_plan!r}")
+        _require(self.zmp_cycle in ZMP_CYCLES, f"unknown gait.zmp_cycle {self.zmp_cycle!r} "
+                 f"(known: {', '.join(ZMP_CYCLES)})")
+        _require(self.zmp_cycle == "harmonics" or self.trunk_plan == "zmp",
+                 f"gait.zmp_cycle {self.zmp_cycle!r} shapes a ZMP plan: it needs "
                  f"gait.trunk_plan zmp, got {self.trunk_plan!r}")
         _require(self.swing_ramp is None or 0 < self.swing_ramp <= 0.5,
                  f"gait.swing_ramp must be null or in (0, 0.5], got {self.swing_ramp}")

@@ -14,6 +14,9 @@ Stages, all from one ``numpy.random.Generator(seed)``:
    0..``--walk-seeds``-1 (the ramp lasts one gait cycle);
 3. the ``--verify`` fastest walkers with a balance margin of at least ``--min-balance`` mm,
    rounded to the digits of the YAML, checked at 400 samples and played for 25 s from 5 seeds.
+Every field outside the box (the trunk plan, the swing's shape and space, the ZMP plan's
+corrections and cycle) comes from ``--base`` (default: the GaitConfig defaults), and
+``--trunk-plan`` and ``--swing-ramp`` replace the base's.
 Outputs in ``--out``: ``screen.csv`` (every draw: parameters, verdicts, margins),
 ``walkers.json`` (stages 2 and 3) and ``best.yaml`` (the fastest verified walker).
 """
@@ -32,7 +35,7 @@ import numpy as np
 
 from drake_ferl.cli import UsageError, describe, run_main, write_json
 from drake_ferl.config import TRUNK_PLANS, GaitConfig
-from drake_ferl.config_io import atomic_write_bytes, atomic_write_text
+from drake_ferl.config_io import atomic_write_bytes, atomic_write_text, load_config
 from drake_ferl.feasibility import DEFAULT_SAMPLES, check_gait
 from drake_ferl.feasibility_checks import CHECKS
 
@@ -71,15 +74,15 @@ class ScreenSettings:
     min_balance: float = 1.5  # mm, stage 3
     verify_seconds: float = 25.0
     verify_seeds: int = 5
-    trunk_plan: str = "sinusoid"  # GaitConfig.trunk_plan of every draw
-    swing_ramp: float | None = None  # GaitConfig.swing_ramp of every draw
+    trunk_plan: str | None = None  # GaitConfig.trunk_plan of every draw (None: the base's)
+    swing_ramp: float | None = None  # GaitConfig.swing_ramp of every draw (None: the base's)
 
     def __post_init__(self) -> None:
         if self.draws < 1 or self.walk_seeds < 1 or self.verify < 1 or self.verify_seeds < 1:
             raise ValueError(f"--draws, --walk-seeds, --verify and --verify-seeds must be >= 1, "
                              f"got {self.draws}, {self.walk_seeds}, {self.verify}, "
                              f"{self.verify_seeds}")
-        if self.trunk_plan not in TRUNK_PLANS:
+        if self.trunk_plan is not None and self.trunk_plan not in TRUNK_PLANS:
             raise ValueError(f"--trunk-plan must be one of {', '.join(TRUNK_PLANS)}, got "
                              f"{self.trunk_plan!r}")
         if self.swing_ramp is not None and not 0 < self.swing_ramp <= 0.5:
@@ -89,16 +92,26 @@ class ScreenSettings:
                              f"{self.walk_seconds} and {self.verify_seconds}")
 
 
-def draw_gait(rng: np.random.Generator, box: ScreenBox, trunk_plan: str = "sinusoid",
-              swing_ramp: float | None = None) -> GaitConfig:
-    """One gait uniform in the box, its ramp one cycle long, with the given trunk plan and
-    swing profile. With ``trunk_plan`` "zmp" the sway fields are still drawn (the draws stay
-    those of the same seed) but unused."""
+def draw_gait(rng: np.random.Generator, box: ScreenBox,
+              base: GaitConfig | None = None) -> GaitConfig:
+    """One gait uniform in the box, its ramp one cycle long, every other field the base's
+    (default: the GaitConfig defaults). With the base's ``trunk_plan`` "zmp" the sway fields
+    are still drawn (the draws stay those of the same seed) but unused."""
     values = {f.name: float(rng.uniform(*getattr(box, f.name))) for f in dataclasses.fields(box)}
     speed = values.pop("speed")
     values["step_length"] = speed * values["period"] / 2.0
-    return GaitConfig(**values, ramp_time=values["period"], trunk_plan=trunk_plan,
-                      swing_ramp=swing_ramp)
+    return dataclasses.replace(base or GaitConfig(), **values, ramp_time=values["period"])
+
+
+def screen_base(settings: ScreenSettings, base: GaitConfig | None = None) -> GaitConfig:
+    """The gait every draw starts from: ``base`` with the settings' trunk plan and swing
+    ramp where they are given."""
+    base = base or GaitConfig()
+    if settings.trunk_plan is not None:
+        base = dataclasses.replace(base, trunk_plan=settings.trunk_plan)
+    if settings.swing_ramp is not None:
+        base = dataclasses.replace(base, swing_ramp=settings.swing_ramp)
+    return base
 
 
 def rounded(config: GaitConfig) -> GaitConfig:
@@ -107,8 +120,10 @@ def rounded(config: GaitConfig) -> GaitConfig:
                          for k, v in dataclasses.asdict(config).items()})
 
 
-def screen(box: ScreenBox, settings: ScreenSettings, progress=print) -> dict:
-    """Run the three stages (see the module docstring); returns everything they measured."""
+def screen(box: ScreenBox, settings: ScreenSettings, progress=print,
+           base: GaitConfig | None = None) -> dict:
+    """Run the three stages (see the module docstring) on draws from ``base`` (default: the
+    GaitConfig defaults); returns everything they measured."""
     from tqdm import tqdm
 
     from drake_ferl.walk_alone import WalksAlone
@@ -117,8 +132,9 @@ def screen(box: ScreenBox, settings: ScreenSettings, progress=print) -> dict:
     rng = np.random.default_rng(settings.seed)
     model = whole_body_model()
     rows = []
+    base = screen_base(settings, base)
     for index in tqdm(range(settings.draws), desc="stage 1: nominal checks", unit="gait"):
-        config = draw_gait(rng, box, settings.trunk_plan, settings.swing_ramp)
+        config = draw_gait(rng, box, base)
         try:
             report = check_gait(config, model=model, samples=settings.samples)
         except ValueError as error:  # the edge of reach; counted as infeasible
@@ -181,9 +197,10 @@ def _main(args: argparse.Namespace) -> int:
             if v is not None})
         box = dataclasses.replace(ScreenBox(), **{name: (float(lo), float(hi))
                                                   for name, lo, hi in args.box or ()})
+        base = None if args.base is None else load_config(GaitConfig, args.base)
     except (TypeError, ValueError) as error:
         raise UsageError(str(error)) from None
-    result = screen(box, settings)
+    result = screen(box, settings, base=base)
     out: Path = args.out
     atomic_write_text(out / "screen.csv", _csv(result["rows"]))
     command = " ".join([PROG, *map(shlex.quote, args.argv)])
@@ -228,10 +245,12 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--min-balance", type=float,
                    help=f"stage 3 needs this balance margin, mm (default {s.min_balance:g})")
     p.add_argument("--trunk-plan", help=f"gait.trunk_plan of every draw: {', '.join(TRUNK_PLANS)} "
-                   f"(default {s.trunk_plan})")
+                   f"(default: the base's)")
     p.add_argument("--swing-ramp", type=float,
-                   help="gait.swing_ramp of every draw, in (0, 0.5] (default: none, the cubic "
-                        "swing)")
+                   help="gait.swing_ramp of every draw, in (0, 0.5] (default: the base's)")
+    p.add_argument("--base", type=Path, metavar="FILE.yaml",
+                   help="gait whose fields outside the box every draw keeps (default: the "
+                        "GaitConfig defaults)")
     p.add_argument("--box", nargs=3, action="append", metavar=("NAME", "LOW", "HIGH"),
                    help="replace one interval of the box (repeatable; defaults: ScreenBox)")
     return run_main(_main, p, argv)

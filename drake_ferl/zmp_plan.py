@@ -33,6 +33,15 @@ with no double support gains nothing from it: its desired ZMP jumps from sole to
 the plan's own point-mass ZMP misses the sole there by centimetres (its offset is a smooth
 series, and the jump asks for a step in the centre of mass's acceleration).
 
+With ``gait.zmp_cycle: exact`` (a variant) the repeated cycle is not the preview plan's
+harmonics but the periodic solution of the cart-table equation, o - (z/g) o'' = p - c +
+(z/g) c'' for the offset o, the desired ZMP p and the nominal centre of mass c, solved exactly
+on a fine grid of the cycle (a circulant system, by FFT). Where the desired ZMP jumps (no double
+support) its acceleration steps at the touchdown itself, so the ZMP leaves one sole for the
+next at that instant; ten harmonics spread the step over tens of milliseconds, and the ZMP
+misses the sole by centimetres before each touchdown. The start-up keeps the preview plan,
+blended into the exact cycle as into the harmonics.
+
 Assumptions: the whole robot is one point mass at the centre of mass of the zero pose (the
 legs are 40 % of the mass, so the feasibility pass's whole-body ZMP is the check that
 counts), at a constant height, on flat ground.
@@ -63,6 +72,8 @@ TAIL_CYCLES = 3  # cycles planned past the repeated one, so the plan's end does 
 # the centre of mass that the last plan's leg motion gives (the swing leg moves it by mm).
 COM_ITERATIONS = 3
 HARMONICS = 10  # of the gait cycle kept in the repeated cycle's offset
+EXACT_SUBDIVISIONS = 10  # fine-grid points per knot of the exact cycle (0.5 ms; even, so
+# that the touchdown half a period in falls on a point)
 CORRECTION_SAMPLES = 200  # per cycle, where a multibody correction measures the ZMP's gap
 
 
@@ -123,6 +134,23 @@ class ZmpTrunkPlan:
         samples = offset[cycle][:-1]
         kept = min(HARMONICS, len(samples) // 2 - 1)  # below the Nyquist term
         self._coefficients = np.fft.rfft(samples, axis=0)[:kept + 1] / len(samples)
+        self._exact_cycle = None
+        if c.zmp_cycle == "exact":
+            fine = t[first] + np.arange(EXACT_SUBDIVISIONS * round(c.period / knot) + 1) * (
+                knot / EXACT_SUBDIVISIONS)
+            soles_fine = np.stack([np.stack([np.interp(fine, t, soles[:, foot, axis])
+                                             for axis in range(2)], axis=-1)
+                                   for foot in range(2)], axis=1)
+            share = left_support_share(fine, c.period, c.double_support_time)
+            zmp_fine = share[:, None] * soles_fine[:, 0] + (1.0 - share[:, None]) * soles_fine[:, 1]
+            if zmp_bias is not None:
+                zmp_fine -= zmp_bias.at(fine)
+            com = CubicSpline(t, nominal_com, axis=0)
+            exact = periodic_cart_table_offset(fine[1] - fine[0], zmp_fine[:-1], com(fine[:-1]),
+                                               com(fine[:-1], 2), height / robot.gravity)
+            exact[:, 0] -= exact[:, 0].mean()  # as above: stance_x keeps its meaning
+            self._exact_cycle = CubicSpline(fine - fine[0], np.vstack([exact, exact[:1]]),
+                                            axis=0, bc_type="periodic")
         early = t <= self.periodic_from + c.period + 1e-9
         self._early = CubicSpline(t[early], offset[early], axis=0)
 
@@ -137,6 +165,9 @@ class ZmpTrunkPlan:
         return out
 
     def _series(self, t: np.ndarray) -> np.ndarray:
+        """The repeated cycle's offset at ``t``: the harmonics, or the exact cycle."""
+        if self._exact_cycle is not None:
+            return self._exact_cycle(np.mod(t - self.periodic_from, self.period))
         angle = 2.0 * np.pi * (t - self.periodic_from) / self.period
         k = np.arange(len(self._coefficients))
         waves = np.exp(1j * np.multiply.outer(angle, k))  # (N, K)
@@ -183,6 +214,21 @@ def multibody_corrected_plan(gait: SinusoidalGait) -> ZmpTrunkPlan:
         plan = ZmpTrunkPlan(gait, multibody_zmp_gap(gait))
     gait.__dict__.pop("zmp_plan", None)
     return plan
+
+
+def periodic_cart_table_offset(step: float, zmp: np.ndarray, com: np.ndarray,
+                               com_acceleration: np.ndarray, height_over_g: float) -> np.ndarray:
+    """The periodic offset o (N, 2) of the centre of mass from its nominal path ``com`` whose
+    cart-table ZMP, (c + o) - (z/g)(c + o)'', is ``zmp`` at each of N points ``step`` s apart
+    over one cycle (o'' by the periodic central difference): the circulant system solved
+    exactly by FFT. ``zmp - com`` must be periodic over the N points (both advance by the
+    cycle's travel)."""
+    n = len(zmp)
+    rhs = zmp - com + height_over_g * com_acceleration
+    k = np.arange(n // 2 + 1)
+    # the eigenvalues of 1 - (z/g) D2, D2 the periodic second difference
+    eigen = 1.0 + height_over_g * (2.0 * np.sin(np.pi * k / n) / step) ** 2
+    return np.fft.irfft(np.fft.rfft(rhs, axis=0) / eigen[:, None], n=n, axis=0)
 
 
 def _smootherstep(x: np.ndarray) -> np.ndarray:

@@ -34,6 +34,24 @@ def test_same_seed_same_draws():
     assert a[0] == a[1]
 
 
+def test_draws_keep_the_base_outside_the_box():
+    """A base's fields outside the box survive every draw; the box's are drawn as without it
+    (the same seed gives the same numbers); the settings' trunk plan and ramp replace the base's."""
+    box = gait_screen.ScreenBox()
+    base = GaitConfig(trunk_plan="zmp", zmp_corrections=2, zmp_cycle="exact", swing_space="joint",
+                      swing_ramp=0.15, double_support_ratio=0.0)
+    plain = gait_screen.draw_gait(np.random.default_rng(5), box)
+    drawn = gait_screen.draw_gait(np.random.default_rng(5), box, base)
+    assert (drawn.trunk_plan, drawn.zmp_corrections, drawn.zmp_cycle, drawn.swing_space,
+            drawn.swing_ramp) == ("zmp", 2, "exact", "joint", 0.15)
+    assert (drawn.period, drawn.step_length, drawn.double_support_ratio) == (
+        plain.period, plain.step_length, plain.double_support_ratio)
+    settings = gait_screen.ScreenSettings(swing_ramp=0.25)
+    assert gait_screen.screen_base(settings, base).swing_ramp == 0.25
+    assert gait_screen.screen_base(settings, base).zmp_cycle == "exact"
+    assert gait_screen.screen_base(gait_screen.ScreenSettings()).trunk_plan == "sinusoid"
+
+
 def test_rounding_keeps_four_significant_digits():
     config = GaitConfig(period=0.693512, step_length=0.0472391)
     r = gait_screen.rounded(config)
@@ -68,6 +86,7 @@ def test_a_small_screen_writes_its_records_and_a_verified_walker(tmp_path):
     (["--box", "perod", "0.5", "0.9"], "perod"),
     (["--trunk-plan", "spline"], "--trunk-plan must be one of sinusoid, zmp, got 'spline'"),
     (["--swing-ramp", "0.7"], "--swing-ramp must be in (0, 0.5], got 0.7"),
+    (["--base", "no_such_gait.yaml"], "no_such_gait.yaml"),
 ])
 def test_bad_input_exits_2(tmp_path, argv, message, capsys):
     assert gait_screen.main(["--out", str(tmp_path / "x"), *argv]) == 2

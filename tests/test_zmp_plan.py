@@ -142,3 +142,71 @@ def test_zmp_corrections_need_a_zmp_plan_and_a_count():
         GaitConfig(zmp_corrections=2)
     with pytest.raises(ConfigError, match="zmp_corrections must be >= 0, got -1"):
         GaitConfig(trunk_plan="zmp", zmp_corrections=-1)
+
+
+def test_the_periodic_cart_table_solve_by_hand():
+    """One harmonic by hand (the periodic second difference of cos(2 pi k i / N) is the cosine
+    times -(2 sin(pi k / N) / h)^2), and a random right-hand side against a dense solve of the
+    circulant system, with the nominal centre of mass's acceleration on the right."""
+    from drake_ferl.zmp_plan import periodic_cart_table_offset
+
+    n, step, zg, k = 64, 0.01, 0.02, 3
+    i = np.arange(n)
+    wave = np.cos(2 * np.pi * k * i / n)
+    rhs = np.stack([0.01 * wave, -0.02 * wave], axis=-1)
+    offset = periodic_cart_table_offset(step, rhs, np.zeros((n, 2)), np.zeros((n, 2)), zg)
+    np.testing.assert_allclose(offset, rhs / (1 + zg * (2 * np.sin(np.pi * k / n) / step) ** 2),
+                               atol=1e-12)
+    rng = np.random.default_rng(0)
+    zmp, com, acc = rng.normal(size=(3, n, 2))
+    second = (np.roll(np.eye(n), 1, axis=1) - 2 * np.eye(n) + np.roll(np.eye(n), -1, axis=1))
+    dense = np.linalg.solve(np.eye(n) - zg * second / step**2, zmp - com + zg * acc)
+    np.testing.assert_allclose(periodic_cart_table_offset(step, zmp, com, acc, zg), dense,
+                               atol=1e-10)
+
+
+# A 0.27 m/s nominal gait with no double support, the joint swing and the cruise ramp.
+EXACT_CYCLE_GAIT = (Path(__file__).resolve().parents[1] / "analysis" / "gait_walk_0.3"
+                    / "exact_cycle" / "base.yaml")
+
+
+def test_the_exact_cycle_balances_a_gait_without_double_support(robot):
+    """The feasibility pass's whole-body ZMP, which neither plan's pendulum sees: with ten
+    harmonics the desired ZMP's jump from sole to sole is smeared, and the ZMP leaves the sole
+    before each touchdown (measured: -24 mm, 15 of 200 samples outside); the exact cycle keeps
+    it inside (+7.5 mm) and every nominal check passes."""
+    from drake_ferl.feasibility import check_gait
+
+    exact = load_config(GaitConfig, EXACT_CYCLE_GAIT)
+    assert exact.zmp_cycle == "exact" and exact.double_support_ratio == 0
+    report = check_gait(exact, robot, 200)
+    assert report.feasible, report.failed
+    assert report.checks["balance"].worst_margin > 3.0
+    smooth = check_gait(dataclasses.replace(exact, zmp_cycle="harmonics"), robot, 200)
+    assert smooth.checks["balance"].worst_margin < -10.0
+
+
+def test_the_exact_cycle_repeats_and_steps_its_acceleration_only_at_touchdown(robot):
+    """Periodic in the gait's period; the trunk's acceleration steps at each touchdown and is
+    smooth between. Over 0.4 ms (the spline's knots are 0.5 ms apart) it changes by 1.07 m/s^2
+    at the touchdown, 0.002 a quarter period later; the ten harmonics change by 0.02 there."""
+    gait = SinusoidalGait(load_config(GaitConfig, EXACT_CYCLE_GAIT), robot)
+    plan, period = gait.zmp_plan, gait.config.period
+    t = plan.periodic_from + np.linspace(0.0, period, 50, endpoint=False)
+    np.testing.assert_allclose(plan.trunk_shift(t), plan.trunk_shift(t + 3 * period), atol=1e-9)
+    h = 1e-4
+
+    def acceleration_change(at: float) -> float:
+        shift = plan.trunk_shift(at + h * np.arange(-2, 3))
+        return float(np.abs(np.diff(np.diff(shift, 2, axis=0) / h**2, axis=0)).max())
+
+    touchdown = plan.periodic_from + 0.5 * period  # the right foot's
+    assert acceleration_change(touchdown) > 0.5
+    assert acceleration_change(touchdown + 0.25 * period) < 0.1
+
+
+def test_bad_zmp_cycles_are_refused():
+    with pytest.raises(ConfigError, match="unknown gait.zmp_cycle 'fourier'"):
+        GaitConfig(trunk_plan="zmp", zmp_cycle="fourier")
+    with pytest.raises(ConfigError, match="zmp_cycle 'exact' shapes a ZMP plan"):
+        GaitConfig(zmp_cycle="exact")
