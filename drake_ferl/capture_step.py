@@ -80,6 +80,23 @@ def fit_periodic_velocity(times: np.ndarray, velocities: np.ndarray, gait: Sinus
     return PeriodicVelocity(period, coefficients, gait)
 
 
+def planned_trunk_velocity(gait: SinusoidalGait, cycles: int = 2,
+                           step: float = 0.001) -> PeriodicVelocity:
+    """The trunk's horizontal velocity over the cycle of ``gait`` as planned: a level trunk
+    that keeps every stance ankle still (``gait_posing.trunk_positions``, as the feasibility
+    pass poses the gait), differentiated over ``cycles`` whole cycles after the start-up and
+    fitted like a walked one. The plan heads along the world's x, so this is its heading frame."""
+    from drake_ferl.gait_posing import stance_soles, trunk_positions
+
+    period = gait.config.period
+    start = gait.periodic_from() + period
+    times = start + np.arange(round(cycles * period / step) + 1) * step
+    paths = gait.foot_paths(times)
+    p_WT, _ = trunk_positions(paths, stance_soles(paths), gait.robot.legs["left"].sole_drop)
+    velocity = np.diff(p_WT[:, :2], axis=0) / step  # at the midpoints
+    return fit_periodic_velocity(0.5 * (times[1:] + times[:-1]), velocity, gait)
+
+
 class CaptureStepper:
     """The capture-step reference of one gait: foothold offsets and joint references."""
 

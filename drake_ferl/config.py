@@ -68,6 +68,7 @@ def resolve_sdf(value: str) -> Path:
 SWING_SPACES = ("cartesian", "joint")  # GaitConfig.swing_space
 TRUNK_PLANS = ("sinusoid", "zmp")  # GaitConfig.trunk_plan
 ZMP_CYCLES = ("harmonics", "exact")  # GaitConfig.zmp_cycle
+NOMINAL_VELOCITIES = ("walk", "plan")  # CaptureStepConfig.nominal_velocity
 
 
 @dataclasses.dataclass(frozen=True)
@@ -297,6 +298,14 @@ class CaptureStepConfig:
     # backward and steps back. 0: off (a backward error speeds the clock up like any other).
     reverse_gain: float = 0.0  # per m/s
     max_reverse: float = 2.0
+    # The velocity error's zero: "walk" (the default), the trunk's velocity over the cycle of
+    # the reference walking alone (``diagram.undisturbed_trunk_velocity``), so the gait must
+    # walk alone; "plan", the velocity of its posed cycle (a level trunk over still stance
+    # feet, as the feasibility pass poses it: ``capture_step.planned_trunk_velocity``), so a
+    # planned gait that falls alone can be given the feedback. The paper's sinusoidal trunk
+    # walks up to 0.19 m/s sideways off its plan, so "plan" suits the ZMP plan
+    # (analysis/gait_walk_0.3/exact_cycle/).
+    nominal_velocity: str = "walk"
 
     def __post_init__(self) -> None:
         _require(self.gain >= 0, f"control.capture_step.gain must be >= 0, got {self.gain}")
@@ -310,6 +319,9 @@ class CaptureStepConfig:
                  f"per m/s, got {self.reverse_gain}")
         _require(self.max_reverse >= 0,
                  f"control.capture_step.max_reverse must be >= 0, got {self.max_reverse}")
+        _require(self.nominal_velocity in NOMINAL_VELOCITIES,
+                 f"unknown control.capture_step.nominal_velocity {self.nominal_velocity!r} "
+                 f"(known: {', '.join(NOMINAL_VELOCITIES)})")
         _require(self.max_forward >= 0,
                  f"control.capture_step.max_forward must be >= 0 m, got {self.max_forward}")
         _require(self.max_backward is None or self.max_backward >= 0,

@@ -208,7 +208,12 @@ def _reference_system(scenario: Scenario, gait: SinusoidalGait, robot: RobotMode
 
     omega = float(np.sqrt(robot.gravity / standing_com_height(scenario.gait, robot)))
     trunk_q, trunk_v = floating_state_slices(plant, plant.GetBodyByName(TRUNK_BODY, model))
-    nominal = undisturbed_trunk_velocity(scenario.gait, scenario.sim)
+    if capture.nominal_velocity == "plan":
+        from drake_ferl.capture_step import planned_trunk_velocity
+
+        nominal = planned_trunk_velocity(gait)
+    else:
+        nominal = undisturbed_trunk_velocity(scenario.gait, scenario.sim)
     return CaptureStepReference(CaptureStepper(gait, capture, omega, nominal), period,
                                 plant.num_positions() + plant.num_velocities(), trunk_q, trunk_v)
 
@@ -241,7 +246,8 @@ def undisturbed_trunk_velocity(gait: GaitConfig, sim: SimConfig, cycles: int = 6
         state = ferl.plant.GetPositionsAndVelocities(plant_context)
         if state[q_slice][6] < scenario.fall.min_height:
             raise ConfigError(f"control.capture_step needs a gait that walks alone: this "
-                              f"one falls at t = {t:.2f} s on flat ground")
+                              f"one falls at t = {t:.2f} s on flat ground (or "
+                              f"control.capture_step.nominal_velocity: plan)")
         velocities.append(to_heading_frame(state[v_slice][3:5], heading_yaw(state[q_slice][:4])))
     return fit_periodic_velocity(times, np.array(velocities), ferl.gait)
 

@@ -4,6 +4,7 @@ against Drake's forward kinematics of the SDF; with no velocity error it is the 
 from __future__ import annotations
 
 import dataclasses
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -281,3 +282,51 @@ def test_a_push_runs_the_gaits_clock_ahead_of_time():
         ahead.append(ferl.reference.gait_clock(context) - 1.5)
     assert 0.0 <= ahead[0] < 0.03  # one control step ahead (the clock is the next step's)
     assert 0.1 < ahead[1] <= 0.5 * 0.5 + 0.03  # at most max_speedup over the 0.5 s after it
+
+
+def test_the_planned_trunk_velocity_of_the_papers_gait_by_hand(gait):
+    """The paper's trunk advances steadily at the nominal speed and sways on A sin(2 pi t / T
+    - phi), so its planned velocity is V forward and A (2 pi / T) cos(2 pi t / T - phi)
+    sideways (the trunk moves with the sway: the ankles sit at the width minus it)."""
+    from drake_ferl.capture_step import planned_trunk_velocity
+
+    c = gait.config
+    nominal = planned_trunk_velocity(gait)
+    t = gait.periodic_from() + np.linspace(0.0, 3 * c.period, 17)
+    sideways = c.sway_amplitude * 2 * np.pi / c.period * np.cos(2 * np.pi * t / c.period
+                                                                   - c.sway_phase)
+    expected = np.stack([np.full_like(t, c.nominal_speed), sideways], axis=-1)
+    np.testing.assert_allclose([nominal(ti) for ti in t], expected, atol=2e-4)
+
+
+# A 0.27 m/s nominal ZMP-plan gait (the exact cycle) that falls alone within 1.8-2.3 s.
+EXACT_CYCLE_GAIT = (Path(__file__).resolve().parents[1] / "analysis" / "gait_walk_0.3"
+                    / "exact_cycle" / "base.yaml")
+
+
+def test_the_planned_nominal_lets_a_gait_that_falls_alone_walk():
+    """The capture step's zero error taken from the plan: the gait that falls alone within
+    3 s (and that the walked nominal therefore refuses) stays up 10 s with gain 0.5."""
+    from drake_ferl.config_io import load_config
+    from drake_ferl.walk_alone import rollout_reference
+
+    gait = load_config(GaitConfig, EXACT_CYCLE_GAIT)
+    base = Scenario()
+
+    def with_capture(**fields) -> Scenario:
+        capture = CaptureStepConfig(enabled=True, **fields)
+        return dataclasses.replace(base, control=dataclasses.replace(base.control,
+                                                                     capture_step=capture))
+
+    (alone,) = rollout_reference(gait, 10.0, (0,), base)
+    assert alone.fell and alone.fall_time < 3.0
+    with pytest.raises(ConfigError, match="walks alone.*nominal_velocity: plan"):
+        rollout_reference(gait, 10.0, (0,), with_capture(gain=0.5))
+    (walked,) = rollout_reference(gait, 10.0, (0,), with_capture(gain=0.5,
+                                                                 nominal_velocity="plan"))
+    assert not walked.fell and walked.distance_x > 1.5
+
+
+def test_unknown_nominal_velocities_are_refused():
+    with pytest.raises(ConfigError, match="unknown control.capture_step.nominal_velocity 'ideal'"):
+        CaptureStepConfig(nominal_velocity="ideal")
