@@ -57,7 +57,7 @@ import numpy as np
 
 from drake_ferl.checks import CheckResult, describe
 from drake_ferl.cli import UsageError, check_output_dir, check_writable, run_main, write_json
-from drake_ferl.config import GaitConfig, Scenario, SimConfig
+from drake_ferl.config import CaptureStepConfig, ControlConfig, GaitConfig, Scenario, SimConfig
 from drake_ferl.config_io import load_config, to_dict
 from drake_ferl.feasibility_checks import (
     DYNAMIC_CHECKS,
@@ -172,16 +172,21 @@ class FeasibilityReport:
 
 
 def with_walk_check(report: FeasibilityReport, seconds: float = WALK_SECONDS,
-                    seeds: Sequence[int] = WALK_SEEDS, torque_speed_servo: bool = False
-                    ) -> FeasibilityReport:
+                    seeds: Sequence[int] = WALK_SEEDS, torque_speed_servo: bool = False,
+                    capture_step: CaptureStepConfig | None = None) -> FeasibilityReport:
     """The report plus the simulated ``walks_alone`` check (drake_ferl.walk_alone), on the
-    torque-speed servo (``sim.servo_torque_speed``) when asked."""
+    torque-speed servo (``sim.servo_torque_speed``) when asked, and with ``capture_step`` the
+    capture-step reference (a variant: the gait with its foothold feedback) instead of the
+    time-based one."""
     from drake_ferl.walk_alone import WalksAlone
 
-    scenario = Scenario(sim=SimConfig(servo_torque_speed=torque_speed_servo))
+    control = ControlConfig() if capture_step is None else ControlConfig(
+        capture_step=dataclasses.replace(capture_step, enabled=True))
+    scenario = Scenario(sim=SimConfig(servo_torque_speed=torque_speed_servo), control=control)
     check = WalksAlone().run(report.config, seconds, tuple(seeds), scenario)
-    check = dataclasses.replace(check, extra={**check.extra,
-                                              "torque_speed_servo": torque_speed_servo})
+    check = dataclasses.replace(check, extra={
+        **check.extra, "torque_speed_servo": torque_speed_servo,
+        "capture_step": None if capture_step is None else to_dict(control.capture_step)})
     return dataclasses.replace(report, checks={**report.checks, check.name: check})
 
 
@@ -306,9 +311,15 @@ def _main(args: argparse.Namespace) -> int:
     if args.torque_speed_servo and args.walk_seconds == 0:
         raise UsageError("--torque-speed-servo sets the servo of the walking check: it needs "
                          "--walk-seconds > 0")
+    capture = None
+    if args.capture_step is not None:
+        if args.walk_seconds == 0:
+            raise UsageError("--capture-step sets the reference of the walking check: it needs "
+                             "--walk-seconds > 0")
+        capture = load_config(CaptureStepConfig, args.capture_step)
     if args.walk_seconds > 0:
         report = with_walk_check(report, args.walk_seconds, range(args.walk_seeds),
-                                 args.torque_speed_servo)
+                                 args.torque_speed_servo, capture)
     print(report.summary())
     if args.json:
         data = report.to_dict()
@@ -380,6 +391,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--torque-speed-servo", action="store_true",
                         help="the walking check on the servo's torque-speed line "
                              "(sim.servo_torque_speed, a variant)")
+    parser.add_argument("--capture-step", type=Path, metavar="FILE.yaml",
+                        help="the walking check on the capture-step reference (a variant): "
+                             "control.capture_step fields, enabled whatever the file says")
     parser.add_argument("--clearance", type=float, default=5.0, metavar="MM",
                         help="with --task stairs: the swing sole's least clearance over an edge "
                              "[mm] (default 5)")

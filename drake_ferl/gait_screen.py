@@ -16,7 +16,9 @@ Stages, all from one ``numpy.random.Generator(seed)``:
    rounded to the digits of the YAML, checked at 400 samples and played for 25 s from 5 seeds.
 Every field outside the box (the trunk plan, the swing's shape and space, the ZMP plan's
 corrections and cycle) comes from ``--base`` (default: the GaitConfig defaults), and
-``--trunk-plan`` and ``--swing-ramp`` replace the base's.
+``--trunk-plan`` and ``--swing-ramp`` replace the base's. With ``--capture-step FILE.yaml``
+stages 2 and 3 play the capture-step reference (a variant: the gait with its foothold
+feedback, ``control.capture_step`` fields from the file) instead of the time-based one.
 Outputs in ``--out``: ``screen.csv`` (every draw: parameters, verdicts, margins),
 ``walkers.json`` (stages 2 and 3) and ``best.yaml`` (the fastest verified walker).
 """
@@ -34,7 +36,13 @@ from pathlib import Path
 import numpy as np
 
 from drake_ferl.cli import UsageError, describe, run_main, write_json
-from drake_ferl.config import TRUNK_PLANS, GaitConfig
+from drake_ferl.config import (
+    TRUNK_PLANS,
+    CaptureStepConfig,
+    ControlConfig,
+    GaitConfig,
+    Scenario,
+)
 from drake_ferl.config_io import atomic_write_bytes, atomic_write_text, load_config
 from drake_ferl.feasibility import DEFAULT_SAMPLES, check_gait
 from drake_ferl.feasibility_checks import CHECKS
@@ -121,9 +129,10 @@ def rounded(config: GaitConfig) -> GaitConfig:
 
 
 def screen(box: ScreenBox, settings: ScreenSettings, progress=print,
-           base: GaitConfig | None = None) -> dict:
+           base: GaitConfig | None = None, capture_step: CaptureStepConfig | None = None) -> dict:
     """Run the three stages (see the module docstring) on draws from ``base`` (default: the
-    GaitConfig defaults); returns everything they measured."""
+    GaitConfig defaults), walking with ``capture_step``'s feedback when it is given; returns
+    everything they measured."""
     from tqdm import tqdm
 
     from drake_ferl.walk_alone import WalksAlone
@@ -131,6 +140,8 @@ def screen(box: ScreenBox, settings: ScreenSettings, progress=print,
 
     rng = np.random.default_rng(settings.seed)
     model = whole_body_model()
+    walking = Scenario() if capture_step is None else Scenario(control=ControlConfig(
+        capture_step=dataclasses.replace(capture_step, enabled=True)))
     rows = []
     base = screen_base(settings, base)
     for index in tqdm(range(settings.draws), desc="stage 1: nominal checks", unit="gait"):
@@ -148,7 +159,7 @@ def screen(box: ScreenBox, settings: ScreenSettings, progress=print,
     seeds = tuple(range(settings.walk_seeds))
     walkers = []
     for row in tqdm(feasible, desc="stage 2: walks alone", unit="gait"):
-        check = WalksAlone().run(row["config"], settings.walk_seconds, seeds)
+        check = WalksAlone().run(row["config"], settings.walk_seconds, seeds, walking)
         row["walks"] = check.feasible
         row["walk_margin_deg"] = check.extra["worst_margin_deg"]
         if check.feasible:
@@ -161,7 +172,7 @@ def screen(box: ScreenBox, settings: ScreenSettings, progress=print,
         config = rounded(row["config"])
         report = check_gait(config, model=model, samples=DEFAULT_SAMPLES)
         check = WalksAlone().run(config, settings.verify_seconds,
-                                 tuple(range(settings.verify_seeds)))
+                                 tuple(range(settings.verify_seeds)), walking)
         verified.append({"index": row["index"], "gait": dataclasses.asdict(config),
                          "nominal_speed": config.nominal_speed, "feasible": report.feasible,
                          "margins": {n: report.checks[n].worst_margin for n in CHECKS},
@@ -198,14 +209,18 @@ def _main(args: argparse.Namespace) -> int:
         box = dataclasses.replace(ScreenBox(), **{name: (float(lo), float(hi))
                                                   for name, lo, hi in args.box or ()})
         base = None if args.base is None else load_config(GaitConfig, args.base)
+        capture = (None if args.capture_step is None
+                   else load_config(CaptureStepConfig, args.capture_step))
     except (TypeError, ValueError) as error:
         raise UsageError(str(error)) from None
-    result = screen(box, settings, base=base)
+    result = screen(box, settings, base=base, capture_step=capture)
     out: Path = args.out
     atomic_write_text(out / "screen.csv", _csv(result["rows"]))
     command = " ".join([PROG, *map(shlex.quote, args.argv)])
     write_json(out / "walkers.json", {
         "command": command, "box": dataclasses.asdict(box), "settings": dataclasses.asdict(settings),
+        "base": None if base is None else dataclasses.asdict(base),
+        "capture_step": None if capture is None else dataclasses.asdict(capture),
         "feasible": sum(r["feasible"] for r in result["rows"]),
         "walkers": [{"index": r["index"], "nominal_speed": r["config"].nominal_speed,
                      "balance_mm": r["margins"]["balance"], "walk_margin_deg": r["walk_margin_deg"]}
@@ -251,6 +266,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--base", type=Path, metavar="FILE.yaml",
                    help="gait whose fields outside the box every draw keeps (default: the "
                         "GaitConfig defaults)")
+    p.add_argument("--capture-step", type=Path, metavar="FILE.yaml",
+                   help="stages 2 and 3 on the capture-step reference (a variant): "
+                        "control.capture_step fields, enabled whatever the file says")
     p.add_argument("--box", nargs=3, action="append", metavar=("NAME", "LOW", "HIGH"),
                    help="replace one interval of the box (repeatable; defaults: ScreenBox)")
     return run_main(_main, p, argv)

@@ -12,6 +12,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -472,6 +473,28 @@ def test_cli_walk_check_joins_the_verdict_and_the_json(tmp_path, capsys):
     assert data["walks_alone"]["feasible"] is False and "walks_alone" in data["failed"]
     assert data["walks_alone"]["seeds"] == [0, 1] and data["walks_alone"]["rollouts"] == 2
     assert "walks_alone  FAIL" in capsys.readouterr().out
+
+
+EXACT_CYCLE = Path(__file__).resolve().parents[1] / "analysis" / "gait_walk_0.3" / "exact_cycle"
+
+
+def test_cli_walk_check_on_the_capture_step_reference(tmp_path, capsys):
+    """The 0.27 m/s exact-cycle gait passes every nominal check and falls alone within 3 s
+    (its README); with the capture-step feedback of capture_step.yaml the walking check
+    passes, and the JSON records the feedback it was played with."""
+    gait, capture = str(EXACT_CYCLE / "base.yaml"), str(EXACT_CYCLE / "capture_step.yaml")
+    argv = ["--gait", gait, "--samples", "80", "--walk-seconds", "4", "--walk-seeds", "1"]
+    assert feasibility.main(argv) == 1
+    assert "walks_alone  FAIL" in capsys.readouterr().out
+    out = tmp_path / "report.json"
+    assert feasibility.main([*argv, "--capture-step", capture, "--json", str(out)]) == 0
+    data = json.loads(out.read_text())
+    assert data["walks_alone"]["feasible"] is True
+    assert data["walks_alone"]["capture_step"]["nominal_velocity"] == "plan"
+    assert data["walks_alone"]["capture_step"]["enabled"] is True
+    assert feasibility.main(["--gait", gait, "--walk-seconds", "0", "--capture-step",
+                             capture]) == 2
+    assert "--capture-step sets the reference of the walking check" in capsys.readouterr().err
 
 
 def test_clearance_finds_the_lowest_swing_sole_point_by_hand(robot):

@@ -52,6 +52,30 @@ def test_draws_keep_the_base_outside_the_box():
     assert gait_screen.screen_base(gait_screen.ScreenSettings()).trunk_plan == "sinusoid"
 
 
+def test_the_walking_stages_play_the_capture_step_when_asked(monkeypatch):
+    """Stages 2 and 3 hand the walking check a scenario with the feedback enabled (whatever
+    the file said) and the file's fields; without it, the time-based reference."""
+    from drake_ferl.config import CaptureStepConfig
+    from drake_ferl.walk_alone import WalksAlone
+
+    seen = []
+
+    def record(self, config, seconds, seeds, scenario=None):
+        seen.append(scenario.control.capture_step)
+        return type("Check", (), {"feasible": False, "extra": {"worst_margin_deg": -1.0}})()
+
+    monkeypatch.setattr(WalksAlone, "run", record)
+    settings = gait_screen.ScreenSettings(draws=60, seed=1, samples=40)
+    capture = CaptureStepConfig(gain=0.5, nominal_velocity="plan")
+    gait_screen.screen(gait_screen.ScreenBox(), settings, progress=lambda _: None,
+                       capture_step=capture)
+    assert seen and all(c.enabled and c.gain == 0.5 and c.nominal_velocity == "plan"
+                        for c in seen)
+    seen.clear()
+    gait_screen.screen(gait_screen.ScreenBox(), settings, progress=lambda _: None)
+    assert seen and not any(c.enabled for c in seen)
+
+
 def test_rounding_keeps_four_significant_digits():
     config = GaitConfig(period=0.693512, step_length=0.0472391)
     r = gait_screen.rounded(config)
@@ -87,6 +111,7 @@ def test_a_small_screen_writes_its_records_and_a_verified_walker(tmp_path):
     (["--trunk-plan", "spline"], "--trunk-plan must be one of sinusoid, zmp, got 'spline'"),
     (["--swing-ramp", "0.7"], "--swing-ramp must be in (0, 0.5], got 0.7"),
     (["--base", "no_such_gait.yaml"], "no_such_gait.yaml"),
+    (["--capture-step", "no_such_feedback.yaml"], "no_such_feedback.yaml"),
 ])
 def test_bad_input_exits_2(tmp_path, argv, message, capsys):
     assert gait_screen.main(["--out", str(tmp_path / "x"), *argv]) == 2
