@@ -57,7 +57,7 @@ import numpy as np
 
 from drake_ferl.checks import CheckResult, describe
 from drake_ferl.cli import UsageError, check_output_dir, check_writable, run_main, write_json
-from drake_ferl.config import CaptureStepConfig, ControlConfig, GaitConfig, Scenario, SimConfig
+from drake_ferl.config import CaptureStepConfig, GaitConfig
 from drake_ferl.config_io import load_config, to_dict
 from drake_ferl.feasibility_checks import (
     DYNAMIC_CHECKS,
@@ -178,15 +178,13 @@ def with_walk_check(report: FeasibilityReport, seconds: float = WALK_SECONDS,
     torque-speed servo (``sim.servo_torque_speed``) when asked, and with ``capture_step`` the
     capture-step reference (a variant: the gait with its foothold feedback) instead of the
     time-based one."""
-    from drake_ferl.walk_alone import WalksAlone
+    from drake_ferl.walk_alone import WalksAlone, walking_scenario
 
-    control = ControlConfig() if capture_step is None else ControlConfig(
-        capture_step=dataclasses.replace(capture_step, enabled=True))
-    scenario = Scenario(sim=SimConfig(servo_torque_speed=torque_speed_servo), control=control)
+    scenario = walking_scenario(capture_step, torque_speed_servo)
     check = WalksAlone().run(report.config, seconds, tuple(seeds), scenario)
     check = dataclasses.replace(check, extra={
         **check.extra, "torque_speed_servo": torque_speed_servo,
-        "capture_step": None if capture_step is None else to_dict(control.capture_step)})
+        "capture_step": None if capture_step is None else to_dict(scenario.control.capture_step)})
     return dataclasses.replace(report, checks={**report.checks, check.name: check})
 
 

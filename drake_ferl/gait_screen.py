@@ -36,13 +36,7 @@ from pathlib import Path
 import numpy as np
 
 from drake_ferl.cli import UsageError, describe, run_main, write_json
-from drake_ferl.config import (
-    TRUNK_PLANS,
-    CaptureStepConfig,
-    ControlConfig,
-    GaitConfig,
-    Scenario,
-)
+from drake_ferl.config import TRUNK_PLANS, CaptureStepConfig, GaitConfig
 from drake_ferl.config_io import atomic_write_bytes, atomic_write_text, load_config
 from drake_ferl.feasibility import DEFAULT_SAMPLES, check_gait
 from drake_ferl.feasibility_checks import CHECKS
@@ -135,13 +129,12 @@ def screen(box: ScreenBox, settings: ScreenSettings, progress=print,
     everything they measured."""
     from tqdm import tqdm
 
-    from drake_ferl.walk_alone import WalksAlone
+    from drake_ferl.walk_alone import WalksAlone, walking_scenario
     from drake_ferl.whole_body import whole_body_model
 
     rng = np.random.default_rng(settings.seed)
     model = whole_body_model()
-    walking = Scenario() if capture_step is None else Scenario(control=ControlConfig(
-        capture_step=dataclasses.replace(capture_step, enabled=True)))
+    walking = walking_scenario(capture_step)
     rows = []
     base = screen_base(settings, base)
     for index in tqdm(range(settings.draws), desc="stage 1: nominal checks", unit="gait"):

@@ -21,7 +21,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from drake_ferl.checks import Check, CheckResult
-from drake_ferl.config import GaitConfig, Scenario
+from drake_ferl.config import CaptureStepConfig, ControlConfig, GaitConfig, Scenario, SimConfig
 
 DEFAULT_SECONDS = 10.0  # simulated per rollout: about 13 cycles of the default gait after its ramp
 DEFAULT_SEEDS = (0, 1, 2)
@@ -38,6 +38,16 @@ class WalkRollout:
     lateral_drift: float
     peak_tilt: float  # rad, largest trunk tilt before the fall (or over the horizon)
     peak_tilt_time: float  # s
+
+
+def walking_scenario(capture_step: CaptureStepConfig | None = None,
+                     torque_speed_servo: bool = False) -> Scenario:
+    """The scenario the walking check plays a gait in: the default one, on the torque-speed
+    servo (``sim.servo_torque_speed``) when asked, and with ``capture_step`` on the
+    capture-step reference (a variant; enabled whatever the config says)."""
+    control = ControlConfig() if capture_step is None else ControlConfig(
+        capture_step=dataclasses.replace(capture_step, enabled=True))
+    return Scenario(sim=SimConfig(servo_torque_speed=torque_speed_servo), control=control)
 
 
 def rollout_reference(gait: GaitConfig, seconds: float = DEFAULT_SECONDS,

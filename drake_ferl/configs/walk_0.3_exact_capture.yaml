@@ -2,8 +2,9 @@
 # 0.27 m/s nominal exact-cycle reference (walk_0.3_exact_0.27.yaml) with capture-point
 # feedback (control.capture_step, a variant) whose zero error is the plan's trunk velocity
 # (nominal_velocity: plan). The reference alone falls after 1.8-2.3 s; with this feedback it
-# walks 3 of 3 x 25 s at 0.194-0.201 m/s (analysis/gait_walk_0.3/exact_cycle/), so the training
-# episodes start whole and the policy is left to add speed.
+# passes the feasibility pass's walking check 5 of 5 x 25 s, walking 4.58 m on average
+# (analysis/gait_walk_0.3/exact_cycle/), so the training episodes start long and the policy
+# is left to add speed.
 base: walk_0.3_exact_0.27.yaml
 scenario:
   control:
