@@ -50,6 +50,7 @@ counts), at a constant height, on flat ground.
 from __future__ import annotations
 
 import dataclasses
+import logging
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -77,6 +78,13 @@ EXACT_SUBDIVISIONS = 10  # fine-grid points per knot of the exact cycle (0.5 ms;
 CORRECTION_SAMPLES = 200  # per cycle, where a multibody correction measures the ZMP's gap
 
 
+def _not_the_tail_warning(record: logging.LogRecord) -> bool:
+    """False for ZmpPlanner's warning that the desired ZMP does not end at rest: every plan
+    ends on its tail cycles (``TAIL_CYCLES``), which are planned and not used, so the warning
+    said nothing and came once per plan."""
+    return "does not end in a stationary condition" not in record.getMessage()
+
+
 class ZmpTrunkPlan:
     """The trunk's planned offset (x forward, y left, in m) from the gait's steady advance."""
 
@@ -86,6 +94,9 @@ class ZmpTrunkPlan:
         from pydrake.planning import ZmpPlanner
         from pydrake.trajectories import PiecewisePolynomial
 
+        drake_log = logging.getLogger("drake")
+        if _not_the_tail_warning not in drake_log.filters:
+            drake_log.addFilter(_not_the_tail_warning)
         c, robot = gait.config, gait.robot
         self.period = c.period
         self.periodic_from = gait.cycle_start()

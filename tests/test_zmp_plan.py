@@ -210,3 +210,18 @@ def test_bad_zmp_cycles_are_refused():
         GaitConfig(trunk_plan="zmp", zmp_cycle="fourier")
     with pytest.raises(ConfigError, match="zmp_cycle 'exact' shapes a ZMP plan"):
         GaitConfig(zmp_cycle="exact")
+
+
+def test_planning_does_not_warn_of_the_unused_tail(robot, caplog):
+    """ZmpPlanner warns once per plan that the desired ZMP does not end at rest; the plan's
+    tail cycles are never used, so that warning is filtered out, and nothing else is."""
+    import logging
+
+    with caplog.at_level(logging.WARNING, logger="drake"):
+        # this gait's plan ends mid-stride, where ZmpPlanner warns (checked without the filter)
+        plan = SinusoidalGait(dataclasses.replace(load_config(GaitConfig, EXACT_CYCLE_GAIT),
+                                                  zmp_corrections=0), robot).zmp_plan
+        logging.getLogger("drake").warning("another warning")
+    messages = [r.getMessage() for r in caplog.records]
+    assert not any("stationary condition" in m for m in messages)
+    assert "another warning" in messages and plan.period > 0
