@@ -318,3 +318,18 @@ figures:
     interval: [0.0, 0.278]
     format: ".2f"
     commit: "f8fea5c"
+  - claim: walker
+    what: "the walker whose reference passes the whole feasibility pass (ferl_walk_feasible: exact ZMP cycle with capture-step feedback): share of 10 episodes of 25 s it stays up"
+    command: evaluate analysis/policies/ferl_walk_feasible --episodes 10
+    value: [mean, survived_fraction]
+    stated: 0.9
+    interval: [0.596, 0.982]
+    format: ".2f"
+    commit: "34a9bd1"
+  - claim: walker
+    what: "the same walker: mean forward speed [m/s]"
+    command: evaluate analysis/policies/ferl_walk_feasible --episodes 10
+    value: [mean, mean_vx]
+    stated: 0.214
+    interval: [0.203, 0.225]
+    commit: "34a9bd1"
