@@ -13,6 +13,11 @@ from drake_ferl.config import Scenario
 from drake_ferl.config_io import to_dict
 from drake_ferl.policy_files import policy_paths, save_policy_files
 
+# The exact-cycle ZMP-plan gaits of issue 18 (0.27 m/s nominal, no double support; it falls
+# alone within 3 s and walks with the capture-step feedback beside it).
+EXACT_CYCLE = Path(__file__).resolve().parents[1] / "analysis" / "gait_walk_0.3" / "exact_cycle"
+EXACT_CYCLE_GAIT = EXACT_CYCLE / "base.yaml"
+
 
 class BoxEnv(gym.Env):
     """A stand-in env with the FERL spaces, only to give SB3 something to build a model on."""

@@ -4,11 +4,10 @@ against Drake's forward kinematics of the SDF; with no velocity error it is the 
 from __future__ import annotations
 
 import dataclasses
-from pathlib import Path
 
 import numpy as np
 import pytest
-from helpers import drake_ankle_pose
+from helpers import EXACT_CYCLE_GAIT, drake_ankle_pose
 from pydrake.multibody.math import SpatialVelocity
 from pydrake.systems.analysis import Simulator
 
@@ -297,11 +296,6 @@ def test_the_planned_trunk_velocity_of_the_papers_gait_by_hand(gait):
                                                                    - c.sway_phase)
     expected = np.stack([np.full_like(t, c.nominal_speed), sideways], axis=-1)
     np.testing.assert_allclose([nominal(ti) for ti in t], expected, atol=2e-4)
-
-
-# A 0.27 m/s nominal ZMP-plan gait (the exact cycle) that falls alone within 1.8-2.3 s.
-EXACT_CYCLE_GAIT = (Path(__file__).resolve().parents[1] / "analysis" / "gait_walk_0.3"
-                    / "exact_cycle" / "base.yaml")
 
 
 def test_the_planned_nominal_lets_a_gait_that_falls_alone_walk():

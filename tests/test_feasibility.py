@@ -12,10 +12,10 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers import EXACT_CYCLE
 
 from drake_ferl import feasibility
 from drake_ferl.config import GaitConfig
@@ -473,9 +473,6 @@ def test_cli_walk_check_joins_the_verdict_and_the_json(tmp_path, capsys):
     assert data["walks_alone"]["feasible"] is False and "walks_alone" in data["failed"]
     assert data["walks_alone"]["seeds"] == [0, 1] and data["walks_alone"]["rollouts"] == 2
     assert "walks_alone  FAIL" in capsys.readouterr().out
-
-
-EXACT_CYCLE = Path(__file__).resolve().parents[1] / "analysis" / "gait_walk_0.3" / "exact_cycle"
 
 
 def test_cli_walk_check_on_the_capture_step_reference(tmp_path, capsys):

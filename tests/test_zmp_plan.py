@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers import EXACT_CYCLE_GAIT
 
 from drake_ferl.config import GaitConfig, SimConfig, StairsPlanConfig
 from drake_ferl.config_io import ConfigError, load_config
@@ -163,11 +164,6 @@ def test_the_periodic_cart_table_solve_by_hand():
     dense = np.linalg.solve(np.eye(n) - zg * second / step**2, zmp - com + zg * acc)
     np.testing.assert_allclose(periodic_cart_table_offset(step, zmp, com, acc, zg), dense,
                                atol=1e-10)
-
-
-# A 0.27 m/s nominal gait with no double support, the joint swing and the cruise ramp.
-EXACT_CYCLE_GAIT = (Path(__file__).resolve().parents[1] / "analysis" / "gait_walk_0.3"
-                    / "exact_cycle" / "base.yaml")
 
 
 def test_the_exact_cycle_balances_a_gait_without_double_support(robot):
