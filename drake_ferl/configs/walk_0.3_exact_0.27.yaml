@@ -1,7 +1,8 @@
 # Issue 18's walker at the paper's 0.3 m/s: FERL w = 0.2 under the `straight` reward, as
 # walk_0.3.yaml, on the 0.27 m/s nominal reference analysis/gait_walk_0.3/exact_cycle/base.yaml
 # (the ZMP plan's exact periodic cycle, a variant; every nominal check of the feasibility pass
-# passes). Played alone it falls after 1.8-2.3 s, walking ahead of its plan at 0.34-0.5 m/s,
+# passes). Played alone it falls after 1.8-2.3 s, walking ahead of its plan (up to 0.43 m/s,
+# analysis/gait_walk_0.3/exact_cycle/trace_alone.txt),
 # so a policy that keeps it up may walk faster than its nominal speed. The 0.294 m/s draw of
 # walk_0.3_exact.yaml fell within 0.65 s in training, too soon to learn from.
 base: walk_0.3.yaml
