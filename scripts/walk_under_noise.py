@@ -58,13 +58,15 @@ def screen_walkers(folder: Path) -> list[tuple[int, float, GaitConfig]]:
     names = [f.name for f in dataclasses.fields(GaitConfig)]
     walkers = json.loads((folder / "walkers.json").read_text())["walkers"]
 
-    def value(text: str) -> float | str | None:  # the CSV's numbers, names and empty cells
+    def value(text: str) -> int | float | str | None:  # the CSV's numbers, names and empties
         if text == "":
             return None
-        try:
-            return float(text)
-        except ValueError:
-            return text
+        for kind in (int, float):  # an integer field (zmp_corrections) stays an int
+            try:
+                return kind(text)
+            except ValueError:
+                pass
+        return text
 
     return [(w["index"], w["nominal_speed"],
              GaitConfig(**{k: value(rows[w["index"]][k]) for k in names if k in rows[w["index"]]}))
