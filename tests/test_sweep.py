@@ -207,6 +207,7 @@ def test_a_folder_of_other_settings_is_refused(tiny_sweep, tmp_path, capsys):
             "(the grid: 0.4)") in error
 
 
+@pytest.mark.slow  # about 35 s: trains the tiny grid twice (resuming is covered fast above)
 def test_more_timesteps_continue_the_runs_and_redo_their_evaluations(tmp_path):
     grid = _tiny_grid(tmp_path, extras=False)
     out = tmp_path / "out"
@@ -222,6 +223,7 @@ def test_more_timesteps_continue_the_runs_and_redo_their_evaluations(tmp_path):
     assert "--resume" in (run / "command.txt").read_text()
 
 
+@pytest.mark.slow  # about 35 s: trains in a subprocess until it is stopped, then resumes it
 def test_sigterm_checkpoints_the_trainings_and_the_same_command_resumes(tmp_path):
     grid = _tiny_grid(tmp_path, timesteps=20_000, extras=False)
     out = tmp_path / "out"
