@@ -20,7 +20,12 @@ capture-point (Raibert-style) foothold rule. Here
 - with ``reverse_gain`` the gait's clock can run backward (``clock_rate``): a swing played
   backward keeps the target it had, so it returns over the same path and lands where it
   lifted off, on the offset it stood on; a swing entered from its end has that stance offset
-  as its target, so no offset jumps either way.
+  as its target, so no offset jumps either way;
+- with ``roll_lift_gain`` each swing ankle's target is raised for the trunk's measured roll
+  (``roll_lift``): to the height of the target rotated back about the trunk's x axis.
+  Without it, a trunk that rolls toward the swing side brings the foot down on its outer
+  edge a sixth of a swing early, and the unloaded stance foot is swept back along the
+  ground, a sixth of the stride lost (analysis/gait_walk_0.3/exact_cycle/footholds.txt).
 
 Everything here is numpy; ``systems.capture_reference`` is the Drake system around it.
 """
@@ -38,6 +43,7 @@ from drake_ferl.kinematics import leg_ik
 _RATE_STEP = 1e-5  # s, central difference for the nominal velocity and the joint rates
 MEMORY_SIZE = 10  # old offsets (2 x 2), last swing targets (2 x 2), last swing progress (2)
 LEFT, RIGHT = 0, 1
+ROLL_LIFT_RISE = 0.3  # share of the swing over which the roll lift grows from 0 to full
 
 
 def to_heading_frame(v_world_xy: np.ndarray, yaw: float) -> np.ndarray:
@@ -164,9 +170,10 @@ class CaptureStepper:
         return old, targets, memory
 
     def ankle_targets(self, times: np.ndarray, swing_at: np.ndarray, old: np.ndarray,
-                      targets: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+                      targets: np.ndarray, roll: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
         """Ankle targets (trunk frame) of both feet at ``times``, with each foot's offset blended
-        by its swing progress if it swings at the step's time (``swing_at``), else its old one."""
+        by its swing progress if it swings at the step's time (``swing_at``), else its old one;
+        then, with ``roll_lift_gain``, their heights corrected for the trunk's ``roll`` (rad)."""
         paths = self.gait.foot_paths(times)
         feet = [paths.left.copy(), paths.right.copy()]
         progress = self.gait.swing_progress(times)
@@ -177,18 +184,51 @@ class CaptureStepper:
             else:
                 offset = np.broadcast_to(old[foot], (len(times), 2))
             feet[foot][:, :2] += offset
+        if self.config.roll_lift_gain > 0:
+            feet = self.roll_lift(times, feet, roll)
         return feet[LEFT], feet[RIGHT]
 
-    def reference_and_rates(self, t: float, old: np.ndarray, targets: np.ndarray
-                            ) -> tuple[np.ndarray, np.ndarray]:
-        """(q_ref, qdot_ref) at ``t`` with the step's offsets. An unreachable foothold is
-        halved (up to three times, then dropped) so the leg IK always has an answer."""
+    def roll_lift_weights(self, times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Per foot, how much of the roll lift it gets at ``times``: growing (smoothstep) over
+        the swing's first ``ROLL_LIFT_RISE``, full to the touchdown, then fading (smoothstep)
+        over the stance's first ``roll_lift_hold`` seconds, so the target never jumps."""
+        hold = self.config.roll_lift_hold
+        progress, elapsed = self.gait.swing_progress(times), self.gait.stance_elapsed(times)
+        left, right = (np.where(p >= 0, smoothstep(np.clip(p / ROLL_LIFT_RISE, 0.0, 1.0)),
+                                1.0 - smoothstep(np.clip(e / hold, 0.0, 1.0)))
+                       for p, e in zip(progress, elapsed, strict=True))
+        return left, right
+
+    def roll_lift(self, times: np.ndarray, feet: list[np.ndarray], roll: float
+                  ) -> list[np.ndarray]:
+        """``feet`` (ankle targets (N, 3) in the trunk frame) with each height raised toward
+        that of the target rotated back about the trunk's x axis by ``roll_lift_gain * roll``
+        (Rx(a)^T p: z' = cos(a) z - sin(a) y), by the foot's ``roll_lift_weights``. Only the
+        height changes (the rotation's sideways part would move the foothold), and only up:
+        a trunk rolled away from a foot already holds it higher. Both choices were measured
+        against their alternatives (analysis/gait_walk_0.3/exact_cycle/roll_lift/)."""
+        a = self.config.roll_lift_gain * roll
+        lifted = []
+        for p, weight in zip(feet, self.roll_lift_weights(times), strict=True):
+            p = p.copy()
+            raised = np.maximum(np.cos(a) * p[:, 2] - np.sin(a) * p[:, 1] - p[:, 2], 0.0)
+            p[:, 2] += weight * raised
+            lifted.append(p)
+        return lifted
+
+    def reference_and_rates(self, t: float, old: np.ndarray, targets: np.ndarray,
+                            roll: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+        """(q_ref, qdot_ref) at ``t`` with the step's offsets and, with ``roll_lift_gain``,
+        the trunk's measured ``roll`` (rad, held over the rate's difference). An unreachable
+        target has its offsets and roll halved (up to three times, then dropped) so the leg
+        IK always has an answer."""
         h = _RATE_STEP
         times = np.array([t - h, t, t + h])
         swing_at = np.array([p[0] >= 0 for p in self.gait.swing_progress(t)])
         robot = self.gait.robot
         for scale in (1.0, 0.5, 0.25, 0.125, 0.0):
-            left, right = self.ankle_targets(times, swing_at, scale * old, scale * targets)
+            left, right = self.ankle_targets(times, swing_at, scale * old, scale * targets,
+                                             scale * roll)
             try:
                 q = np.concatenate([leg_ik(left, robot.legs["left"]),
                                     leg_ik(right, robot.legs["right"])], axis=-1)

@@ -306,9 +306,22 @@ class CaptureStepConfig:
     # walks up to 0.19 m/s sideways off its plan, so "plan" suits the ZMP plan
     # (analysis/gait_walk_0.3/exact_cycle/).
     nominal_velocity: str = "walk"
+    # The swing foot's height held against the trunk's roll: its ankle target is raised in
+    # the trunk frame to the height of the plan's target rotated back by roll_lift_gain times
+    # the trunk's measured roll, so a trunk that rolls toward the swing side does not lower
+    # the foot onto the ground before its touchdown (capture_step.CaptureStepper.roll_lift;
+    # analysis/gait_walk_0.3/exact_cycle/roll_lift/). The
+    # correction grows over the swing's first part and fades over the first roll_lift_hold
+    # seconds of the stance. 0: off.
+    roll_lift_gain: float = 0.0
+    roll_lift_hold: float = 0.15  # s
 
     def __post_init__(self) -> None:
         _require(self.gain >= 0, f"control.capture_step.gain must be >= 0, got {self.gain}")
+        _require(self.roll_lift_gain >= 0, f"control.capture_step.roll_lift_gain must be >= 0, "
+                 f"got {self.roll_lift_gain}")
+        _require(self.roll_lift_hold > 0, f"control.capture_step.roll_lift_hold must be > 0 s, "
+                 f"got {self.roll_lift_hold}")
         _require(self.timing_gain >= 0,
                  f"control.capture_step.timing_gain must be >= 0 per m/s, got {self.timing_gain}")
         _require(self.timing_deadband >= 0, f"control.capture_step.timing_deadband must be "

@@ -203,14 +203,24 @@ class SinusoidalGait:
         """Per foot (left, right): how far through its swing it is at ``t``, in [0, 1], or
         -1 while it stands (the swing of ``_one_foot``: the single support of the other leg)."""
         c = self.config
-        t = np.atleast_1d(np.asarray(t, dtype=float))
-        half = 0.5 * c.period
         single, stance_time = c.single_support_time, c.stance_time
-        progress = []
-        for touchdown in (0.0, half):
-            u = np.mod(t - touchdown, c.period)
-            progress.append(np.where(u >= stance_time, (u - stance_time) / single, -1.0))
-        return progress[0], progress[1]
+        left, right = (np.where(u >= stance_time, (u - stance_time) / single, -1.0)
+                       for u in self._since_touchdown(t))
+        return left, right
+
+    def stance_elapsed(self, t: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+        """Per foot (left, right): the time (s) since its touchdown at ``t`` while it stands,
+        or -1 while it swings (the stance of ``swing_progress``)."""
+        stance_time = self.config.stance_time
+        left, right = (np.where(u < stance_time, u, -1.0) for u in self._since_touchdown(t))
+        return left, right
+
+    def _since_touchdown(self, t: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+        """Per foot, the time since its last planned touchdown: the left foot's at whole
+        cycles, the right foot's half a cycle later."""
+        period = self.config.period
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        return np.mod(t, period), np.mod(t - 0.5 * period, period)
 
     # --- joint references -------------------------------------------------------------------
     def joint_reference(self, t: ArrayLike) -> np.ndarray:

@@ -7,7 +7,7 @@ import dataclasses
 
 import numpy as np
 import pytest
-from helpers import EXACT_CYCLE_GAIT, drake_ankle_pose
+from helpers import EXACT_CYCLE, EXACT_CYCLE_GAIT, drake_ankle_pose
 from pydrake.multibody.math import SpatialVelocity
 from pydrake.systems.analysis import Simulator
 
@@ -324,3 +324,91 @@ def test_the_planned_nominal_lets_a_gait_that_falls_alone_walk():
 def test_unknown_nominal_velocities_are_refused():
     with pytest.raises(ConfigError, match="unknown control.capture_step.nominal_velocity 'ideal'"):
         CaptureStepConfig(nominal_velocity="ideal")
+
+
+def test_stance_elapsed_is_the_time_since_each_planned_touchdown(gait):
+    c = gait.config  # the left foot lands at whole cycles, the right half a cycle later
+    t = np.linspace(0.0, 2 * c.period, 401)
+    left, right = gait.stance_elapsed(t)
+    progress = gait.swing_progress(t)
+    for elapsed, swing, touchdown in ((left, progress[0], 0.0), (right, progress[1], 0.5)):
+        standing = swing < 0
+        np.testing.assert_array_equal(elapsed >= 0, standing)
+        np.testing.assert_allclose(elapsed[standing],
+                                   np.mod(t[standing] - touchdown * c.period, c.period))
+        assert elapsed[standing].max() < c.stance_time
+
+
+def _roll_lift_stepper(gait, gain: float, hold: float = 0.1) -> CaptureStepper:
+    steady = PeriodicVelocity(gait.config.period, np.zeros((5, 2)), gait)
+    return CaptureStepper(gait, CaptureStepConfig(enabled=True, roll_lift_gain=gain,
+                                                  roll_lift_hold=hold), OMEGA, steady)
+
+
+def test_the_roll_lift_raises_a_swing_foot_by_the_rotation_by_hand(gait):
+    """Mid-swing of the left foot, the trunk rolled 0.05 rad toward it (negative roll: the
+    left side down), gain 1.5: the left target's height becomes cos(a) z - sin(a) y with
+    a = -0.075; the right foot, standing past the hold, and the x and y of both, unchanged."""
+    c = gait.config
+    t = np.array([c.stance_time + 0.5 * c.single_support_time])  # left progress 0.5
+    assert gait.swing_progress(t)[0][0] == pytest.approx(0.5)
+    assert gait.stance_elapsed(t)[1][0] > 0.1
+    zero = np.zeros((2, 2))
+    plain = _roll_lift_stepper(gait, 0.0).ankle_targets(t, np.array([True, False]), zero, zero,
+                                                        -0.05)
+    lifted = _roll_lift_stepper(gait, 1.5).ankle_targets(t, np.array([True, False]), zero,
+                                                         zero, -0.05)
+    (x, y, z), a = plain[0][0], -0.075
+    assert y > 0 and z < 0  # the left ankle, out to the left and below the trunk
+    np.testing.assert_allclose(lifted[0][0], [x, y, np.cos(a) * z - np.sin(a) * y])
+    assert 0.001 < lifted[0][0][2] - z < 0.005  # a few mm up
+    np.testing.assert_allclose(lifted[1], plain[1])
+    # rolled away from the left foot, it is already higher: nothing changes
+    away = _roll_lift_stepper(gait, 1.5).ankle_targets(t, np.array([True, False]), zero, zero,
+                                                       0.05)
+    np.testing.assert_allclose(away[0], plain[0])
+
+
+def test_the_roll_lift_grows_over_the_swing_and_fades_in_the_stance(gait):
+    stepper = _roll_lift_stepper(gait, 1.0, hold=0.1)
+    c = gait.config
+    t = np.linspace(0.0, 2 * c.period, 4001)
+    left, right = stepper.roll_lift_weights(t)
+    for weight, swing, elapsed in zip((left, right), gait.swing_progress(t),
+                                      gait.stance_elapsed(t), strict=True):
+        assert np.abs(np.diff(weight)).max() < 0.02  # no jump, at lift-off or at touchdown
+        np.testing.assert_allclose(weight[swing >= 0.3], 1.0)
+        np.testing.assert_allclose(weight[elapsed >= 0.1], 0.0)
+        assert np.all((weight >= 0) & (weight <= 1))
+
+
+def test_roll_lift_fields_are_checked():
+    with pytest.raises(ConfigError, match="roll_lift_gain must be >= 0, got -1"):
+        CaptureStepConfig(roll_lift_gain=-1.0)
+    with pytest.raises(ConfigError, match="roll_lift_hold must be > 0 s, got 0"):
+        CaptureStepConfig(roll_lift_hold=0.0)
+
+
+def test_the_roll_lift_lands_the_feet_later_and_walks_faster():
+    """The exact-cycle gait with the capture step, from seed 0 for 8 s: its swing foot lands
+    early, and the stance foot is swept back (footholds.txt). The roll lift of
+    capture_step_roll_lift.yaml makes the walk after 3 s faster by more than a tenth."""
+    from drake_ferl.config_io import load_config
+    from drake_ferl.diagram import build_diagram
+    from drake_ferl.rollout import Rollout
+
+    gait = load_config(GaitConfig, EXACT_CYCLE_GAIT)
+    lifted = load_config(CaptureStepConfig, EXACT_CYCLE / "capture_step_roll_lift.yaml")
+    assert lifted.roll_lift_gain > 0
+    speeds = []
+    for capture in (dataclasses.replace(lifted, roll_lift_gain=0.0), lifted):
+        base = Scenario()
+        scenario = dataclasses.replace(base, gait=gait, control=dataclasses.replace(
+            base.control, weight=0.0, capture_step=dataclasses.replace(capture, enabled=True)))
+        rollout = Rollout(build_diagram(scenario, action_source="zero", include_pusher=False))
+        rollout.reset(np.random.default_rng(0))
+        run = rollout.run(8.0, record=True, stop_on_fall=True)
+        assert not run.fell
+        late = run.trace["time"] > 3.0
+        speeds.append(np.polyfit(run.trace["time"][late], run.trace["base_x"][late], 1)[0])
+    assert speeds[1] > 1.1 * speeds[0], speeds

@@ -8,7 +8,7 @@ import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from drake_ferl.capture_step import MEMORY_SIZE, CaptureStepper, to_heading_frame
-from drake_ferl.orientation import heading_yaw
+from drake_ferl.orientation import heading_yaw, roll_pitch_yaw
 from drake_ferl.systems.reference import ReferenceGaitSystem
 
 
@@ -50,7 +50,8 @@ class CaptureStepUpdate:
         t = memory.clock if self.timing else t_sim
         error = self.velocity_error(t, plant_state)
         old, targets, offsets = self.stepper.update(t, error, memory.offsets)
-        q, v = self.stepper.reference_and_rates(t, old, targets)
+        roll = roll_pitch_yaw(plant_state[self._trunk_q][:4])[0]
+        q, v = self.stepper.reference_and_rates(t, old, targets, roll)
         rate = self.stepper.clock_rate(error) if self.timing else 1.0
         phase = ReferenceGaitSystem.phase_features(self.stepper.gait, t)
         return q, rate * v, phase, CaptureStepMemory(offsets, t + rate * self.control_period)
@@ -72,8 +73,9 @@ class CaptureStepReference(LeafSystem):
         - v_ref
         - phase
 
-    - ``plant_state``: the MultibodyPlant's state [q; v]; the trunk's quaternion and its
-      origin's world velocity are read from it (``trunk_q`` and ``trunk_v`` index it).
+    - ``plant_state``: the MultibodyPlant's state [q; v]; the trunk's quaternion (its
+      heading, and its roll for ``roll_lift_gain``) and its origin's world velocity are read
+      from it (``trunk_q`` and ``trunk_v`` index it).
     - ``q_ref``, ``v_ref`` (10 each) and ``phase`` (2): as ``ReferenceGaitSystem``'s.
 
     The update at t_k reads its ``plant_state`` input and solves the leg IK (no table: the
