@@ -310,9 +310,8 @@ class CaptureStepConfig:
     # the trunk frame to the height of the plan's target rotated back by roll_lift_gain times
     # the trunk's measured roll, so a trunk that rolls toward the swing side does not lower
     # the foot onto the ground before its touchdown (capture_step.CaptureStepper.roll_lift;
-    # analysis/gait_walk_0.3/exact_cycle/roll_lift/). The
-    # correction grows over the swing's first part and fades over the first roll_lift_hold
-    # seconds of the stance. 0: off.
+    # analysis/gait_walk_0.3/exact_cycle/roll_lift/). The raise grows over the swing's first
+    # part and fades over the stance's first roll_lift_hold seconds. 0: off.
     roll_lift_gain: float = 0.0
     roll_lift_hold: float = 0.15  # s
 

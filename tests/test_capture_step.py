@@ -389,9 +389,9 @@ def test_roll_lift_fields_are_checked():
         CaptureStepConfig(roll_lift_hold=0.0)
 
 
-def test_the_roll_lift_lands_the_feet_later_and_walks_faster():
-    """The exact-cycle gait with the capture step, from seed 0 for 8 s: its swing foot lands
-    early, and the stance foot is swept back (footholds.txt). The roll lift of
+def test_the_roll_lift_walks_the_exact_cycle_gait_faster():
+    """The exact-cycle gait with the capture step, from seed 0 for 8 s: its swing foot comes
+    down early and the unloaded stance foot is swept back (footholds.txt). The roll lift of
     capture_step_roll_lift.yaml makes the walk after 3 s faster by more than a tenth."""
     from drake_ferl.config_io import load_config
     from drake_ferl.diagram import build_diagram

@@ -50,7 +50,8 @@ class CaptureStepUpdate:
         t = memory.clock if self.timing else t_sim
         error = self.velocity_error(t, plant_state)
         old, targets, offsets = self.stepper.update(t, error, memory.offsets)
-        roll = roll_pitch_yaw(plant_state[self._trunk_q][:4])[0]
+        roll = (roll_pitch_yaw(plant_state[self._trunk_q][:4])[0]
+                if self.stepper.config.roll_lift_gain > 0 else 0.0)
         q, v = self.stepper.reference_and_rates(t, old, targets, roll)
         rate = self.stepper.clock_rate(error) if self.timing else 1.0
         phase = ReferenceGaitSystem.phase_features(self.stepper.gait, t)
