@@ -333,3 +333,25 @@ figures:
     stated: 0.214
     interval: [0.203, 0.225]
     commit: "34a9bd1"
+  - claim: walker
+    what: "the faster walker whose reference passes the whole feasibility pass (ferl_walk_roll_lift: the same reference with the roll lift): share of 10 episodes of 25 s it stays up"
+    command: evaluate analysis/policies/ferl_walk_roll_lift --episodes 10
+    value: [mean, survived_fraction]
+    stated: 1.0
+    interval: [0.722, 1.0]
+    format: ".2f"
+    commit: "088c476"
+  - claim: walker
+    what: "the same walker: mean forward speed [m/s]"
+    command: evaluate analysis/policies/ferl_walk_roll_lift --episodes 10
+    value: [mean, mean_vx]
+    stated: 0.238
+    interval: [0.226, 0.250]
+    commit: "088c476"
+  - claim: walker
+    what: "the same walker: mean sideways drift over 25 s [m] (at most 0.5)"
+    command: evaluate analysis/policies/ferl_walk_roll_lift --episodes 10
+    value: [mean, lateral_drift]
+    stated: 0.174
+    interval: [0.0, 0.5]
+    commit: "088c476"
