@@ -82,6 +82,7 @@ def test_rounding_keeps_four_significant_digits():
     assert (r.period, r.step_length) == (0.6935, 0.04724)
 
 
+@pytest.mark.slow  # about 17 s: a whole screen, walking and verifying
 def test_a_small_screen_writes_its_records_and_a_verified_walker(tmp_path):
     """120 draws of seed 1 hold a few feasible gaits; stage 3 re-checks the walkers at 400
     samples after rounding (one of them fails there) and keeps the fastest that passes."""

@@ -212,6 +212,7 @@ def test_bad_run_folder_and_missing_ray(tmp_path, capsys):
         assert "pip install drake_ferl[ray]" in capsys.readouterr().err
 
 
+@pytest.mark.slow  # about 15 s: starts a real Ray instance (an optional backend)
 def test_ray_backend_matches_local(baseline, tmp_path):
     ray = pytest.importorskip("ray")
     ray.init(num_cpus=2, include_dashboard=False)

@@ -151,6 +151,7 @@ def tiny_sweep(tmp_path_factory):
     return grid, out
 
 
+@pytest.mark.slow  # about 75 s: the tiny grid, trained and evaluated once for these
 def test_a_sweep_trains_and_evaluates_every_run(tiny_sweep):
     grid, out = tiny_sweep
     for name in ("ferl-seed0", "plain-seed1"):
@@ -177,6 +178,7 @@ def test_a_sweep_trains_and_evaluates_every_run(tiny_sweep):
         "reference": "complete", "ferl-seed0": "complete", "plain-seed1": "complete"}
 
 
+@pytest.mark.slow  # about 75 s: the tiny grid, trained and evaluated once for these
 def test_a_complete_sweep_runs_nothing_again(tiny_sweep, capsys):
     grid, out = tiny_sweep
     before = {p: p.stat().st_mtime_ns for p in out.rglob("*") if p.is_file()}
@@ -198,6 +200,7 @@ def test_only_selects_one_seed_of_an_entry_by_its_run_name(tmp_path):
     assert names == ["plain-seed0", "ferl-seed1"]
 
 
+@pytest.mark.slow  # about 75 s: the tiny grid, trained and evaluated once for these
 def test_a_folder_of_other_settings_is_refused(tiny_sweep, tmp_path, capsys):
     _, out = tiny_sweep
     other = _tiny_grid(tmp_path, weight=0.4)
@@ -423,6 +426,7 @@ def test_the_paper_grid_holds_the_weight_sweep_and_every_experiment():
     assert first_round[:3] == ["reference", "ferl-w0.2-seed0", "plain-seed0"]
 
 
+@pytest.mark.slow  # about 75 s: the tiny grid, trained and evaluated once for these
 def test_a_folder_trained_with_another_gait_is_refused(tiny_sweep, tmp_path, capsys):
     _, out = tiny_sweep
     gait = tmp_path / "gait.yaml"
@@ -435,6 +439,7 @@ def test_a_folder_trained_with_another_gait_is_refused(tiny_sweep, tmp_path, cap
                      r"\(the grid: 0\.8\);", capsys.readouterr().err)
 
 
+@pytest.mark.slow  # about 75 s: the tiny grid, trained and evaluated once for these
 def test_an_entry_config_is_used_and_a_folder_of_other_rules_refused(tiny_sweep, tmp_path,
                                                                     capsys):
     """An entry's own config replaces base_config in its training command, and a folder

@@ -84,6 +84,7 @@ def test_table_one_defaults():
     assert (config.ppo.hidden_layers, config.ppo.hidden_units) == (3, 512)
 
 
+@pytest.mark.slow  # about 18 s: two worker processes (test_rollout_workers checks them fast)
 def test_two_workers_and_evaluate(tmp_path, small_config):
     run = tmp_path / "run"
     assert train.main(["--timesteps", "128", "--n-envs", "2", "--config", str(small_config),
