@@ -28,13 +28,14 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_ferl.config import CaptureStepConfig, GaitConfig, Scenario
+from drake_ferl.config import CaptureStepConfig, GaitConfig
 from drake_ferl.config_io import load_config
 from drake_ferl.diagram import build_diagram
 from drake_ferl.kinematics import leg_fk
 from drake_ferl.randomization import DomainRandomizer, EpisodeDomain
 from drake_ferl.robot import SIDES
 from drake_ferl.rollout import Rollout
+from drake_ferl.walk_alone import walking_scenario
 
 
 def trunk_rotations(trace: dict[str, np.ndarray]) -> np.ndarray:
@@ -69,16 +70,14 @@ def main() -> None:
                         help="the ground's friction coefficients times this (the randomization's "
                              "ground_friction_scale, drawn as exactly this)")
     args = parser.parse_args()
-    base = Scenario()
-    capture = CaptureStepConfig()
-    if args.capture_step:
-        capture = dataclasses.replace(load_config(CaptureStepConfig, args.capture_step),
-                                      enabled=True)
+    capture = (load_config(CaptureStepConfig, args.capture_step) if args.capture_step
+               else None)
+    base = walking_scenario(capture)  # the walking check's scenario, capture step enabled
     sim = base.sim if args.time_step is None else dataclasses.replace(base.sim,
                                                                         time_step=args.time_step)
     scenario = dataclasses.replace(base, gait=load_config(GaitConfig, args.gait), sim=sim,
-                                   control=dataclasses.replace(base.control, weight=0.0,
-                                                               capture_step=capture))
+                                   control=dataclasses.replace(base.control, weight=0.0))
+    capture = scenario.control.capture_step
     if capture.timing_gain > 0 or capture.reverse_gain > 0:
         parser.error("the stance windows are read off the plan's clock: the capture step's "
                      "timing (timing_gain, reverse_gain) must be off")
