@@ -17,11 +17,15 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from drake_ferl.checks import Check, CheckResult
 from drake_ferl.config import CaptureStepConfig, ControlConfig, GaitConfig, Scenario, SimConfig
+
+if TYPE_CHECKING:
+    from drake_ferl.rollout import Rollout
 
 DEFAULT_SECONDS = 10.0  # simulated per rollout: about 13 cycles of the default gait after its ramp
 DEFAULT_SEEDS = (0, 1, 2)
@@ -50,21 +54,29 @@ def walking_scenario(capture_step: CaptureStepConfig | None = None,
     return Scenario(sim=SimConfig(servo_torque_speed=torque_speed_servo), control=control)
 
 
+def reference_alone(gait: GaitConfig, scenario: Scenario | None = None) -> Rollout:
+    """A rollout of ``gait`` alone in ``scenario`` (default: ``Scenario()``): w = 0, the
+    policy's action held at zero, no pusher. Reset it with a seed before each run."""
+    from drake_ferl.diagram import build_diagram
+    from drake_ferl.rollout import Rollout
+
+    base = scenario or Scenario()
+    alone = dataclasses.replace(base, gait=gait,
+                                control=dataclasses.replace(base.control, weight=0.0))
+    return Rollout(build_diagram(alone, action_source="zero", include_pusher=False))
+
+
 def rollout_reference(gait: GaitConfig, seconds: float = DEFAULT_SECONDS,
                       seeds: Sequence[int] = DEFAULT_SEEDS,
                       scenario: Scenario | None = None) -> list[WalkRollout]:
     """Play ``gait`` alone (w = 0) for ``seconds`` from each seed; one diagram for all."""
-    from drake_ferl.diagram import build_diagram
-    from drake_ferl.rollout import Rollout, trace_tilt
+    from drake_ferl.rollout import trace_tilt
 
     if seconds <= 0:
         raise ValueError(f"seconds must be > 0, got {seconds}")
     if not seeds:
         raise ValueError("at least one seed is needed")
-    base = scenario or Scenario()
-    scenario = dataclasses.replace(base, gait=gait,
-                                   control=dataclasses.replace(base.control, weight=0.0))
-    rollout = Rollout(build_diagram(scenario, action_source="zero", include_pusher=False))
+    rollout = reference_alone(gait, scenario)
     results = []
     for seed in seeds:
         rollout.reset(np.random.default_rng(seed))

@@ -394,19 +394,14 @@ def test_the_roll_lift_walks_the_exact_cycle_gait_faster():
     down early and the unloaded stance foot is swept back (footholds.txt). The roll lift of
     capture_step_roll_lift.yaml makes the walk after 3 s faster by more than a tenth."""
     from drake_ferl.config_io import load_config
-    from drake_ferl.diagram import build_diagram
-    from drake_ferl.rollout import Rollout
-    from drake_ferl.walk_alone import walking_scenario
+    from drake_ferl.walk_alone import reference_alone, walking_scenario
 
     gait = load_config(GaitConfig, EXACT_CYCLE_GAIT)
     lifted = load_config(CaptureStepConfig, EXACT_CYCLE / "capture_step_roll_lift.yaml")
     assert lifted.roll_lift_gain > 0
     speeds = []
     for capture in (dataclasses.replace(lifted, roll_lift_gain=0.0), lifted):
-        base = walking_scenario(capture)
-        scenario = dataclasses.replace(base, gait=gait,
-                                       control=dataclasses.replace(base.control, weight=0.0))
-        rollout = Rollout(build_diagram(scenario, action_source="zero", include_pusher=False))
+        rollout = reference_alone(gait, walking_scenario(capture))
         rollout.reset(np.random.default_rng(0))
         run = rollout.run(8.0, record=True, stop_on_fall=True)
         assert not run.fell

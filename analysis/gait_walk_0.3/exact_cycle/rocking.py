@@ -9,16 +9,14 @@ the simulation, its error to the command, and the trunk's pitch and roll (mean, 
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import logging
 from pathlib import Path
 
 import numpy as np
 
-from drake_ferl.config import CaptureStepConfig, GaitConfig, Scenario
+from drake_ferl.config import CaptureStepConfig, GaitConfig
 from drake_ferl.config_io import load_config
-from drake_ferl.diagram import build_diagram
-from drake_ferl.rollout import Rollout
+from drake_ferl.walk_alone import reference_alone, walking_scenario
 
 JOINTS = ("left_thigh_pitch", "left_knee_pitch", "left_ankle_pitch", "left_hip_roll",
           "left_foot_roll")
@@ -31,15 +29,8 @@ def main() -> None:
     parser.add_argument("--capture-step", type=Path, help="control.capture_step fields")
     parser.add_argument("--seconds", type=float, default=8.0)
     args = parser.parse_args()
-    base = Scenario()
-    capture = CaptureStepConfig()
-    if args.capture_step:
-        capture = dataclasses.replace(load_config(CaptureStepConfig, args.capture_step),
-                                      enabled=True)
-    scenario = dataclasses.replace(base, gait=load_config(GaitConfig, args.gait),
-                                   control=dataclasses.replace(base.control, weight=0.0,
-                                                               capture_step=capture))
-    rollout = Rollout(build_diagram(scenario, action_source="zero", include_pusher=False))
+    capture = load_config(CaptureStepConfig, args.capture_step) if args.capture_step else None
+    rollout = reference_alone(load_config(GaitConfig, args.gait), walking_scenario(capture))
     rollout.reset(np.random.default_rng(0))
     run = rollout.run(args.seconds, record=True, stop_on_fall=True)
     trace, t = run.trace, run.trace["time"]

@@ -7,15 +7,13 @@ forward velocity every 0.04 s until it falls, for the README's account of how ba
 from __future__ import annotations
 
 import argparse
-import dataclasses
 from pathlib import Path
 
 import numpy as np
 
-from drake_ferl.config import GaitConfig, Scenario
+from drake_ferl.config import GaitConfig
 from drake_ferl.config_io import load_config
-from drake_ferl.diagram import build_diagram
-from drake_ferl.rollout import Rollout
+from drake_ferl.walk_alone import reference_alone
 
 
 def main() -> None:
@@ -24,10 +22,7 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--seconds", type=float, default=4.0)
     args = parser.parse_args()
-    base = Scenario()
-    scenario = dataclasses.replace(base, gait=load_config(GaitConfig, args.gait),
-                                   control=dataclasses.replace(base.control, weight=0.0))
-    rollout = Rollout(build_diagram(scenario, action_source="zero", include_pusher=False))
+    rollout = reference_alone(load_config(GaitConfig, args.gait))
     rollout.reset(np.random.default_rng(args.seed))
     trace = rollout.run(args.seconds, record=True, stop_on_fall=True).trace
     qw, qx, qy, qz = (trace[k] for k in ("base_qw", "base_qx", "base_qy", "base_qz"))
