@@ -39,6 +39,22 @@ def test_shipped_policy_folders_are_slim_and_safe():
         assert not list(folder.rglob("*.pkl")) and not list(folder.rglob("*.zip")), folder.name
 
 
+def _strings(value) -> list[str]:
+    if isinstance(value, dict):
+        return [s for v in value.values() for s in _strings(v)]
+    if isinstance(value, list):
+        return [s for v in value for s in _strings(v)]
+    return [value] if isinstance(value, str) else []
+
+
+def test_shipped_policy_configs_name_no_path_of_the_machine_that_trained_them():
+    """A shipped folder must load, and its warm start and robot model be found, on any
+    machine: no absolute path in its config (init_from, sim.sdf, ...)."""
+    for config in sorted(POLICIES.glob("*/config.yaml")):
+        absolute = [s for s in _strings(yaml.safe_load(config.read_text())) if s.startswith("/")]
+        assert not absolute, f"{config.parent.name}: {absolute}"
+
+
 def _figures(tmp_path: Path, low: float, high: float, stated: float) -> Path:
     path = tmp_path / "figures.yaml"
     path.write_text(yaml.safe_dump({"date": "2026-12-17", "commit": "test", "figures": [{
