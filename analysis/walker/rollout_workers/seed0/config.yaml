@@ -21,7 +21,7 @@ scenario:
       count: 5
       start_x: 0.25
       width: 0.6
-    sdf: /work/main/sdf/khr3hv.sdf
+    sdf: khr3hv.sdf
   control:
     weight: 0.2
     reference: true
