@@ -24,6 +24,10 @@ is sampled densely and checked against the robot model in Drake:
   (``drake_ferl.walk_alone``). The seven checks above judge the nominal motion; this one judges
   whether the simulated robot actually follows it without falling. Margin: trunk tilt to the
   fall threshold (rad).
+- ``walks_alone_mujoco`` (``--mujoco-walk``, beyond the paper): the same walk in MuJoCo, the
+  second simulator (``drake_ferl.walk_alone_mujoco``): a reference that walks under one
+  contact model only is no reference for the real robot. Margin: the first fall's time less
+  the horizon (s).
 
 How the motion is posed (``gait_posing``): each stance sole is fixed flat where it touched
 down, and a level trunk is placed so that the stance ankles stay still; velocities and
@@ -55,7 +59,7 @@ from typing import Any
 
 import numpy as np
 
-from drake_ferl.checks import CheckResult, describe
+from drake_ferl.checks import Check, CheckResult, describe
 from drake_ferl.cli import UsageError, check_output_dir, check_writable, run_main, write_json
 from drake_ferl.config import CaptureStepConfig, GaitConfig
 from drake_ferl.config_io import load_config, to_dict
@@ -162,9 +166,10 @@ class FeasibilityReport:
             f"touchdown); ZMP model {self.zmp_model}, support polygon of the sole "
             f"{'contact points' if self.support == 'contacts' else 'outlines'}",
         ]
+        width = max(12, *(len(name) for name in self.checks))
         for name, check in self.checks.items():
             verdict = "PASS" if check.feasible else "FAIL"
-            lines.append(f"  {name:<12} {verdict}  {describe(check)}")
+            lines.append(f"  {name:<{width}} {verdict}  {describe(check)}")
         lines.append("overall: " + ("FEASIBLE" if self.feasible
                                     else f"INFEASIBLE ({', '.join(self.failed)})"))
         lines.append(f"({self.seconds:.2f} s)")
@@ -173,19 +178,29 @@ class FeasibilityReport:
 
 def with_walk_check(report: FeasibilityReport, seconds: float = WALK_SECONDS,
                     seeds: Sequence[int] = WALK_SEEDS, torque_speed_servo: bool = False,
-                    capture_step: CaptureStepConfig | None = None) -> FeasibilityReport:
+                    capture_step: CaptureStepConfig | None = None,
+                    mujoco: bool = False) -> FeasibilityReport:
     """The report plus the simulated ``walks_alone`` check (drake_ferl.walk_alone), on the
     torque-speed servo (``sim.servo_torque_speed``) when asked, and with ``capture_step`` the
     capture-step reference (a variant: the gait with its foothold feedback) instead of the
-    time-based one."""
+    time-based one. ``mujoco``: the same walk in MuJoCo too, as ``walks_alone_mujoco``
+    (drake_ferl.walk_alone_mujoco)."""
     from drake_ferl.walk_alone import WalksAlone, walking_scenario
 
     scenario = walking_scenario(capture_step, torque_speed_servo)
-    check = WalksAlone().run(report.config, seconds, tuple(seeds), scenario)
-    check = dataclasses.replace(check, extra={
-        **check.extra, "torque_speed_servo": torque_speed_servo,
-        "capture_step": None if capture_step is None else to_dict(scenario.control.capture_step)})
-    return dataclasses.replace(report, checks={**report.checks, check.name: check})
+    checks: list[Check] = [WalksAlone()]
+    if mujoco:
+        from drake_ferl.walk_alone_mujoco import WalksAloneMujoco
+
+        checks.append(WalksAloneMujoco())
+    results = {}
+    for walk in checks:
+        check = walk.run(report.config, seconds, tuple(seeds), scenario)
+        results[check.name] = dataclasses.replace(check, extra={
+            **check.extra, "torque_speed_servo": torque_speed_servo,
+            "capture_step": (None if capture_step is None
+                             else to_dict(scenario.control.capture_step))})
+    return dataclasses.replace(report, checks={**report.checks, **results})
 
 
 def _json_safe(value: Any) -> Any:
@@ -315,9 +330,12 @@ def _main(args: argparse.Namespace) -> int:
             raise UsageError("--capture-step sets the reference of the walking check: it needs "
                              "--walk-seconds > 0")
         capture = load_config(CaptureStepConfig, args.capture_step)
+    if args.mujoco_walk and args.walk_seconds == 0:
+        raise UsageError("--mujoco-walk plays the walking check in MuJoCo too: it needs "
+                         "--walk-seconds > 0")
     if args.walk_seconds > 0:
         report = with_walk_check(report, args.walk_seconds, range(args.walk_seeds),
-                                 args.torque_speed_servo, capture)
+                                 args.torque_speed_servo, capture, args.mujoco_walk)
     print(report.summary())
     if args.json:
         data = report.to_dict()
@@ -392,6 +410,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--capture-step", type=Path, metavar="FILE.yaml",
                         help="the walking check on the capture-step reference (a variant): "
                              "control.capture_step fields, enabled whatever the file says")
+    parser.add_argument("--mujoco-walk", action="store_true",
+                        help="the walking check in MuJoCo too (walks_alone_mujoco; needs the "
+                             "mujoco extra): the same reference, seeds and servo")
     parser.add_argument("--clearance", type=float, default=5.0, metavar="MM",
                         help="with --task stairs: the swing sole's least clearance over an edge "
                              "[mm] (default 5)")
