@@ -2,13 +2,15 @@
 policy, reference gait and episodes in a second simulator, beside Drake's.
 
 MuJoCo runs the model that ``mujoco_model`` generates from the SDF. Drake's plant steps 5 ms;
-MuJoCo takes ``substeps`` steps of its own in each of those (default ``DEFAULT_SUBSTEPS``: 1 ms),
-with the servo command and any push held over the 5 ms step as Drake holds them. One MuJoCo step
-of 5 ms is too coarse for this small robot: the reference gait alone, which walks 25 s in Drake,
-falls in MuJoCo at 5 ms from 3 of 3 seeds, after 2.17 s on average (contact time constant at its
-10 ms floor, servo armature 1.25e-4 kg m^2), and walks the whole 25 s from 3 of 3 at 1 ms
-(``sim2sim --reference-only --episodes 3 --substeps N``; analysis/sim2sim/README.md).
-``--substeps 1`` gives the 5 ms step. The controller runs exactly as in the Drake diagram:
+MuJoCo takes ``substeps`` steps of its own in each of those (default ``DEFAULT_SUBSTEPS``:
+0.05 ms), with the servo command and any push held over the 5 ms step as Drake holds them.
+MuJoCo needs a fine step for this small robot (its servo stiffness is explicit, its links
+light): at 5 ms even the default reference alone falls (2.17 s on average, 3 seeds); at 1 ms
+it walks, but the fast gait alone and its walker fall within 1-11 s, and from 0.25 ms on both
+walk 5 of 5 x 25 s; the walkers without double support keep changing down to 0.05 ms, where
+the two finest steps tried agree (``analysis/sim2sim/step_convergence/``; ``--substeps 5``
+gives 1 ms, ``1`` gives 5 ms).
+The controller runs exactly as in the Drake diagram:
 
 - every control period (20 ms) at t_k: q_ref(t_k), v_ref(t_k) of the gait; Table II's
   observation of the state at t_k (``ObservationSystem.observe``, on the state mapped to
@@ -130,7 +132,7 @@ class StateMap:
         return state
 
 
-DEFAULT_SUBSTEPS = 5  # MuJoCo steps per Drake plant step (5 ms): 1 ms, see the docstring
+DEFAULT_SUBSTEPS = 100  # MuJoCo steps per Drake plant step (5 ms): 0.05 ms, see the docstring
 
 
 class MujocoEpisodes:
@@ -337,7 +339,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--force-range", type=float, nargs=2, metavar=("MIN", "MAX"),
                    help="pushes of this range [N] (implies --perturb)")
     p.add_argument("--substeps", type=int, default=DEFAULT_SUBSTEPS,
-                   help=f"MuJoCo steps per 5 ms plant step (default {DEFAULT_SUBSTEPS}: 1 ms)")
+                   help=f"MuJoCo steps per 5 ms plant step (default {DEFAULT_SUBSTEPS}: "
+                        f"{5.0 / DEFAULT_SUBSTEPS:g} ms)")
     p.add_argument("--json", type=Path, required=True, help="both engines' episodes")
     return p
 

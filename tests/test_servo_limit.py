@@ -135,7 +135,8 @@ def test_mujoco_holds_its_servos_to_the_same_line(monkeypatch):
 
     monkeypatch.setattr(mujoco, "mj_step", step_and_record)
     result = runner.run(3.0, np.random.default_rng(0), [], UNSCORED)
-    assert not result["fell"] and len(excess) == 3.0 / 0.001
+    assert not result["fell"]
+    assert len(excess) == round(3.0 / runner.model.opt.timestep)  # every MuJoCo step
     assert max(excess) <= 1e-9
 
 

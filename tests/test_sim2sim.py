@@ -130,18 +130,33 @@ def test_bad_input_exits_2(tmp_path, capsys):
 
 
 def test_the_reference_alone_walks_in_mujoco_at_its_default_step():
-    """At 1 ms (the default, 5 MuJoCo steps per Drake plant step) the reference gait alone,
+    """At 0.05 ms (the default, 100 MuJoCo steps per Drake plant step) the reference gait alone,
     which walks in Drake, stays up for 6 s in MuJoCo too: the two engines agree on the
     feedforward gait before any policy is compared."""
     from drake_ferl.evaluate import reference_scenario
     from drake_ferl.rollout import UNSCORED
 
     runner = sim2sim.MujocoEpisodes(reference_scenario(None))
-    assert runner.substeps == sim2sim.DEFAULT_SUBSTEPS == 5
-    assert runner.model.opt.timestep == pytest.approx(0.001)
+    assert runner.substeps == sim2sim.DEFAULT_SUBSTEPS == 100
+    assert runner.model.opt.timestep == pytest.approx(0.00005)
     result = runner.run(6.0, np.random.default_rng(0), [], UNSCORED)
     assert not result["fell"] and result["survival_time"] == pytest.approx(6.0)
     assert result["distance_x"] > 0.3  # it walks forward, not in place
+
+
+def test_the_fast_gait_falls_in_mujoco_at_1_ms_and_walks_at_the_default_step():
+    """MuJoCo's step, not the robot model, decides the fast gait's fate there: alone, it falls
+    at 1 ms (after 1.7-4.5 s from seeds 1000-1004) and walks 25 s from all five at 0.25 ms
+    and finer (analysis/sim2sim/step_convergence/); Drake walks it 25 s from all five."""
+    from drake_ferl.evaluate import reference_scenario
+    from drake_ferl.rollout import UNSCORED
+
+    scenario = reference_scenario(Path(sim2sim.__file__).parent / "configs" / "gait_fast.yaml")
+    coarse = sim2sim.MujocoEpisodes(scenario, substeps=5).run(
+        5.0, np.random.default_rng(1000), [], UNSCORED)
+    assert coarse["fell"] and coarse["survival_time"] < 5.0
+    fine = sim2sim.MujocoEpisodes(scenario).run(5.0, np.random.default_rng(1000), [], UNSCORED)
+    assert not fine["fell"] and fine["distance_x"] > 0.8  # near its plan's 0.267 m/s
 
 
 def test_mujoco_reads_the_servo_effort_in_joint_order(runner):

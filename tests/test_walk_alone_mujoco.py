@@ -18,7 +18,7 @@ ROLL_LIFT = EXACT_CYCLE / "capture_step_roll_lift.yaml"
 
 def test_the_default_gait_walks_alone_in_mujoco():
     """Ground truth from MuJoCo itself: the paper's default reference walks 25 s alone there
-    at the 1 ms step (sim2sim --reference-only, analysis/sim2sim/README.md)."""
+    at every step from 1 ms down (analysis/sim2sim/step_convergence/)."""
     check = WalksAloneMujoco().run(GaitConfig(), seconds=3.0, seeds=(0,))
     assert check.feasible and check.worst_margin == 0.0
     assert check.extra["survived"] == 1 and check.extra["per_seed"][0]["survival_time"] == 3.0
@@ -26,23 +26,23 @@ def test_the_default_gait_walks_alone_in_mujoco():
 
 
 def test_a_reference_that_walks_in_drake_only_fails_in_mujoco():
-    """The 72.5 mm roll-lift reference passes Drake's walking check (10 s from seeds 0-2) and
-    falls in MuJoCo after 1.6-2.5 s from each of them (both measured with --mujoco-walk,
+    """The 72.5 mm roll-lift reference passes Drake's walking check (10 s from seeds 0-2), and
+    in MuJoCo seed 0 falls after 3.3 s (both measured with --mujoco-walk,
     analysis/gait_walk_0.3/mujoco_walk/): the two checks see different simulators."""
     gait = load_config(GaitConfig, STEP_72_5)
     scenario = walking_scenario(load_config(CaptureStepConfig, ROLL_LIFT))
-    assert WalksAlone().run(gait, seconds=3.0, seeds=(0,), scenario=scenario).feasible
-    mujoco = WalksAloneMujoco().run(gait, seconds=3.0, seeds=(0,), scenario=scenario)
+    assert WalksAlone().run(gait, seconds=4.0, seeds=(0,), scenario=scenario).feasible
+    mujoco = WalksAloneMujoco().run(gait, seconds=4.0, seeds=(0,), scenario=scenario)
     assert not mujoco.feasible and mujoco.extra["survived"] == 0
     fell_at = mujoco.extra["per_seed"][0]["survival_time"]
-    assert 0.5 < fell_at < 3.0 and mujoco.worst_margin == fell_at - 3.0
+    assert 1.0 < fell_at < 4.0 and mujoco.worst_margin == fell_at - 4.0
     assert "fell at" in mujoco.where
 
 
 def test_cli_mujoco_walk_joins_the_verdict_and_needs_the_walk(tmp_path, capsys):
     out = tmp_path / "report.json"
     argv = ["--gait", str(STEP_72_5), "--capture-step", str(ROLL_LIFT), "--samples", "80",
-            "--walk-seconds", "2.5", "--walk-seeds", "1"]
+            "--walk-seconds", "4", "--walk-seeds", "1"]
     assert feasibility.main([*argv, "--json", str(out)]) == 0  # Drake's walk alone passes
     assert feasibility.main([*argv, "--mujoco-walk", "--json", str(out)]) == 1
     data = json.loads(out.read_text())
