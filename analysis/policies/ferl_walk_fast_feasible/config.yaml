@@ -113,14 +113,14 @@ ppo:
   gamma: 0.99
   hidden_units: 512
   hidden_layers: 3
-  log_std_init: -3.0
+  log_std_init: -1.9
   normalize_observations: true
   normalize_rewards: false
   target_kl: null
   torch_threads: 2
   noise_correlation_time: 0.0
   symmetric_policy: false
-timesteps: 614400
+timesteps: 655360
 n_envs: 4
 workers: 2
 seed: 0
@@ -135,5 +135,5 @@ stairs_curriculum:
   start_rise: 0.002
   step: 0.001
   promote_at: 0.3
-init_from: analysis/policies/ferl_walk_roll_lift
-init_reset_std: false
+init_from: analysis/policies/ferl_walk_fast_feasible_v1
+init_reset_std: true

@@ -135,5 +135,5 @@ stairs_curriculum:
   start_rise: 0.002
   step: 0.001
   promote_at: 0.3
-init_from: analysis/policies/ferl_walk_fast_feasible
+init_from: analysis/policies/ferl_walk_fast_feasible_v1
 init_reset_std: true
