@@ -356,24 +356,24 @@ figures:
     interval: [0.0, 0.5]
     commit: "088c476"
   - claim: walker
-    what: "the fastest walker whose reference passes the whole feasibility pass (ferl_walk_fast_feasible: the roll-lift reference with a 72.5 mm step, 0.29 m/s nominal): share of 10 episodes of 25 s it stays up"
+    what: "the fastest walker whose reference passes the whole feasibility pass (ferl_walk_fast_feasible: the roll-lift reference with a 72.5 mm step, 0.29 m/s nominal, trained on at std 0.15): share of 10 episodes of 25 s it stays up"
     command: evaluate analysis/policies/ferl_walk_fast_feasible --episodes 10
     value: [mean, survived_fraction]
     stated: 1.0
     interval: [0.722, 1.0]
     format: ".2f"
-    commit: "d1bc3ed"
+    commit: "c9f5028"
   - claim: walker
     what: "the same walker: mean forward speed [m/s]"
     command: evaluate analysis/policies/ferl_walk_fast_feasible --episodes 10
     value: [mean, mean_vx]
-    stated: 0.259
-    interval: [0.246, 0.272]
-    commit: "d1bc3ed"
+    stated: 0.271
+    interval: [0.257, 0.285]
+    commit: "c9f5028"
   - claim: walker
     what: "the same walker: mean sideways drift over 25 s [m] (at most 0.5)"
     command: evaluate analysis/policies/ferl_walk_fast_feasible --episodes 10
     value: [mean, lateral_drift]
-    stated: 0.175
+    stated: 0.088
     interval: [0.0, 0.5]
-    commit: "d1bc3ed"
+    commit: "c9f5028"

@@ -5,7 +5,7 @@
 # "exact" needs the two references alone, made by
 #   python scripts/policy_variant.py analysis/policies/ferl_walk_roll_lift \
 #       runs/variants/step67.5_reference_alone scenario.control.weight=0
-#   python scripts/policy_variant.py analysis/policies/ferl_walk_fast_feasible \
+#   python scripts/policy_variant.py analysis/policies/ferl_walk_fast_feasible_v1 \
 #       runs/variants/step72.5_reference_alone scenario.control.weight=0
 set -euo pipefail
 out=analysis/sim2sim/at_0.05ms
@@ -23,7 +23,7 @@ for part in "$@"; do
     fast) "$python" -m drake_ferl.sim2sim --reference-only --gait drake_ferl/configs/gait_fast.yaml \
             --episodes 10 --json "$out/fast_gait_reference_10_seeds.json" ;;
     exact) "$python" -m drake_ferl.sim2sim "$p/ferl_walk_feasible" "$p/ferl_walk_roll_lift" \
-             "$p/ferl_walk_fast_feasible" runs/variants/step67.5_reference_alone \
+             "$p/ferl_walk_fast_feasible_v1" runs/variants/step67.5_reference_alone \
              runs/variants/step72.5_reference_alone --episodes 10 \
              --json "$out/exact_cycle_10_seeds.json" ;;
     *) echo "unknown part $part (flat, pushes, fast, exact)" >&2; exit 2 ;;
