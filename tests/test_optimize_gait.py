@@ -33,7 +33,10 @@ from drake_ferl.gait_search import (
 from drake_ferl.whole_body import whole_body_model
 
 # A small search budget: enough to find a feasible gait at 0.125 m/s, a few seconds of work.
-FAST = ["--starts", "2", "--screen", "32", "--max-evals", "80", "--samples", "120"]
+# At 120 samples per cycle numpy 2.5 led the search to a gait that passed at that sampling
+# and missed the 400-sample verification by 1.3 mm of balance (numpy 2.4 did not); 160
+# samples pass with both.
+FAST = ["--starts", "2", "--screen", "32", "--max-evals", "80", "--samples", "160"]
 SPEED = 0.125  # m/s: the hand-set gait's nominal speed, so the optimiser's start is that gait
 HAND_GAIT = "drake_ferl/configs/gait_hand.yaml"  # infeasible: a start the optimiser must improve
 
