@@ -1,4 +1,5 @@
-# ../base.yaml with a 72.5 mm step (67.5 there), 0.29 m/s nominal; frontier.py's row.
+# ../base.yaml with a 73.5 mm step (67.5 there), 0.294 m/s nominal: the longest step that passes the
+# whole pass with the roll lift (feasibility --capture-step ../capture_step_roll_lift.yaml; 74 mm fails the knee rate).
 period: 0.5
 step_length: 0.0735
 step_height: 0.012
