@@ -256,18 +256,26 @@ def main(argv: list[str] | None = None) -> int:
     ``python -m mujoco.viewer --mjcf FILE.xml``)."""
     import argparse
 
-    from drake_ferl.cli import check_writable, run_main
+    from drake_ferl.cli import UsageError, check_writable, run_main
+    from drake_ferl.config import SimConfig
     from drake_ferl.config_io import atomic_write_text
+    from drake_ferl.sim2sim import DEFAULT_SUBSTEPS
 
+    converged = SimConfig().time_step / DEFAULT_SUBSTEPS  # sim2sim's MuJoCo step
     p = argparse.ArgumentParser(prog="python -m drake_ferl.mujoco_model",
                                 description="write the KHR-3HV's MJCF, generated from its SDF")
     p.add_argument("--out", type=Path, required=True, metavar="FILE.xml")
     p.add_argument("--sdf", type=Path, help="the robot SDF (default: the package's khr3hv.sdf)")
+    p.add_argument("--time-step", type=float, default=converged, metavar="S",
+                   help=f"MuJoCo's step [s] (default {converged:g}, sim2sim's: at 1 ms and "
+                        "coarser the fast gaits fall in MuJoCo, analysis/sim2sim/step_convergence/)")
 
     def body(args: argparse.Namespace) -> int:
+        if not args.time_step > 0:
+            raise UsageError(f"--time-step must be > 0 s, got {args.time_step}")
         check_writable(args.out)
-        atomic_write_text(args.out, mjcf(args.sdf))
-        print(f"wrote {args.out}")
+        atomic_write_text(args.out, mjcf(args.sdf, time_step=args.time_step))
+        print(f"wrote {args.out} (MuJoCo step {args.time_step:g} s)")
         return 0
 
     return run_main(body, p, argv)

@@ -95,3 +95,20 @@ def test_the_servo_actuator_gives_drakes_pd_torque_with_its_clamp(engines):
     expected = np.clip(kp * (q_d - q) + kd * (v_d - v), -effort, effort)
     assert np.allclose(data.actuator_force, expected, atol=1e-9, rtol=0)
     assert np.all(np.abs(expected) <= effort) and np.any(np.abs(expected) == effort)
+
+
+def test_cli_writes_the_model_at_sim2sims_step_and_refuses_a_bad_one(tmp_path, capsys):
+    """The MJCF written for viewing steps as sim2sim does (5 ms / 100 = 0.05 ms: at 1 ms the
+    fast gaits fall in MuJoCo, analysis/sim2sim/step_convergence/), or at --time-step."""
+    from drake_ferl import mujoco_model
+    from drake_ferl.sim2sim import DEFAULT_SUBSTEPS
+
+    out = tmp_path / "khr3hv.xml"
+    assert mujoco_model.main(["--out", str(out)]) == 0
+    model = mujoco.MjModel.from_xml_path(str(out))
+    assert model.opt.timestep == pytest.approx(SimConfig().time_step / DEFAULT_SUBSTEPS)
+    assert model.opt.timestep == pytest.approx(5e-5)
+    assert mujoco_model.main(["--out", str(out), "--time-step", "0.001"]) == 0
+    assert mujoco.MjModel.from_xml_path(str(out)).opt.timestep == pytest.approx(0.001)
+    assert mujoco_model.main(["--out", str(out), "--time-step", "0"]) == 2
+    assert "--time-step must be > 0 s, got 0.0" in capsys.readouterr().err
