@@ -224,6 +224,9 @@ def _parser() -> argparse.ArgumentParser:
                         f"walks_alone check (default {WALK_SECONDS:g}; 0 skips it)")
     p.add_argument("--walk-seeds", type=int, default=len(WALK_SEEDS),
                    help=f"rollouts of that check (default {len(WALK_SEEDS)})")
+    p.add_argument("--mujoco-walk", action="store_true",
+                   help="that check in MuJoCo too (feasibility's walks_alone_mujoco): the gait "
+                        "walks only when it walks in both simulators")
     return p
 
 
@@ -274,6 +277,9 @@ def _main(args: argparse.Namespace) -> int:
     if args.walk_seconds < 0 or args.walk_seeds < 1:
         raise UsageError(f"--walk-seconds must be >= 0 and --walk-seeds >= 1, got "
                          f"{args.walk_seconds} and {args.walk_seeds}")
+    if args.mujoco_walk and args.walk_seconds == 0:
+        raise UsageError("--mujoco-walk plays the walking check in MuJoCo too: it needs "
+                         "--walk-seconds > 0")
     settings = _settings(args)
     base = load_config(GaitConfig, args.base) if args.base else GaitConfig()
     from drake_ferl.whole_body import whole_body_model
@@ -379,13 +385,22 @@ def _walk_check(args: argparse.Namespace, result: OptimizationResult) -> dict:
         return {}
     from drake_ferl.walk_alone import WalksAlone
 
-    check = WalksAlone().run(result.config, args.walk_seconds, tuple(range(args.walk_seeds)))
-    x = check.extra
-    print(f"walks_alone: {'PASS' if check.feasible else 'FAIL'} - {x['survived']} of "
-          f"{x['rollouts']} rollouts of {x['seconds']:g} s stay up ({check.where})")
-    if not check.feasible:
+    checks: list = [WalksAlone()]
+    if args.mujoco_walk:
+        from drake_ferl.walk_alone_mujoco import WalksAloneMujoco
+
+        checks.append(WalksAloneMujoco())
+    found = {}
+    for walk in checks:
+        check = walk.run(result.config, args.walk_seconds, tuple(range(args.walk_seeds)))
+        x = check.extra
+        print(f"{check.name}: {'PASS' if check.feasible else 'FAIL'} - {x['survived']} of "
+              f"{x['rollouts']} rollouts of {x['seconds']:g} s stay up ({check.where})")
+        found[check.name] = check
+    walks = all(check.feasible for check in found.values())
+    if not walks:
         print("the gait passes the nominal checks but falls when played alone (w = 0)")
-    return {"walks": check.feasible, "walks_alone": check.to_dict()}
+    return {"walks": walks, **{name: check.to_dict() for name, check in found.items()}}
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -166,6 +166,7 @@ def test_an_impossible_speed_is_infeasible_with_the_best_margin(tmp_path, capsys
     (["--speed", "0.1", "--bound", "period", "1", "0.5"], "lower < upper, got (1.0, 0.5)"),
     (["--speed", "0.1", "--bound", "period", "0.5", "x"], "LOW and HIGH must be numbers, got '0.5' 'x'"),
     (["--speed", "0.1", "--walk-seconds", "-2"], "--walk-seeds >= 1, got -2.0 and 3"),
+    (["--speed", "0.1", "--walk-seconds", "0", "--mujoco-walk"], "it needs --walk-seconds > 0"),
 ])
 def test_bad_input_exits_2_naming_the_value(argv, message, capsys):
     assert optimize_gait.main(argv) == 2
@@ -360,3 +361,29 @@ def test_the_clearance_constraint_is_kept_for_the_joint_space_swing_only(model):
     assert "clearance" not in paper.constraint_names and "friction" in paper.constraint_names
     assert "clearance" in joint.constraint_names and "friction" not in joint.constraint_names
     assert set(paper.constraint_names) | {"clearance"} == set(CONSTRAINTS)
+
+
+def test_the_walk_check_in_both_simulators_needs_both(monkeypatch):
+    """--mujoco-walk: the chosen gait walks only when it walks in Drake and in MuJoCo. The
+    default gait walks in both (analysis/gait_walk_0.3/mujoco_walk/); with MuJoCo's verdict
+    turned to a fall, the result no longer walks, and both verdicts are in the JSON."""
+    import argparse
+    import dataclasses
+    import types
+
+    from drake_ferl import walk_alone_mujoco
+
+    args = argparse.Namespace(walk_seconds=2.0, walk_seeds=1, mujoco_walk=True)
+    result = types.SimpleNamespace(config=GaitConfig(), feasible=True)
+    both = optimize_gait._walk_check(args, result)
+    assert both["walks"] is True
+    assert both["walks_alone"]["feasible"] and both["walks_alone_mujoco"]["feasible"]
+    run = walk_alone_mujoco.WalksAloneMujoco.run
+    monkeypatch.setattr(walk_alone_mujoco.WalksAloneMujoco, "run",
+                        lambda self, *a, **k: dataclasses.replace(run(self, *a, **k),
+                                                                  feasible=False))
+    drake_only = optimize_gait._walk_check(args, result)
+    assert drake_only["walks"] is False and drake_only["walks_alone"]["feasible"] is True
+    assert optimize_gait._walk_check(argparse.Namespace(walk_seconds=2.0, walk_seeds=1,
+                                                        mujoco_walk=False), result) == {
+        "walks": True, "walks_alone": both["walks_alone"]}
