@@ -1,9 +1,10 @@
 """Does a reference gait walk on its own in the second simulator? ``walks_alone`` in MuJoCo.
 
-``walks_alone`` plays the reference in Drake only, and the references that pass it near the
-servo's speed limit do not walk in MuJoCo: the 67.5 and 72.5 mm roll-lift references stay up
-25 s in Drake and fall within 1-4 s there (analysis/gait_walk_0.3/exact_cycle/step_length/).
-A reference meant for the real robot should not hang on one contact model. This check plays
+``walks_alone`` plays the reference in Drake only, and some references that pass it near the
+servo's speed limit walk less surely in MuJoCo: the 67.5-72.5 mm roll-lift references stay up
+10 s in Drake from seeds 0-2 and fall in MuJoCo from one or two of them
+(analysis/gait_walk_0.3/mujoco_walk/). A reference meant for the real robot should not hang on
+one contact model. This check plays
 the same reference alone (w = 0) in MuJoCo, through ``sim2sim``'s model and controller (the
 capture-step reference included, on the same servo), from the same seeds of the initial joint
 noise as ``walks_alone``, and passes when every rollout stays up for the whole horizon.
