@@ -30,6 +30,9 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 
 GROUND = "ground"
+# MuJoCo steps per Drake plant step (5 ms): 0.05 ms, the step at which MuJoCo's verdict on the
+# fast walkers stops moving (analysis/sim2sim/step_convergence/); sim2sim's default.
+DEFAULT_SUBSTEPS = 100
 
 
 @dataclasses.dataclass(frozen=True)
@@ -259,7 +262,6 @@ def main(argv: list[str] | None = None) -> int:
     from drake_ferl.cli import UsageError, check_writable, run_main
     from drake_ferl.config import SimConfig
     from drake_ferl.config_io import atomic_write_text
-    from drake_ferl.sim2sim import DEFAULT_SUBSTEPS
 
     converged = SimConfig().time_step / DEFAULT_SUBSTEPS  # sim2sim's MuJoCo step
     p = argparse.ArgumentParser(prog="python -m drake_ferl.mujoco_model",

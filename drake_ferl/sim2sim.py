@@ -61,6 +61,7 @@ from drake_ferl.evaluate import (
     policies_under_test,
     with_pushes,
 )
+from drake_ferl.mujoco_model import DEFAULT_SUBSTEPS  # 0.05 ms: see the docstring
 from drake_ferl.rewards import reads_effort
 from drake_ferl.robot import TRUNK_BODY
 from drake_ferl.rollout import EpisodeRules, EpisodeTally, episode_rules, judge_step, trunk_state
@@ -132,7 +133,6 @@ class StateMap:
         return state
 
 
-DEFAULT_SUBSTEPS = 100  # MuJoCo steps per Drake plant step (5 ms): 0.05 ms, see the docstring
 
 
 class MujocoEpisodes:
