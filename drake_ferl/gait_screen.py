@@ -18,7 +18,9 @@ Every field outside the box (the trunk plan, the swing's shape and space, the ZM
 corrections and cycle) comes from ``--base`` (default: the GaitConfig defaults), and
 ``--trunk-plan`` and ``--swing-ramp`` replace the base's. With ``--capture-step FILE.yaml``
 stages 2 and 3 play the capture-step reference (a variant: the gait with its foothold
-feedback, ``control.capture_step`` fields from the file) instead of the time-based one.
+feedback, ``control.capture_step`` fields from the file) instead of the time-based one. With
+``--mujoco-walk`` stages 2 and 3 also play each of Drake's walkers in MuJoCo
+(``walks_alone_mujoco``), and a walker must walk in both.
 Outputs in ``--out``: ``screen.csv`` (every draw: parameters, verdicts, margins),
 ``walkers.json`` (stages 2 and 3) and ``best.yaml`` (the fastest verified walker).
 """
@@ -78,6 +80,7 @@ class ScreenSettings:
     verify_seeds: int = 5
     trunk_plan: str | None = None  # GaitConfig.trunk_plan of every draw (None: the base's)
     swing_ramp: float | None = None  # GaitConfig.swing_ramp of every draw (None: the base's)
+    mujoco_walk: bool = False  # stages 2 and 3 in MuJoCo too: a walker walks in both simulators
 
     def __post_init__(self) -> None:
         if self.draws < 1 or self.walk_seeds < 1 or self.verify < 1 or self.verify_seeds < 1:
@@ -130,6 +133,7 @@ def screen(box: ScreenBox, settings: ScreenSettings, progress=print,
     from tqdm import tqdm
 
     from drake_ferl.walk_alone import WalksAlone, walking_scenario
+    from drake_ferl.walk_alone_mujoco import WalksAloneMujoco
     from drake_ferl.whole_body import whole_body_model
 
     rng = np.random.default_rng(settings.seed)
@@ -155,24 +159,32 @@ def screen(box: ScreenBox, settings: ScreenSettings, progress=print,
         check = WalksAlone().run(row["config"], settings.walk_seconds, seeds, walking)
         row["walks"] = check.feasible
         row["walk_margin_deg"] = check.extra["worst_margin_deg"]
-        if check.feasible:
+        if check.feasible and settings.mujoco_walk:  # MuJoCo only for Drake's walkers
+            row["walks"] = WalksAloneMujoco().run(row["config"], settings.walk_seconds, seeds,
+                                                  walking).feasible
+        if row["walks"]:
             walkers.append(row)
-    progress(f"stage 2: {len(walkers)} of them walk {settings.walk_seconds:g} s alone from "
-             f"{len(seeds)} seeds")
+    where = " in Drake and in MuJoCo" if settings.mujoco_walk else ""
+    progress(f"stage 2: {len(walkers)} of them walk {settings.walk_seconds:g} s alone{where} "
+             f"from {len(seeds)} seeds")
     chosen = [r for r in walkers if r["margins"]["balance"] >= settings.min_balance]
     verified = []
     for row in tqdm(chosen[:settings.verify], desc="stage 3: verify", unit="gait"):
         config = rounded(row["config"])
         report = check_gait(config, model=model, samples=DEFAULT_SAMPLES)
-        check = WalksAlone().run(config, settings.verify_seconds,
-                                 tuple(range(settings.verify_seeds)), walking)
-        verified.append({"index": row["index"], "gait": dataclasses.asdict(config),
+        verify_seeds = tuple(range(settings.verify_seeds))
+        check = WalksAlone().run(config, settings.verify_seconds, verify_seeds, walking)
+        mujoco = ({"survived_mujoco": WalksAloneMujoco().run(
+            config, settings.verify_seconds, verify_seeds, walking).extra["survived"]}
+            if settings.mujoco_walk else {})
+        verified.append({"index": row["index"], "gait": dataclasses.asdict(config), **mujoco,
                          "nominal_speed": config.nominal_speed, "feasible": report.feasible,
                          "margins": {n: report.checks[n].worst_margin for n in CHECKS},
                          "survived": check.extra["survived"], "rollouts": check.extra["rollouts"],
                          "walk_margin_deg": check.extra["worst_margin_deg"],
                          "mean_distance_x": check.extra["mean_distance_x"]})
-    best = next((v for v in verified if v["feasible"] and v["survived"] == v["rollouts"]), None)
+    best = next((v for v in verified if v["feasible"] and v["survived"] == v["rollouts"]
+                 and v.get("survived_mujoco", v["rollouts"]) == v["rollouts"]), None)
     return {"rows": rows, "walkers": walkers, "verified": verified, "best": best}
 
 
@@ -197,7 +209,8 @@ def _main(args: argparse.Namespace) -> int:
             "walk_seconds": args.walk_seconds, "walk_seeds": args.walk_seeds,
             "verify": args.verify, "min_balance": args.min_balance,
             "verify_seconds": args.verify_seconds, "verify_seeds": args.verify_seeds,
-            "trunk_plan": args.trunk_plan, "swing_ramp": args.swing_ramp}.items()
+            "trunk_plan": args.trunk_plan, "swing_ramp": args.swing_ramp,
+            "mujoco_walk": args.mujoco_walk or None}.items()
             if v is not None})
         box = dataclasses.replace(ScreenBox(), **{name: (float(lo), float(hi))
                                                   for name, lo, hi in args.box or ()})
@@ -223,7 +236,9 @@ def _main(args: argparse.Namespace) -> int:
         print(f"  #{v['index']}: {v['nominal_speed']:.3f} m/s, nominal "
               f"{'feasible' if v['feasible'] else 'INFEASIBLE'}, balance "
               f"{v['margins']['balance']:.1f} mm, walks {v['survived']}/{v['rollouts']} x "
-              f"{settings.verify_seconds:g} s, {v['mean_distance_x']:.2f} m")
+              f"{settings.verify_seconds:g} s, {v['mean_distance_x']:.2f} m"
+              + (f", in MuJoCo {v['survived_mujoco']}/{v['rollouts']}"
+                 if "survived_mujoco" in v else ""))
     if result["best"] is None:
         print("no verified gait passed every check and walked from every seed")
         return 1
@@ -262,6 +277,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--capture-step", type=Path, metavar="FILE.yaml",
                    help="stages 2 and 3 on the capture-step reference (a variant): "
                         "control.capture_step fields, enabled whatever the file says")
+    p.add_argument("--mujoco-walk", action="store_true",
+                   help="stages 2 and 3 in MuJoCo too (feasibility's walks_alone_mujoco): a "
+                        "walker must walk in both simulators")
     p.add_argument("--box", nargs=3, action="append", metavar=("NAME", "LOW", "HIGH"),
                    help="replace one interval of the box (repeatable; defaults: ScreenBox)")
     return run_main(_main, p, argv)

@@ -76,6 +76,35 @@ def test_the_walking_stages_play_the_capture_step_when_asked(monkeypatch):
     assert seen and not any(c.enabled for c in seen)
 
 
+def test_with_mujoco_walk_a_walker_must_walk_in_both_simulators(monkeypatch):
+    """--mujoco-walk: stage 2 plays MuJoCo only for Drake's walkers, and keeps none that falls
+    there; without it, MuJoCo is never played."""
+    from drake_ferl.walk_alone import WalksAlone
+    from drake_ferl.walk_alone_mujoco import WalksAloneMujoco
+
+    played = {"drake": 0, "mujoco": 0}
+
+    def check(engine, feasible):
+        def run(self, config, seconds, seeds, scenario=None):
+            played[engine] += 1
+            return type("Check", (), {"feasible": feasible,
+                                      "extra": {"worst_margin_deg": 10.0, "survived": 0}})()
+        return run
+
+    monkeypatch.setattr(WalksAlone, "run", check("drake", True))
+    monkeypatch.setattr(WalksAloneMujoco, "run", check("mujoco", False))
+    quiet = {"progress": lambda _: None}
+    both = gait_screen.ScreenSettings(draws=60, seed=1, samples=40, mujoco_walk=True)
+    result = gait_screen.screen(gait_screen.ScreenBox(), both, **quiet)
+    feasible = sum(r["feasible"] for r in result["rows"])
+    assert feasible > 0 and played == {"drake": feasible, "mujoco": feasible}
+    assert result["walkers"] == [] and result["best"] is None
+    played.update(drake=0, mujoco=0)
+    drake_only = gait_screen.ScreenSettings(draws=60, seed=1, samples=40, min_balance=1e9)
+    result = gait_screen.screen(gait_screen.ScreenBox(), drake_only, **quiet)
+    assert played["mujoco"] == 0 and len(result["walkers"]) == feasible
+
+
 def test_rounding_keeps_four_significant_digits():
     config = GaitConfig(period=0.693512, step_length=0.0472391)
     r = gait_screen.rounded(config)
