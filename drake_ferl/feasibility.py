@@ -59,7 +59,7 @@ from typing import Any
 
 import numpy as np
 
-from drake_ferl.checks import Check, CheckResult, describe
+from drake_ferl.checks import CheckResult, describe
 from drake_ferl.cli import UsageError, check_output_dir, check_writable, run_main, write_json
 from drake_ferl.config import CaptureStepConfig, GaitConfig
 from drake_ferl.config_io import load_config, to_dict
@@ -185,16 +185,12 @@ def with_walk_check(report: FeasibilityReport, seconds: float = WALK_SECONDS,
     capture-step reference (a variant: the gait with its foothold feedback) instead of the
     time-based one. ``mujoco``: the same walk in MuJoCo too, as ``walks_alone_mujoco``
     (drake_ferl.walk_alone_mujoco)."""
-    from drake_ferl.walk_alone import WalksAlone, walking_scenario
+    from drake_ferl.walk_alone import walking_scenario
+    from drake_ferl.walk_alone_mujoco import walking_checks
 
     scenario = walking_scenario(capture_step, torque_speed_servo)
-    checks: list[Check] = [WalksAlone()]
-    if mujoco:
-        from drake_ferl.walk_alone_mujoco import WalksAloneMujoco
-
-        checks.append(WalksAloneMujoco())
     results = {}
-    for walk in checks:
+    for walk in walking_checks(mujoco):
         check = walk.run(report.config, seconds, tuple(seeds), scenario)
         results[check.name] = dataclasses.replace(check, extra={
             **check.extra, "torque_speed_servo": torque_speed_servo,

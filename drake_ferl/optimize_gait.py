@@ -383,15 +383,10 @@ def _walk_check(args: argparse.Namespace, result: OptimizationResult) -> dict:
     planned motion only: the first optimised gaits passed them and fell within 2 s alone)."""
     if args.walk_seconds == 0 or not result.feasible:
         return {}
-    from drake_ferl.walk_alone import WalksAlone
+    from drake_ferl.walk_alone_mujoco import walking_checks
 
-    checks: list = [WalksAlone()]
-    if args.mujoco_walk:
-        from drake_ferl.walk_alone_mujoco import WalksAloneMujoco
-
-        checks.append(WalksAloneMujoco())
     found = {}
-    for walk in checks:
+    for walk in walking_checks(args.mujoco_walk):
         check = walk.run(result.config, args.walk_seconds, tuple(range(args.walk_seeds)))
         x = check.extra
         print(f"{check.name}: {'PASS' if check.feasible else 'FAIL'} - {x['survived']} of "

@@ -51,7 +51,7 @@ from drake_ferl.cli import (
     run_main,
     write_json,
 )
-from drake_ferl.config import EnvConfig, Scenario
+from drake_ferl.config import EnvConfig, Scenario, SimConfig
 from drake_ferl.diagram import FerlDiagram, build_closed_loop, set_initial_state
 from drake_ferl.env import episode_pushes
 from drake_ferl.evaluate import (
@@ -340,7 +340,7 @@ def _parser() -> argparse.ArgumentParser:
                    help="pushes of this range [N] (implies --perturb)")
     p.add_argument("--substeps", type=int, default=DEFAULT_SUBSTEPS,
                    help=f"MuJoCo steps per 5 ms plant step (default {DEFAULT_SUBSTEPS}: "
-                        f"{5.0 / DEFAULT_SUBSTEPS:g} ms)")
+                        f"{1e3 * SimConfig().time_step / DEFAULT_SUBSTEPS:g} ms)")
     p.add_argument("--json", type=Path, required=True, help="both engines' episodes")
     return p
 

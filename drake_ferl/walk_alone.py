@@ -54,16 +54,30 @@ def walking_scenario(capture_step: CaptureStepConfig | None = None,
     return Scenario(sim=SimConfig(servo_torque_speed=torque_speed_servo), control=control)
 
 
+def alone_scenario(gait: GaitConfig, scenario: Scenario | None = None) -> Scenario:
+    """``scenario`` (default: ``Scenario()``) with ``gait`` as its reference and w = 0: the
+    reference alone, in either simulator."""
+    base = scenario or Scenario()
+    return dataclasses.replace(base, gait=gait,
+                               control=dataclasses.replace(base.control, weight=0.0))
+
+
+def check_horizon(seconds: float, seeds: Sequence[int]) -> None:
+    """Refuse a walking check without time or seeds."""
+    if seconds <= 0:
+        raise ValueError(f"seconds must be > 0, got {seconds}")
+    if not seeds:
+        raise ValueError("at least one seed is needed")
+
+
 def reference_alone(gait: GaitConfig, scenario: Scenario | None = None) -> Rollout:
     """A rollout of ``gait`` alone in ``scenario`` (default: ``Scenario()``): w = 0, the
     policy's action held at zero, no pusher. Reset it with a seed before each run."""
     from drake_ferl.diagram import build_diagram
     from drake_ferl.rollout import Rollout
 
-    base = scenario or Scenario()
-    alone = dataclasses.replace(base, gait=gait,
-                                control=dataclasses.replace(base.control, weight=0.0))
-    return Rollout(build_diagram(alone, action_source="zero", include_pusher=False))
+    return Rollout(build_diagram(alone_scenario(gait, scenario), action_source="zero",
+                                 include_pusher=False))
 
 
 def rollout_reference(gait: GaitConfig, seconds: float = DEFAULT_SECONDS,
@@ -72,10 +86,7 @@ def rollout_reference(gait: GaitConfig, seconds: float = DEFAULT_SECONDS,
     """Play ``gait`` alone (w = 0) for ``seconds`` from each seed; one diagram for all."""
     from drake_ferl.rollout import trace_tilt
 
-    if seconds <= 0:
-        raise ValueError(f"seconds must be > 0, got {seconds}")
-    if not seeds:
-        raise ValueError("at least one seed is needed")
+    check_horizon(seconds, seeds)
     rollout = reference_alone(gait, scenario)
     results = []
     for seed in seeds:

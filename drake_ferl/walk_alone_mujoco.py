@@ -15,14 +15,19 @@ negative by how early the first one fell. MuJoCo needs the ``mujoco`` extra.
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Sequence
 
 import numpy as np
 
 from drake_ferl.checks import Check, CheckResult
 from drake_ferl.config import EnvConfig, GaitConfig, Scenario
-from drake_ferl.walk_alone import DEFAULT_SECONDS, DEFAULT_SEEDS
+from drake_ferl.walk_alone import (
+    DEFAULT_SECONDS,
+    DEFAULT_SEEDS,
+    WalksAlone,
+    alone_scenario,
+    check_horizon,
+)
 
 
 def rollout_reference_mujoco(gait: GaitConfig, seconds: float = DEFAULT_SECONDS,
@@ -33,13 +38,8 @@ def rollout_reference_mujoco(gait: GaitConfig, seconds: float = DEFAULT_SECONDS,
     from drake_ferl.rollout import episode_rules
     from drake_ferl.sim2sim import MujocoEpisodes
 
-    if seconds <= 0:
-        raise ValueError(f"seconds must be > 0, got {seconds}")
-    if not seeds:
-        raise ValueError("at least one seed is needed")
-    base = scenario or Scenario()
-    alone = dataclasses.replace(base, gait=gait,
-                                control=dataclasses.replace(base.control, weight=0.0))
+    check_horizon(seconds, seeds)
+    alone = alone_scenario(gait, scenario)
     runner = MujocoEpisodes(alone)
     rules = episode_rules(EnvConfig(), alone.sim)
     return [{"seed": int(seed), **runner.run(seconds, np.random.default_rng(seed), (), rules)}
@@ -75,3 +75,9 @@ class WalksAloneMujoco(Check):
         return (f"{x['survived']} of {x['rollouts']} rollouts of {x['seconds']:g} s stay up in "
                 f"MuJoCo (w = 0, seeds {x['seeds']}; {check.where}); mean distance "
                 f"{x['mean_distance_x']:.2f} m")
+
+
+def walking_checks(mujoco: bool = False) -> list[Check]:
+    """The walking checks of the feasibility pass: ``walks_alone``, and with ``mujoco``
+    ``walks_alone_mujoco`` too."""
+    return [WalksAlone(), WalksAloneMujoco()] if mujoco else [WalksAlone()]
